@@ -1,0 +1,78 @@
+cmake_minimum_required(VERSION 3.25)
+project(triview VERSION 0.1.0 LANGUAGES CXX)
+
+# Release unless told otherwise: the tool is judged by its speed.
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+
+option(TRIVIEW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
+option(TRIVIEW_BUILD_TESTS "Build the test suite" ON)
+
+add_compile_options(-Wall -Wextra)
+# GCC 12 at -O3 warns -Wrestrict on `"literal" + std::string&&`, a known false positive
+# (GCC bug 105329, fixed in 13).
+if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_LESS 13)
+  add_compile_options(-Wno-restrict)
+endif()
+if(TRIVIEW_SANITIZE)
+  add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+
+find_package(OpenCL REQUIRED)
+find_package(OpenCLHeaders REQUIRED)
+find_package(OpenCLHeadersCpp REQUIRED)
+find_package(OpenImageIO REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(Threads REQUIRED)
+# OpenCV is a benchmark peer only; everything builds without it.
+find_package(OpenCV QUIET COMPONENTS core imgproc)
+
+include(cmake/EmbedKernels.cmake)
+file(GLOB TRIVIEW_KERNEL_FILES CONFIGURE_DEPENDS
+     ${PROJECT_SOURCE_DIR}/kernels/*.cl ${PROJECT_SOURCE_DIR}/kernels/*.h)
+triview_embed_kernels(${PROJECT_BINARY_DIR}/generated/embedded_kernels.cpp ${TRIVIEW_KERNEL_FILES})
+
+configure_file(host/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.hpp @ONLY)
+
+add_library(triview_core STATIC
+  host/atomic_file.cpp
+  host/cl_context.cpp
+  host/cl_devices.cpp
+  host/cl_error.cpp
+  host/demo.cpp
+  host/edt.cpp
+  host/image_io.cpp
+  host/kernel_source.cpp
+  host/program_cache.cpp
+  ${PROJECT_BINARY_DIR}/generated/embedded_kernels.cpp)
+target_include_directories(triview_core PUBLIC
+  ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_BINARY_DIR}/generated)
+target_compile_definitions(triview_core PUBLIC
+  CL_HPP_ENABLE_EXCEPTIONS CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120)
+target_link_libraries(triview_core PUBLIC OpenCL::OpenCL OpenCL::HeadersCpp OpenImageIO::OpenImageIO
+                                          Threads::Threads)
+
+add_library(triview_bench STATIC bench/bench_stats.cpp bench/edt_bench.cpp)
+target_link_libraries(triview_bench PUBLIC triview_core)
+if(OpenCV_FOUND)
+  target_compile_definitions(triview_bench PRIVATE TRIVIEW_HAVE_OPENCV)
+  target_link_libraries(triview_bench PRIVATE opencv_core opencv_imgproc)
+  message(STATUS "OpenCV ${OpenCV_VERSION} found: `triview bench edt` compares against it")
+else()
+  message(STATUS "OpenCV not found: `triview bench edt` will run without its peer")
+endif()
+
+add_executable(triview host/main.cpp)
+target_link_libraries(triview PRIVATE triview_core triview_bench CLI11::CLI11)
+
+if(TRIVIEW_BUILD_TESTS)
+  enable_testing()
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,57 @@
+#include "bench/bench_stats.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cstdio>
+#include <fstream>
+
+#include "host/atomic_file.hpp"
+#include "host/errors.hpp"
+
+namespace triview::bench {
+
+Timing time_runs(int repeats, const std::function<void()>& work) {
+  work();
+  std::vector<double> times;
+  for (int i = 0; i < repeats; ++i) {
+    const auto start = std::chrono::steady_clock::now();
+    work();
+    times.push_back(
+        std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
+  }
+  std::ranges::sort(times);
+  Timing timing;
+  timing.repeats = repeats;
+  timing.min_ms = times.front();
+  timing.max_ms = times.back();
+  const std::size_t n = times.size();
+  timing.median_ms = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+  return timing;
+}
+
+CsvTable::CsvTable(std::vector<std::string> columns) : columns_(std::move(columns)) {}
+
+void CsvTable::add_row(std::vector<std::string> cells) { rows_.push_back(std::move(cells)); }
+
+void CsvTable::write(const std::filesystem::path& path) const {
+  AtomicOutput file(path);
+  {
+    std::ofstream out(file.temp_path());
+    auto write_line = [&out](const std::vector<std::string>& cells) {
+      for (std::size_t i = 0; i < cells.size(); ++i) out << (i ? "," : "") << cells[i];
+      out << '\n';
+    };
+    write_line(columns_);
+    for (const auto& row : rows_) write_line(row);
+    if (!out.flush()) throw RuntimeError(path.string() + ": cannot write CSV");
+  }
+  file.commit();
+}
+
+std::string format_ms(double ms) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.3f", ms);
+  return text;
+}
+
+}  // namespace triview::bench

@@ -1,0 +1,33 @@
+# Run as `cmake -DOUTPUT=file.cpp -DINPUTS=a.cl;b.h -P embed_kernels_script.cmake`.
+string(REPLACE "|" ";" INPUTS "${INPUTS}")
+set(body "")
+foreach(input IN LISTS INPUTS)
+  get_filename_component(name ${input} NAME)
+  file(READ ${input} text)
+  string(FIND "${text}" ")TRIVIEW_KERNEL\"" clash)
+  if(NOT clash EQUAL -1)
+    message(FATAL_ERROR "${input} contains the raw-string delimiter used for embedding")
+  endif()
+  string(APPEND body "    {\"${name}\", R\"TRIVIEW_KERNEL(${text})TRIVIEW_KERNEL\"},\n")
+endforeach()
+set(content "// Generated from kernels/ by cmake/embed_kernels_script.cmake: do not edit.
+#include \"host/kernel_source.hpp\"
+
+namespace triview {
+
+const std::vector<EmbeddedKernel>& embedded_kernels() {
+  static const std::vector<EmbeddedKernel> table = {
+${body}  };
+  return table;
+}
+
+}  // namespace triview
+")
+# Only touch the file when it changes, so an unrelated reconfigure rebuilds nothing.
+if(EXISTS ${OUTPUT})
+  file(READ ${OUTPUT} old)
+  if(old STREQUAL content)
+    return()
+  endif()
+endif()
+file(WRITE ${OUTPUT} "${content}")

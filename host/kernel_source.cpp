@@ -1,0 +1,63 @@
+#include "host/kernel_source.hpp"
+
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <set>
+#include <sstream>
+
+#include "host/errors.hpp"
+
+namespace triview {
+namespace {
+
+std::string raw_source(std::string_view name) {
+  if (const char* dir = std::getenv("TRIVIEW_KERNEL_DIR"); dir && *dir) {
+    const std::filesystem::path path = std::filesystem::path(dir) / name;
+    std::ifstream in(path, std::ios::binary);
+    if (!in) throw RuntimeError(path.string() + ": cannot read kernel (TRIVIEW_KERNEL_DIR is set)");
+    std::ostringstream text;
+    text << in.rdbuf();
+    return text.str();
+  }
+  for (const EmbeddedKernel& kernel : embedded_kernels())
+    if (name == kernel.name) return kernel.text;
+  throw RuntimeError("kernel file '" + std::string(name) + "' is not embedded in this build");
+}
+
+void expand(std::string_view name, std::set<std::string, std::less<>>& seen, std::string& out) {
+  if (!seen.emplace(name).second) return;
+  std::istringstream lines(raw_source(name));
+  std::string line;
+  int line_number = 0;
+  while (std::getline(lines, line)) {
+    ++line_number;
+    const auto first = line.find_first_not_of(" \t");
+    if (first != std::string::npos && line.compare(first, 8, "#include") == 0) {
+      const auto open = line.find('"', first);
+      const auto close = open == std::string::npos ? open : line.find('"', open + 1);
+      if (close == std::string::npos)
+        throw RuntimeError(std::string(name) + ":" + std::to_string(line_number) +
+                           ": kernels may only include \"file\" from kernels/");
+      expand(std::string_view(line).substr(open + 1, close - open - 1), seen, out);
+      out += "#line " + std::to_string(line_number + 1) + "\n";
+      continue;
+    }
+    // Inlined headers are deduplicated above; a `#pragma once` in the middle of one
+    // translation unit only draws a compiler warning.
+    if (first != std::string::npos && line.compare(first, 12, "#pragma once") == 0) continue;
+    out += line;
+    out += '\n';
+  }
+}
+
+}  // namespace
+
+std::string kernel_source(std::string_view name) {
+  std::set<std::string, std::less<>> seen;
+  std::string out;
+  expand(name, seen, out);
+  return out;
+}
+
+}  // namespace triview

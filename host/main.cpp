@@ -1,0 +1,126 @@
+// The `triview` command line. Exit codes: 0 done, 1 runtime failure (OpenCL, GL, I/O),
+// 2 bad input or usage.
+#include <CLI/CLI.hpp>
+#include <cstdio>
+#include <iostream>
+
+#include "bench/edt_bench.hpp"
+#include "host/cl_context.hpp"
+#include "host/cl_devices.hpp"
+#include "host/cl_error.hpp"
+#include "host/demo.hpp"
+#include "host/errors.hpp"
+#include "host/units.hpp"
+#include "version.hpp"
+
+namespace triview {
+namespace {
+
+int list_devices() {
+  const std::vector<DeviceEntry> devices = enumerate_devices();
+  if (devices.empty()) {
+    std::cerr << "triview: " << no_opencl_message() << "\n";
+    return kExitRuntime;
+  }
+  const DeviceEntry chosen = select_device("");
+  for (const DeviceEntry& entry : devices) {
+    const DeviceInfo& d = entry.info;
+    const bool is_default =
+        chosen.info.platform_index == d.platform_index && chosen.info.device_index == d.device_index;
+    std::cout << d.platform_index << ":" << d.device_index << "  " << d.name << "  [" << d.type << "]"
+              << (is_default ? "  (default)" : "") << "\n"
+              << "     platform       " << d.platform_name << " (" << d.platform_version << ")\n"
+              << "     driver         " << d.driver_version << "\n"
+              << "     OpenCL C       " << d.opencl_c_version << "\n"
+              << "     compute units  " << d.compute_units << "\n"
+              << "     global memory  " << mebibytes(d.global_memory) << " (" << mebibytes(d.max_allocation)
+              << " per buffer)\n"
+              << "     local memory   " << (d.local_memory >> 10) << " KiB\n"
+              << "     work-group     " << d.max_work_group_size << " work-items at most\n"
+              << "     int64 atomics  " << (d.int64_atomics ? "yes" : "no") << "\n"
+              << "     fp16           " << (d.fp16 ? "yes" : "no") << "\n"
+              << "     fp64           " << (d.fp64 ? "yes" : "no") << "\n";
+  }
+  return kExitOk;
+}
+
+int run(int argc, char** argv) {
+  CLI::App app{"triview: 3-view impostors and impostor crowds, on OpenCL with a GL display layer"};
+  app.set_version_flag("--version", std::string("triview ") + kVersion);
+  app.require_subcommand(1);
+  std::string device_spec;
+  app.add_option("--device", device_spec,
+                 "OpenCL device: P:D (platform:device index), cpu, gpu, or part of a name; "
+                 "default $TRIVIEW_DEVICE, else the first CPU device")
+      ->envname("TRIVIEW_DEVICE");
+
+  CLI::App* devices = app.add_subcommand("devices", "List OpenCL platforms and devices with their limits");
+
+  CLI::App* demo = app.add_subcommand("demo", "Render the built-in default scene to a picture");
+  std::string demo_output = "triview-demo.png";
+  int demo_size = 512;
+  demo->add_option("-o,--output", demo_output, "Output image (png, exr, tif, jpg)")->capture_default_str();
+  demo->add_option("--size", demo_size, "Picture size in pixels, 16 to 8192")->capture_default_str();
+
+  CLI::App* bench = app.add_subcommand("bench", "Benchmarks against peer implementations");
+  bench->require_subcommand(1);
+  CLI::App* bench_edt = bench->add_subcommand("edt", "OpenCL distance transform against OpenCV's exact one");
+  bench::EdtBenchOptions edt_options;
+  std::string edt_csv;
+  bench_edt->add_option("--csv", edt_csv, "Also write the results as CSV to this file");
+  bench_edt->add_option("--repeat", edt_options.repeats, "Timed runs per case (after one warm-up)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  bench_edt->add_option("--sizes", edt_options.sizes, "Mask sizes (square)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, TRIVIEW_EDT_MAX_SIDE));
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    app.exit(e);
+    std::cerr << "Run 'triview --help' for usage.\n";
+    return kExitInput;
+  }
+
+  if (*devices) return list_devices();
+  ClContext cl(device_spec);
+  if (*demo) {
+    const DemoReport report = run_demo(cl, demo_size, demo_output);
+    std::printf(
+        "wrote %s: signed distance field of the built-in interlocked tori, %dx%d, max distance %.1f px, "
+        "two exact transforms in %.1f ms on %s\n",
+        demo_output.c_str(), report.size, report.size, report.max_distance, report.transform_ms,
+        cl.info().name.c_str());
+    return kExitOk;
+  }
+  if (*bench_edt) {
+    edt_options.csv = edt_csv;
+    return bench::run_edt_bench(cl, edt_options, std::cout);
+  }
+  return kExitOk;
+}
+
+}  // namespace
+}  // namespace triview
+
+int main(int argc, char** argv) {
+  try {
+    return triview::run(argc, argv);
+  } catch (const triview::InputError& e) {
+    std::cerr << "triview: " << e.what() << "\n";
+    return triview::kExitInput;
+  } catch (const cl::Error& e) {
+    std::cerr << "triview: OpenCL: " << triview::describe(e) << "\n";
+    return triview::kExitRuntime;
+  } catch (const std::exception& e) {
+    std::cerr << "triview: " << e.what() << "\n";
+    return triview::kExitRuntime;
+  }
+}

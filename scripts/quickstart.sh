@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# Sets up a Debian 12 machine for triview (installs only the missing packages), configures,
+# builds, then runs one job:
+#   demo   render the built-in default scene (triview-demo.png)     [default]
+#   test   run the whole test suite
+#   asan   build with AddressSanitizer + UndefinedBehaviorSanitizer and run the test suite
+# Run as root, or with sudo available, from anywhere.
+set -euo pipefail
+
+job=${1:-demo}
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+
+packages=(
+  cmake ninja-build g++ pkg-config
+  pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers clinfo
+  libopenimageio-dev libcli11-dev libgtest-dev
+  libopencv-dev # benchmark peer only
+)
+
+missing=()
+for package in "${packages[@]}"; do
+  dpkg-query -W -f='${Status}' "$package" 2>/dev/null | grep -q "install ok installed" || missing+=("$package")
+done
+if ((${#missing[@]})); then
+  echo "== installing: ${missing[*]}"
+  sudo=""
+  [ "$(id -u)" -eq 0 ] || sudo="sudo"
+  $sudo apt-get update -qq
+  DEBIAN_FRONTEND=noninteractive $sudo apt-get install -y -qq --no-install-recommends "${missing[@]}" >/dev/null
+fi
+
+build() { # directory, extra cmake arguments...
+  local dir=$1
+  shift
+  echo "== building in $dir"
+  cmake -S "$root" -B "$dir" -G Ninja "$@" >/dev/null
+  cmake --build "$dir" -- -j"$(nproc)"
+}
+
+case "$job" in
+  demo)
+    build "$root/build"
+    "$root/build/triview" demo -o triview-demo.png
+    ;;
+  test)
+    build "$root/build"
+    ctest --test-dir "$root/build" --output-on-failure -j"$(nproc)"
+    ;;
+  asan)
+    build "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRIVIEW_SANITIZE=ON
+    ctest --test-dir "$root/build-asan" --output-on-failure -j"$(nproc)"
+    ;;
+  *)
+    echo "usage: $0 [demo|test|asan]" >&2
+    exit 2
+    ;;
+esac

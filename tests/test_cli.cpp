@@ -1,0 +1,114 @@
+// The triview executable: version, device listing, exit codes, outputs.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "tests/test_support.hpp"
+#include "version.hpp"
+
+namespace triview::test {
+namespace {
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+TEST(Cli, Version) {
+  const Process p = run_triview("--version");
+  EXPECT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_EQ(p.output, std::string("triview ") + kVersion + "\n");
+}
+
+TEST(Cli, HelpListsTheSubcommands) {
+  const Process p = run_triview("--help");
+  EXPECT_EQ(p.exit_code, 0) << p.output;
+  for (const char* name : {"devices", "demo", "bench", "--device", "--version"})
+    EXPECT_TRUE(contains(p.output, name)) << name;
+}
+
+TEST(Cli, DevicesShowsTheCpuDevice) {
+  const Process p = run_triview("devices");
+  EXPECT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_TRUE(contains(p.output, "[cpu]  (default)")) << p.output;
+  for (const char* field : {"compute units", "global memory", "OpenCL C", "int64 atomics", "fp16"})
+    EXPECT_TRUE(contains(p.output, field)) << field;
+}
+
+TEST(Cli, NoOpenClPlatformSaysWhatToInstall) {
+  const std::string empty = temp_dir("no-icd");  // an ICD directory without any driver
+  for (const char* command : {"devices", "demo"}) {
+    const Process p = run_triview(command, "OCL_ICD_VENDORS=" + empty);
+    EXPECT_EQ(p.exit_code, 1) << p.output;
+    EXPECT_TRUE(contains(p.output, "no OpenCL platform found")) << p.output;
+    EXPECT_TRUE(contains(p.output, "pocl-opencl-icd")) << p.output;
+  }
+}
+
+TEST(Cli, UsageErrorsExitWithTwo) {
+  for (const char* arguments : {"", "frobnicate", "devices --bogus", "demo --size", "demo --size many",
+                                "bench", "bench edt --repeat 0"}) {
+    const Process p = run_triview(arguments);
+    EXPECT_EQ(p.exit_code, 2) << "'" << arguments << "': " << p.output;
+    EXPECT_FALSE(p.output.empty()) << arguments;
+  }
+}
+
+TEST(Cli, UnknownDeviceExitsWithTwoAndListsDevices) {
+  const std::string dir = temp_dir("bad-device");
+  for (const std::string& environment : {std::string(""), std::string("TRIVIEW_DEVICE=9:9")}) {
+    const std::string flag = environment.empty() ? "--device no-such-device " : "";
+    const Process p = run_triview(flag + "demo -o " + dir + "/out.png --size 32", environment);
+    EXPECT_EQ(p.exit_code, 2) << p.output;
+    EXPECT_TRUE(contains(p.output, "available: 0:0")) << p.output;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
+  }
+}
+
+TEST(Cli, DeviceByIndexTypeAndName) {
+  const std::string dir = temp_dir("device-choice");
+  for (const char* spec : {"0:0", "cpu", "pthread"}) {
+    const Process p = run_triview(std::string("--device ") + spec + " demo --size 32 -o " + dir + "/out.png");
+    EXPECT_EQ(p.exit_code, 0) << spec << ": " << p.output;
+  }
+}
+
+TEST(Cli, DemoWritesThePicture) {
+  const std::string dir = temp_dir("demo");
+  const Process p = run_triview("demo --size 96 -o " + dir + "/demo.png");
+  EXPECT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_TRUE(contains(p.output, "wrote ")) << p.output;
+  EXPECT_GT(std::filesystem::file_size(dir + "/demo.png"), 100u);
+  // Nothing but the picture: no temporary left behind.
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
+}
+
+TEST(Cli, DemoBadInputLeavesNoFile) {
+  const std::string dir = temp_dir("demo-bad");
+  Process p = run_triview("demo --size 5 -o " + dir + "/demo.png");
+  EXPECT_EQ(p.exit_code, 2) << p.output;
+  EXPECT_TRUE(contains(p.output, "--size 5")) << p.output;
+  p = run_triview("demo -o " + dir + "/demo.unknown-format");
+  EXPECT_EQ(p.exit_code, 2) << p.output;
+  p = run_triview("demo --size 32 -o " + dir + "/missing-dir/demo.png");
+  EXPECT_EQ(p.exit_code, 1) << p.output;
+  EXPECT_TRUE(contains(p.output, "missing-dir/demo.png")) << p.output;
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 0);
+}
+
+TEST(Cli, BenchEdtWritesCsv) {
+  const std::string dir = temp_dir("bench-edt");
+  const Process p = run_triview("bench edt --sizes 64 --repeat 1 --csv " + dir + "/edt.csv");
+  EXPECT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_TRUE(contains(p.output, "sparse_64")) << p.output;
+  std::ifstream csv(dir + "/edt.csv");
+  std::string header;
+  std::getline(csv, header);
+  EXPECT_EQ(header.rfind("case,impl,median_ms", 0), 0u) << header;
+  int rows = 0;
+  for (std::string line; std::getline(csv, line);) ++rows;
+  EXPECT_GE(rows, 2);
+}
+
+}  // namespace
+}  // namespace triview::test
