@@ -31,6 +31,9 @@ find_package(OpenCLHeadersCpp REQUIRED)
 find_package(OpenImageIO REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Threads REQUIRED)
+find_package(glm REQUIRED)
+find_package(TinyGLTF REQUIRED)
+find_package(assimp REQUIRED)
 # OpenCV is a benchmark peer only; everything builds without it.
 find_package(OpenCV QUIET COMPONENTS core imgproc)
 
@@ -42,6 +45,12 @@ triview_embed_kernels(${PROJECT_BINARY_DIR}/generated/embedded_kernels.cpp ${TRI
 configure_file(host/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.hpp @ONLY)
 
 add_library(triview_core STATIC
+  bake/bake.cpp
+  bake/commands.cpp
+  bake/impostor_file.cpp
+  bake/mesh.cpp
+  bake/mesh_loader.cpp
+  bake/procedural.cpp
   host/atomic_file.cpp
   host/cl_context.cpp
   host/cl_devices.cpp
@@ -57,7 +66,7 @@ target_include_directories(triview_core PUBLIC
 target_compile_definitions(triview_core PUBLIC
   CL_HPP_ENABLE_EXCEPTIONS CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120)
 target_link_libraries(triview_core PUBLIC OpenCL::OpenCL OpenCL::HeadersCpp OpenImageIO::OpenImageIO
-                                          Threads::Threads)
+                                          Threads::Threads glm::glm TinyGLTF::TinyGLTF assimp::assimp)
 
 add_library(triview_bench STATIC bench/bench_stats.cpp bench/edt_bench.cpp)
 target_link_libraries(triview_bench PUBLIC triview_core)

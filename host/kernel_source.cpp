@@ -33,7 +33,10 @@ void expand(std::string_view name, std::set<std::string, std::less<>>& seen, std
   while (std::getline(lines, line)) {
     ++line_number;
     const auto first = line.find_first_not_of(" \t");
-    if (first != std::string::npos && line.compare(first, 8, "#include") == 0) {
+    // `#include <...>` stays: shared headers use it only on their C++ side of
+    // `#ifdef __OPENCL_VERSION__`, which the OpenCL compiler skips.
+    if (first != std::string::npos && line.compare(first, 8, "#include") == 0 &&
+        line.find('<', first) == std::string::npos) {
       const auto open = line.find('"', first);
       const auto close = open == std::string::npos ? open : line.find('"', open + 1);
       if (close == std::string::npos)

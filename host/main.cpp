@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "bake/commands.hpp"
 #include "bench/edt_bench.hpp"
 #include "host/cl_context.hpp"
 #include "host/cl_devices.hpp"
@@ -62,6 +63,28 @@ int run(int argc, char** argv) {
   demo->add_option("-o,--output", demo_output, "Output image (png, exr, tif, jpg)")->capture_default_str();
   demo->add_option("--size", demo_size, "Picture size in pixels, 16 to 8192")->capture_default_str();
 
+  CLI::App* bake = app.add_subcommand(
+      "bake", "Bake a mesh (.gltf .glb .obj .ply, or builtin:NAME) into a 3-view impostor");
+  BakeCommand bake_command;
+  std::string bake_output;
+  bake->add_option("input", bake_command.input,
+                   "Mesh file, or builtin:NAME (sphere, torus, interlocked_tori, "
+                   "truncated_sphere, thin_plate, aircraft, tree)")
+      ->required();
+  bake->add_option("-o,--output", bake_output, "Impostor file to write (.exr)")->required();
+  bake->add_option("--res", bake_command.parameters.resolution, "Texels along the box's longest side")
+      ->capture_default_str();
+  bake->add_option("--radius", bake_command.parameters.radius, "Cylinder radius r in texels")
+      ->capture_default_str();
+  bake->add_option("--epsilon", bake_command.parameters.epsilon, "Bias of the interval tests, in texels")
+      ->capture_default_str();
+  bake->add_flag("--cube", bake_command.parameters.cube, "Bake in the paper's cube instead of the tight box");
+
+  CLI::App* info =
+      app.add_subcommand("info", "Describe an impostor file: metadata, silhouette coverage, memory");
+  std::string info_file;
+  info->add_option("file", info_file, "Impostor file (.exr)")->required();
+
   CLI::App* bench = app.add_subcommand("bench", "Benchmarks against peer implementations");
   bench->require_subcommand(1);
   CLI::App* bench_edt = bench->add_subcommand("edt", "OpenCL distance transform against OpenCV's exact one");
@@ -90,6 +113,7 @@ int run(int argc, char** argv) {
   }
 
   if (*devices) return list_devices();
+  if (*info) return run_info(info_file);
   ClContext cl(device_spec);
   if (*demo) {
     const DemoReport report = run_demo(cl, demo_size, demo_output);
@@ -99,6 +123,10 @@ int run(int argc, char** argv) {
         demo_output.c_str(), report.size, report.size, report.max_distance, report.transform_ms,
         cl.info().name.c_str());
     return kExitOk;
+  }
+  if (*bake) {
+    bake_command.output = bake_output;
+    return run_bake(cl, bake_command);
   }
   if (*bench_edt) {
     edt_options.csv = edt_csv;

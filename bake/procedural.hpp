@@ -1,0 +1,19 @@
+#pragma once
+// The meshes the project owns: built-in defaults and test subjects, each a hard case of the
+// 3-view paper. All are closed, coloured per vertex, and span about [-1, 1].
+#include <string>
+#include <vector>
+
+#include "bake/mesh.hpp"
+
+namespace triview {
+
+// Names accepted by procedural_mesh: sphere, torus, interlocked_tori (figure 8a),
+// truncated_sphere (figure 7), thin_plate (one texel thin at res 256), aircraft (thin wings
+// and fins, figure 6), tree (branching, figure 8c).
+const std::vector<std::string>& procedural_names();
+
+// Throws InputError for an unknown name, listing the known ones.
+Mesh procedural_mesh(const std::string& name);
+
+}  // namespace triview
