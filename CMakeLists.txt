@@ -68,7 +68,7 @@ target_compile_definitions(triview_core PUBLIC
 target_link_libraries(triview_core PUBLIC OpenCL::OpenCL OpenCL::HeadersCpp OpenImageIO::OpenImageIO
                                           Threads::Threads glm::glm TinyGLTF::TinyGLTF assimp::assimp)
 
-add_library(triview_bench STATIC bench/bench_stats.cpp bench/edt_bench.cpp)
+add_library(triview_bench STATIC bench/bake_bench.cpp bench/bench_stats.cpp bench/edt_bench.cpp)
 target_link_libraries(triview_bench PUBLIC triview_core)
 if(OpenCV_FOUND)
   target_compile_definitions(triview_bench PRIVATE TRIVIEW_HAVE_OPENCV)

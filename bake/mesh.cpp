@@ -78,18 +78,21 @@ void finish_and_validate(Mesh& mesh) {
   for (Material& material : mesh.materials)
     if (material.texture >= int(mesh.textures.size())) material.texture = -1;
 
-  bool normals_usable = mesh.normals.size() == n;
-  for (std::size_t i = 0; normals_usable && i < n; ++i)
-    normals_usable = std::isfinite(mesh.normals[i].x) && std::isfinite(mesh.normals[i].y) &&
-                     std::isfinite(mesh.normals[i].z) && glm::length(mesh.normals[i]) > 0.0f;
-  if (!normals_usable) {
-    mesh.normals.assign(n, glm::vec3(0.0f));
-    for (const glm::uvec3& tri : mesh.triangles) {
-      // The cross product's length is twice the area: area-weighted by construction.
-      const glm::vec3 face = glm::cross(mesh.positions[tri.y] - mesh.positions[tri.x],
-                                        mesh.positions[tri.z] - mesh.positions[tri.x]);
-      for (int k = 0; k < 3; ++k) mesh.normals[tri[k]] += face;
-    }
+  // Vertices without a usable normal get the area-weighted normal of their triangles.
+  mesh.normals.resize(n, glm::vec3(0.0f));
+  std::vector<bool> missing(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const glm::vec3& normal = mesh.normals[i];
+    missing[i] = !(std::isfinite(normal.x) && std::isfinite(normal.y) && std::isfinite(normal.z) &&
+                   glm::length(normal) > 0.0f);
+    if (missing[i]) mesh.normals[i] = glm::vec3(0.0f);
+  }
+  for (const glm::uvec3& tri : mesh.triangles) {
+    // The cross product's length is twice the area: area-weighted by construction.
+    const glm::vec3 face = glm::cross(mesh.positions[tri.y] - mesh.positions[tri.x],
+                                      mesh.positions[tri.z] - mesh.positions[tri.x]);
+    for (int k = 0; k < 3; ++k)
+      if (missing[tri[k]]) mesh.normals[tri[k]] += face;
   }
   for (glm::vec3& normal : mesh.normals) {
     const float length = glm::length(normal);

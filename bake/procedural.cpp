@@ -11,8 +11,8 @@ namespace {
 
 constexpr float kPi = glm::pi<float>();
 
-// Appends a (u, v) grid in [0, 1]^2 mapped through `surface`, as triangles; normals are left
-// to finish_and_validate (area-weighted) unless the caller fills them.
+// Appends a (u, v) grid in [0, 1]^2 mapped through `surface`, as triangles; its normals are
+// left to finish_and_validate (area-weighted).
 void append_grid(Mesh& mesh, int nu, int nv, glm::vec4 color,
                  const std::function<glm::vec3(float, float)>& surface) {
   const auto base = std::uint32_t(mesh.positions.size());
@@ -20,6 +20,7 @@ void append_grid(Mesh& mesh, int nu, int nv, glm::vec4 color,
     for (int i = 0; i <= nu; ++i) {
       const float u = float(i) / nu, v = float(j) / nv;
       mesh.positions.push_back(surface(u, v));
+      mesh.normals.emplace_back(0.0f);  // computed by finish_and_validate
       mesh.uvs.emplace_back(u, v);
       mesh.colors.push_back(color);
     }
@@ -69,20 +70,33 @@ void append_cylinder(Mesh& mesh, glm::vec3 a, glm::vec3 b, float radius_a, float
   });
 }
 
-// An axis-aligned box.
+// An axis-aligned box, each face with its own vertices so its normals stay flat.
 void append_box(Mesh& mesh, glm::vec3 lo, glm::vec3 hi, glm::vec4 color) {
-  const auto base = std::uint32_t(mesh.positions.size());
-  for (int k = 0; k < 8; ++k) {
-    mesh.positions.emplace_back(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z);
-    mesh.uvs.emplace_back(k & 1, (k >> 1) & 1);
-    mesh.colors.push_back(color);
-  }
-  const std::uint32_t faces[6][4] = {{0, 2, 3, 1}, {4, 5, 7, 6}, {0, 1, 5, 4},
-                                     {2, 6, 7, 3}, {0, 4, 6, 2}, {1, 3, 7, 5}};
-  for (const auto& f : faces) {
-    mesh.triangles.emplace_back(base + f[0], base + f[1], base + f[2]);
-    mesh.triangles.emplace_back(base + f[0], base + f[2], base + f[3]);
-  }
+  for (int axis = 0; axis < 3; ++axis)
+    for (int side = 0; side < 2; ++side) {
+      const int u = (axis + 1) % 3, v = (axis + 2) % 3;
+      const auto base = std::uint32_t(mesh.positions.size());
+      for (int corner = 0; corner < 4; ++corner) {
+        glm::vec3 p;
+        p[axis] = side ? hi[axis] : lo[axis];
+        p[u] = corner & 1 ? hi[u] : lo[u];
+        p[v] = corner & 2 ? hi[v] : lo[v];
+        mesh.positions.push_back(p);
+        glm::vec3 n(0.0f);
+        n[axis] = side ? 1.0f : -1.0f;
+        mesh.normals.push_back(n);
+        mesh.uvs.emplace_back(corner & 1, corner >> 1);
+        mesh.colors.push_back(color);
+      }
+      // Counter-clockwise seen from outside.
+      if (side) {
+        mesh.triangles.emplace_back(base, base + 1, base + 3);
+        mesh.triangles.emplace_back(base, base + 3, base + 2);
+      } else {
+        mesh.triangles.emplace_back(base, base + 3, base + 1);
+        mesh.triangles.emplace_back(base, base + 2, base + 3);
+      }
+    }
 }
 
 void append_branch(Mesh& mesh, glm::vec3 start, glm::vec3 direction, float length, float radius, int depth) {

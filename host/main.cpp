@@ -5,6 +5,7 @@
 #include <iostream>
 
 #include "bake/commands.hpp"
+#include "bench/bake_bench.hpp"
 #include "bench/edt_bench.hpp"
 #include "host/cl_context.hpp"
 #include "host/cl_devices.hpp"
@@ -98,6 +99,19 @@ int run(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, TRIVIEW_EDT_MAX_SIDE));
 
+  CLI::App* bench_bake =
+      bench->add_subcommand("bake", "Bake times of a mesh at several resolutions, by stage");
+  bench::BakeBenchOptions bake_options;
+  std::string bake_mesh, bake_csv;
+  bench_bake->add_option("--mesh", bake_mesh, "Mesh to bake (default ../shared/models/stanford-bunny.obj)");
+  bench_bake->add_option("--res", bake_options.resolutions, "Resolutions")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_bake->add_option("--repeat", bake_options.repeats, "Timed bakes per resolution (after one warm-up)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  bench_bake->add_option("--csv", bake_csv, "Also write the results as CSV to this file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -127,6 +141,11 @@ int run(int argc, char** argv) {
   if (*bake) {
     bake_command.output = bake_output;
     return run_bake(cl, bake_command);
+  }
+  if (*bench_bake) {
+    bake_options.mesh = bake_mesh;
+    bake_options.csv = bake_csv;
+    return bench::run_bake_bench(cl, bake_options, std::cout);
   }
   if (*bench_edt) {
     edt_options.csv = edt_csv;

@@ -13,7 +13,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 packages=(
   cmake ninja-build g++ pkg-config
   pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers clinfo
-  libopenimageio-dev libcli11-dev libgtest-dev
+  libopenimageio-dev libcli11-dev libgtest-dev libglm-dev libtinygltf-dev libstb-dev nlohmann-json3-dev libassimp-dev
   libopencv-dev # benchmark peer only
 )
 

@@ -2,6 +2,8 @@ find_package(GTest REQUIRED)
 include(GoogleTest)
 
 add_executable(triview_tests
+  test_bake.cpp
+  test_bake_cli.cpp
   test_cli.cpp
   test_edt.cpp
   test_edt_threads.cpp
@@ -9,7 +11,8 @@ add_executable(triview_tests
   test_program_cache.cpp
   test_main.cpp)
 target_link_libraries(triview_tests PRIVATE triview_core GTest::gtest)
-target_compile_definitions(triview_tests PRIVATE TRIVIEW_EXE="$<TARGET_FILE:triview>")
+target_compile_definitions(triview_tests PRIVATE TRIVIEW_EXE="$<TARGET_FILE:triview>"
+                                                 TRIVIEW_SHARED_MODELS="${PROJECT_SOURCE_DIR}/../shared/models")
 add_dependencies(triview_tests triview)
 set(test_environment "")
 if(TRIVIEW_SANITIZE)

@@ -1,0 +1,137 @@
+// `triview bake` and `triview info` from the outside: loaders, bad input, exit codes.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+
+#include "bake/mesh_loader.hpp"
+#include "host/errors.hpp"
+#include "tests/test_support.hpp"
+
+namespace triview::test {
+namespace {
+
+bool contains(const std::string& text, const std::string& part) {
+  return text.find(part) != std::string::npos;
+}
+
+void write(const std::string& path, const std::string& text) {
+  std::ofstream(path, std::ios::binary) << text;
+}
+
+const char* kTetrahedronObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
+
+TEST(BakeCli, BakesAndDescribes) {
+  const std::string dir = temp_dir("bake-cli");
+  write(dir + "/tet.obj", kTetrahedronObj);
+  Process p = run_triview("bake " + dir + "/tet.obj -o " + dir + "/tet.exr --res 32");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_TRUE(contains(p.output, "4 triangles")) << p.output;
+  p = run_triview("info " + dir + "/tet.exr");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  for (const char* field : {"tet.obj (4 triangles)", "view z      32x32", "silhouette", "memory"})
+    EXPECT_TRUE(contains(p.output, field)) << field << " in " << p.output;
+}
+
+// Every bad input: one line naming the file, exit 2, no output file.
+TEST(BakeCli, BadInputsExitTwoAndLeaveNothing) {
+  const std::string dir = temp_dir("bake-bad");
+  write(dir + "/garbage.obj", "this is not an obj file\n\x01\x02\x03");
+  write(dir + "/no_triangles.obj", "v 0 0 0\nv 1 0 0\n");
+  write(dir + "/nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+  write(
+      dir + "/inf.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\ninf 0 0\n0 1 0\n3 0 1 2\n");
+  write(dir + "/bad_index.ply",
+        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  write(dir + "/broken.gltf", "{ \"asset\": {\"version\": \"2.0\"}, \"meshes\": [ ");
+  write(dir + "/mesh.stl", "solid x\nendsolid x\n");
+  write(dir + "/tet.obj", kTetrahedronObj);
+  const std::pair<std::string, std::string> cases[] = {
+      {"bake " + dir + "/missing.obj", "missing.obj"},
+      {"bake " + dir + "/mesh.stl", "unknown mesh format"},
+      {"bake " + dir + "/garbage.obj", "garbage.obj"},
+      {"bake " + dir + "/no_triangles.obj", "no_triangles.obj"},
+      {"bake " + dir + "/nan.obj", "not finite"},
+      {"bake " + dir + "/inf.ply", "inf.ply"},
+      {"bake " + dir + "/bad_index.ply", "bad_index.ply"},
+      {"bake " + dir + "/broken.gltf", "broken.gltf"},
+      {"bake builtin:teacup", "unknown built-in mesh"},
+      {"bake " + dir + "/tet.obj --res 0", "--res 0"},
+      {"bake " + dir + "/tet.obj --res 99999", "--res 99999"},
+      {"bake " + dir + "/tet.obj --radius -1", "--radius"},
+  };
+  for (const auto& [arguments, expected] : cases) {
+    const Process p = run_triview(arguments + " -o " + dir + "/out.exr");
+    EXPECT_EQ(p.exit_code, 2) << arguments << ": " << p.output;
+    EXPECT_TRUE(contains(p.output, expected)) << arguments << ": " << p.output;
+    EXPECT_EQ(std::count(p.output.begin(), p.output.end(), '\n'), 1) << arguments << ": " << p.output;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out.exr")) << arguments;
+  }
+  const Process p = run_triview("info " + dir + "/tet.obj");
+  EXPECT_EQ(p.exit_code, 2) << p.output;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    EXPECT_FALSE(contains(entry.path().filename().string(), ".tmp-")) << entry.path();
+}
+
+TEST(MeshLoader, PlyAsciiAndBinary) {
+  const std::string dir = temp_dir("ply");
+  const std::string header =
+      "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
+  write(dir + "/a.ply", "ply\nformat ascii 1.0\n" + header + "0 0 0\n2 0 0\n0 3 0\n3 0 1 2\n");
+  std::string binary = "ply\nformat binary_little_endian 1.0\n" + header;
+  const float vertices[9] = {0, 0, 0, 2, 0, 0, 0, 3, 0};
+  binary.append(reinterpret_cast<const char*>(vertices), sizeof vertices);
+  const unsigned char count = 3;
+  const std::int32_t face[3] = {0, 1, 2};
+  binary.append(reinterpret_cast<const char*>(&count), 1);
+  binary.append(reinterpret_cast<const char*>(face), sizeof face);
+  write(dir + "/b.ply", binary);
+  for (const char* name : {"/a.ply", "/b.ply"}) {
+    const Mesh mesh = load_mesh(dir + name);
+    ASSERT_EQ(mesh.triangle_count(), 1u) << name;
+    const Bounds bounds = bounds_of(mesh);
+    EXPECT_EQ(bounds.max, glm::vec3(2, 3, 0)) << name;
+    EXPECT_NEAR(std::abs(mesh.normals[0].z), 1.0f, 1e-6f) << name;  // computed, as the file has none
+  }
+}
+
+TEST(MeshLoader, GltfAppliesNodeTransforms) {
+  const std::string dir = temp_dir("gltf");
+  // One triangle (0,0,0) (1,0,0) (0,1,0), in a node translated by (10, 0, 0) and scaled by 2,
+  // itself the child of a node translated by (0, 5, 0).
+  const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  write(dir + "/tri.bin", std::string(reinterpret_cast<const char*>(positions), sizeof positions));
+  write(dir + "/tri.gltf", R"({
+    "asset": {"version": "2.0"},
+    "scene": 0, "scenes": [{"nodes": [0]}],
+    "nodes": [{"translation": [0, 5, 0], "children": [1]},
+              {"translation": [10, 0, 0], "scale": [2, 2, 2], "mesh": 0}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
+    "buffers": [{"uri": "tri.bin", "byteLength": 36}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
+    "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
+                   "min": [0, 0, 0], "max": [1, 1, 0]}]
+  })");
+  const Mesh mesh = load_mesh(dir + "/tri.gltf");
+  ASSERT_EQ(mesh.triangle_count(), 1u);
+  EXPECT_EQ(mesh.positions[0], glm::vec3(10, 5, 0));
+  EXPECT_EQ(mesh.positions[1], glm::vec3(12, 5, 0));
+  EXPECT_EQ(mesh.positions[2], glm::vec3(10, 7, 0));
+}
+
+TEST(MeshLoader, TexturedObjBakesItsTexture) {
+  const std::filesystem::path spot = std::filesystem::path(TRIVIEW_SHARED_MODELS) / "spot/spot.obj";
+  if (!std::filesystem::exists(spot))
+    GTEST_SKIP() << spot << " is absent: the shared test models are not beside this checkout";
+  const Mesh mesh = load_mesh(spot);
+  ASSERT_EQ(mesh.textures.size(), 1u);
+  EXPECT_GT(mesh.textures[0].width, 0);
+  ASSERT_EQ(mesh.materials[mesh.triangle_material[0]].texture, 0);
+}
+
+}  // namespace
+}  // namespace triview::test
