@@ -201,22 +201,12 @@ Impostor bake_impostor(ClContext& cl, const Mesh& mesh, const BakeParameters& pa
       cl::Buffer front_key = filled(TRIVIEW_KEY_EMPTY_NEAR), back_key = filled(TRIVIEW_KEY_EMPTY_FAR);
       cl::Buffer front_id = filled(TRIVIEW_NO_TRIANGLE), back_id = filled(TRIVIEW_NO_TRIANGLE);
 
-      intervals.setArg(0, position_buffer);
-      intervals.setArg(1, index_buffer);
-      intervals.setArg(2, params);
-      intervals.setArg(3, near_key);
-      intervals.setArg(4, far_key);
+      set_args(intervals, position_buffer, index_buffer, params, near_key, far_key);
       queue.enqueueNDRangeKernel(intervals, cl::NullRange, cl::NDRange(round_up(triangles, triangle_group)),
                                  cl::NDRange(triangle_group));
-      centers.setArg(0, position_buffer);
-      centers.setArg(1, index_buffer);
-      centers.setArg(2, params);
-      centers.setArg(4, front_key);
-      centers.setArg(5, back_key);
-      centers.setArg(6, front_id);
-      centers.setArg(7, back_id);
       for (int pass = 0; pass < 2; ++pass) {
-        centers.setArg(3, pass);
+        set_args(centers, position_buffer, index_buffer, params, pass, front_key, back_key, front_id,
+                 back_id);
         queue.enqueueNDRangeKernel(centers, cl::NullRange, cl::NDRange(round_up(triangles, triangle_group)),
                                    cl::NDRange(triangle_group));
       }
@@ -251,26 +241,12 @@ Impostor bake_impostor(ClContext& cl, const Mesh& mesh, const BakeParameters& pa
       // A cylinder centred anywhere in a texel's footprint reaches texel centres up to
       // r + sqrt(2) away.
       for (const glm::ivec2 rectangle : disk_cover(parameters.radius + float(M_SQRT2))) {
-        cylinder_rows.setArg(0, near_buffer);
-        cylinder_rows.setArg(1, far_buffer);
-        cylinder_rows.setArg(2, params);
-        cylinder_rows.setArg(3, rectangle.x);
-        cylinder_rows.setArg(4, row_low);
-        cylinder_rows.setArg(5, row_high);
+        set_args(cylinder_rows, near_buffer, far_buffer, params, rectangle.x, row_low, row_high);
         queue.enqueueNDRangeKernel(cylinder_rows, cl::NullRange, grid, group);
-        cylinder_columns.setArg(0, row_low);
-        cylinder_columns.setArg(1, row_high);
-        cylinder_columns.setArg(2, params);
-        cylinder_columns.setArg(3, rectangle.y);
-        cylinder_columns.setArg(4, cyl_front);
-        cylinder_columns.setArg(5, cyl_back);
+        set_args(cylinder_columns, row_low, row_high, params, rectangle.y, cyl_front, cyl_back);
         queue.enqueueNDRangeKernel(cylinder_columns, cl::NullRange, grid, group);
       }
-      cylinder_finish.setArg(0, near_buffer);
-      cylinder_finish.setArg(1, far_buffer);
-      cylinder_finish.setArg(2, params);
-      cylinder_finish.setArg(3, cyl_front);
-      cylinder_finish.setArg(4, cyl_back);
+      set_args(cylinder_finish, near_buffer, far_buffer, params, cyl_front, cyl_back);
       queue.enqueueNDRangeKernel(cylinder_finish, cl::NullRange, grid, group);
       view.cyl_front.resize(n);
       view.cyl_back.resize(n);

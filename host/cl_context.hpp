@@ -34,6 +34,13 @@ class ClContext {
   ProgramCache programs_;
 };
 
+// Sets a kernel's arguments in order: set_args(kernel, a, b, c) is setArg(0, a), (1, b), (2, c).
+template <class... Args>
+void set_args(cl::Kernel& kernel, const Args&... args) {
+  cl_uint index = 0;
+  (kernel.setArg(index++, args), ...);
+}
+
 // Rounds `items` up to a multiple of `group`.
 inline std::size_t round_up(std::size_t items, std::size_t group) {
   return (items + group - 1) / group * group;

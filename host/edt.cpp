@@ -70,15 +70,8 @@ void DistanceTransform::compute(const Mask& mask, DistanceField& field) {
   field.feature.resize(pixels);
   try {
     reserve(pixels);
-    columns_.setArg(0, sites_);
-    columns_.setArg(1, mask.width);
-    columns_.setArg(2, mask.height);
-    columns_.setArg(3, column_site_);
-    rows_.setArg(0, column_site_);
-    rows_.setArg(1, mask.width);
-    rows_.setArg(2, mask.height);
-    rows_.setArg(3, dist2_);
-    rows_.setArg(4, feature_);
+    set_args(columns_, sites_, mask.width, mask.height, column_site_);
+    set_args(rows_, column_site_, mask.width, mask.height, dist2_, feature_);
 
     cl::CommandQueue& queue = cl_.queue();
     const std::size_t column_items = (mask.width + column_block_ - 1) / column_block_;
