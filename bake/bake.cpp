@@ -173,9 +173,6 @@ Impostor bake_impostor(ClContext& cl, const Mesh& mesh, const BakeParameters& pa
 
     for (int v = 0; v < 3; ++v) {
       ImpostorView& view = impostor.views[v];
-      view.axis_d = kViewAxes[v][0];
-      view.axis_a = kViewAxes[v][1];
-      view.axis_b = kViewAxes[v][2];
       view.width = layout.sizes[v].x;
       view.height = layout.sizes[v].y;
       const std::size_t n = view.texels();

@@ -12,6 +12,10 @@ namespace triview {
 
 inline constexpr int kImpostorFormatVersion = 1;
 
+// The view order of Impostor::views: depth axis and the two sampled axes.
+inline constexpr int kViewAxes[3][3] = {{2, 0, 1}, {0, 2, 1}, {1, 0, 2}};  // {d, a, b}
+inline const char* const kViewNames[3] = {"z", "x", "y"};
+
 // The surface seen at texel centres from one side of a view, dilated outside the silhouette.
 struct AttributeMap {
   std::vector<glm::vec3> normal;  // unit object-space normal
@@ -56,13 +60,16 @@ struct Impostor {
   BakeParameters parameters;
   std::string source;
   std::uint64_t source_triangles = 0;
-  std::array<ImpostorView, 3> views;  // along z, x, y
+  std::array<ImpostorView, 3> views;  // along z, x, y, with their axes set by the constructor
 
+  Impostor() {
+    for (int v = 0; v < 3; ++v) {
+      views[v].axis_d = kViewAxes[v][0];
+      views[v].axis_a = kViewAxes[v][1];
+      views[v].axis_b = kViewAxes[v][2];
+    }
+  }
   std::uint64_t memory_bytes() const;
 };
-
-// The view order of Impostor::views: depth axis and the two sampled axes.
-inline constexpr int kViewAxes[3][3] = {{2, 0, 1}, {0, 2, 1}, {1, 0, 2}};  // {d, a, b}
-inline const char* const kViewNames[3] = {"z", "x", "y"};
 
 }  // namespace triview

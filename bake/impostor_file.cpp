@@ -148,9 +148,6 @@ Impostor read_impostor(const std::filesystem::path& path) {
     if (!in->seek_subimage(v, 0)) reader.fail("part " + part + " is missing");
     const OIIO::ImageSpec& spec = in->spec();
     ImpostorView& view = impostor.views[v];
-    view.axis_d = kViewAxes[v][0];
-    view.axis_a = kViewAxes[v][1];
-    view.axis_b = kViewAxes[v][2];
     if (spec.get_string_attribute("triview:view") != kViewNames[v])
       reader.fail("part " + std::to_string(v) + " is not " + part);
     const int expected_w = int(std::lround(impostor.box.extent()[view.axis_a] / impostor.h));

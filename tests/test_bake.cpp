@@ -200,11 +200,6 @@ INSTANTIATE_TEST_SUITE_P(Shared, ModelBake,
                            return name;
                          });
 
-std::string read_bytes(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 TEST(ImpostorFile, WriteThenReadIsExactAndBytesRepeat) {
   const Mesh mesh = procedural_mesh("interlocked_tori");
   const Impostor baked = bake_impostor(context(), mesh, at_resolution(48));
@@ -227,7 +222,7 @@ TEST(ImpostorFile, WriteThenReadIsExactAndBytesRepeat) {
   }
   // The same mesh bakes to the same bytes.
   write_impostor(dir + "/b.exr", bake_impostor(context(), mesh, at_resolution(48)));
-  EXPECT_EQ(read_bytes(dir + "/a.exr"), read_bytes(dir + "/b.exr"));
+  EXPECT_EQ(read_file(dir + "/a.exr"), read_file(dir + "/b.exr"));
 }
 
 TEST(ImpostorFile, RefusesWhatIsNotAnImpostor) {
@@ -253,7 +248,7 @@ TEST(Bake, SameBytesWithOneAndTwoThreads) {
                     "POCL_MAX_PTHREAD_COUNT=" + std::to_string(threads));
     ASSERT_EQ(p.exit_code, 0) << p.output;
   }
-  EXPECT_EQ(read_bytes(dir + "/t1.exr"), read_bytes(dir + "/t2.exr"));
+  EXPECT_EQ(read_file(dir + "/t1.exr"), read_file(dir + "/t2.exr"));
 }
 
 TEST(Bake, FlatMeshBakes) {

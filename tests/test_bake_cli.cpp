@@ -11,19 +11,11 @@
 namespace triview::test {
 namespace {
 
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
-void write(const std::string& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
-
 const char* kTetrahedronObj = "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n";
 
 TEST(BakeCli, BakesAndDescribes) {
   const std::string dir = temp_dir("bake-cli");
-  write(dir + "/tet.obj", kTetrahedronObj);
+  write_file(dir + "/tet.obj", kTetrahedronObj);
   Process p = run_triview("bake " + dir + "/tet.obj -o " + dir + "/tet.exr --res 32");
   ASSERT_EQ(p.exit_code, 0) << p.output;
   EXPECT_TRUE(contains(p.output, "4 triangles")) << p.output;
@@ -36,19 +28,20 @@ TEST(BakeCli, BakesAndDescribes) {
 // Every bad input: one line naming the file, exit 2, no output file.
 TEST(BakeCli, BadInputsExitTwoAndLeaveNothing) {
   const std::string dir = temp_dir("bake-bad");
-  write(dir + "/garbage.obj", "this is not an obj file\n\x01\x02\x03");
-  write(dir + "/no_triangles.obj", "v 0 0 0\nv 1 0 0\n");
-  write(dir + "/nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
-  write(
+  write_file(dir + "/garbage.obj", "this is not an obj file\n\x01\x02\x03");
+  write_file(dir + "/no_triangles.obj", "v 0 0 0\nv 1 0 0\n");
+  write_file(dir + "/nan.obj", "v 0 0 0\nv nan 0 0\nv 0 1 0\nf 1 2 3\n");
+  write_file(
       dir + "/inf.ply",
       "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
       "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\ninf 0 0\n0 1 0\n3 0 1 2\n");
-  write(dir + "/bad_index.ply",
-        "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
-        "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
-  write(dir + "/broken.gltf", "{ \"asset\": {\"version\": \"2.0\"}, \"meshes\": [ ");
-  write(dir + "/mesh.stl", "solid x\nendsolid x\n");
-  write(dir + "/tet.obj", kTetrahedronObj);
+  write_file(
+      dir + "/bad_index.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 1\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n3 0 1 7\n");
+  write_file(dir + "/broken.gltf", "{ \"asset\": {\"version\": \"2.0\"}, \"meshes\": [ ");
+  write_file(dir + "/mesh.stl", "solid x\nendsolid x\n");
+  write_file(dir + "/tet.obj", kTetrahedronObj);
   const std::pair<std::string, std::string> cases[] = {
       {"bake " + dir + "/missing.obj", "missing.obj"},
       {"bake " + dir + "/mesh.stl", "unknown mesh format"},
@@ -81,7 +74,7 @@ TEST(MeshLoader, PlyAsciiAndBinary) {
   const std::string header =
       "element vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
       "element face 1\nproperty list uchar int vertex_indices\nend_header\n";
-  write(dir + "/a.ply", "ply\nformat ascii 1.0\n" + header + "0 0 0\n2 0 0\n0 3 0\n3 0 1 2\n");
+  write_file(dir + "/a.ply", "ply\nformat ascii 1.0\n" + header + "0 0 0\n2 0 0\n0 3 0\n3 0 1 2\n");
   std::string binary = "ply\nformat binary_little_endian 1.0\n" + header;
   const float vertices[9] = {0, 0, 0, 2, 0, 0, 0, 3, 0};
   binary.append(reinterpret_cast<const char*>(vertices), sizeof vertices);
@@ -89,7 +82,7 @@ TEST(MeshLoader, PlyAsciiAndBinary) {
   const std::int32_t face[3] = {0, 1, 2};
   binary.append(reinterpret_cast<const char*>(&count), 1);
   binary.append(reinterpret_cast<const char*>(face), sizeof face);
-  write(dir + "/b.ply", binary);
+  write_file(dir + "/b.ply", binary);
   for (const char* name : {"/a.ply", "/b.ply"}) {
     const Mesh mesh = load_mesh(dir + name);
     ASSERT_EQ(mesh.triangle_count(), 1u) << name;
@@ -104,8 +97,8 @@ TEST(MeshLoader, GltfAppliesNodeTransforms) {
   // One triangle (0,0,0) (1,0,0) (0,1,0), in a node translated by (10, 0, 0) and scaled by 2,
   // itself the child of a node translated by (0, 5, 0).
   const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-  write(dir + "/tri.bin", std::string(reinterpret_cast<const char*>(positions), sizeof positions));
-  write(dir + "/tri.gltf", R"({
+  write_file(dir + "/tri.bin", std::string(reinterpret_cast<const char*>(positions), sizeof positions));
+  write_file(dir + "/tri.gltf", R"({
     "asset": {"version": "2.0"},
     "scene": 0, "scenes": [{"nodes": [0]}],
     "nodes": [{"translation": [0, 5, 0], "children": [1]},

@@ -10,10 +10,6 @@
 namespace triview::test {
 namespace {
 
-bool contains(const std::string& text, const std::string& part) {
-  return text.find(part) != std::string::npos;
-}
-
 TEST(Cli, Version) {
   const Process p = run_triview("--version");
   EXPECT_EQ(p.exit_code, 0) << p.output;

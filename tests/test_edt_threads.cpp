@@ -40,11 +40,6 @@ int dump_edt(const std::string& path) {
 
 namespace {
 
-std::string read_file(const std::string& path) {
-  std::ifstream in(path, std::ios::binary);
-  return {std::istreambuf_iterator<char>(in), {}};
-}
-
 TEST(EdtDeterminism, SameBytesWithOneAndTwoThreads) {
   const std::string dir = temp_dir("edt-threads");
   std::string dumps[2];

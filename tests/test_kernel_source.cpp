@@ -21,8 +21,6 @@ class ScopedEnv {
   const char* name_;
 };
 
-void write(const std::string& path, const std::string& text) { std::ofstream(path) << text; }
-
 TEST(KernelSource, EveryKernelFileIsEmbedded) {
   bool edt = false, shared = false;
   for (const EmbeddedKernel& kernel : embedded_kernels()) {
@@ -41,9 +39,9 @@ TEST(KernelSource, IncludesAreInlined) {
 
 TEST(KernelSource, DiskDirectoryOverridesAndEachHeaderComesOnce) {
   const std::string dir = temp_dir("kernel-dir");
-  write(dir + "/main.cl", "#include \"a.h\"\n#include \"b.h\"\nkernel void k() {}\n");
-  write(dir + "/a.h", "#pragma once\n#include \"b.h\"\nint a;\n");
-  write(dir + "/b.h", "int b;\n");
+  write_file(dir + "/main.cl", "#include \"a.h\"\n#include \"b.h\"\nkernel void k() {}\n");
+  write_file(dir + "/a.h", "#pragma once\n#include \"b.h\"\nint a;\n");
+  write_file(dir + "/b.h", "int b;\n");
   ScopedEnv env("TRIVIEW_KERNEL_DIR", dir);
   const std::string source = kernel_source("main.cl");
   EXPECT_EQ(source.find("int b;"), source.rfind("int b;"));
@@ -55,7 +53,7 @@ TEST(KernelSource, DiskDirectoryOverridesAndEachHeaderComesOnce) {
 TEST(KernelSource, MissingFilesAreNamed) {
   EXPECT_THROW(kernel_source("no_such_kernel.cl"), RuntimeError);
   const std::string dir = temp_dir("kernel-missing");
-  write(dir + "/main.cl", "#include \"gone.h\"\n");
+  write_file(dir + "/main.cl", "#include \"gone.h\"\n");
   ScopedEnv env("TRIVIEW_KERNEL_DIR", dir);
   try {
     kernel_source("main.cl");

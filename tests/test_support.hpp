@@ -31,6 +31,10 @@ Process run_command(const std::string& command);
 // assignments such as "TRIVIEW_DEVICE=gpu".
 Process run_triview(const std::string& arguments, const std::string& environment = "");
 
+bool contains(const std::string& text, const std::string& part);
+std::string read_file(const std::string& path);  // whole file, as bytes
+void write_file(const std::string& path, const std::string& bytes);
+
 // A fresh, empty directory for one test.
 std::string temp_dir(const std::string& name);
 
