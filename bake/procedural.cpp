@@ -11,8 +11,8 @@ namespace {
 
 constexpr float kPi = glm::pi<float>();
 
-// Appends a (u, v) grid in [0, 1]^2 mapped through `surface`, as triangles; its normals are
-// left to finish_and_validate (area-weighted).
+// Appends a (u, v) grid in [0, 1]^2 mapped through `surface`, as triangles wound so that
+// cross(dP/du, dP/dv) faces out.
 void append_grid(Mesh& mesh, int nu, int nv, glm::vec4 color,
                  const std::function<glm::vec3(float, float)>& surface) {
   const auto base = std::uint32_t(mesh.positions.size());
@@ -20,7 +20,16 @@ void append_grid(Mesh& mesh, int nu, int nv, glm::vec4 color,
     for (int i = 0; i <= nu; ++i) {
       const float u = float(i) / nu, v = float(j) / nv;
       mesh.positions.push_back(surface(u, v));
-      mesh.normals.emplace_back(0.0f);  // computed by finish_and_validate
+      // The surface's own normal, so vertices duplicated along a seam agree. Where the
+      // parametrization degenerates (a pole) it is the limit from just inside; where it has no
+      // derivative at all (a crease) it is left to finish_and_validate.
+      constexpr float e = 1e-3f;
+      glm::vec3 normal(0.0f);
+      for (float at : {v, v < 0.5f ? v + 4 * e : v - 4 * e}) {
+        normal = glm::cross(surface(u + e, at) - surface(u - e, at), surface(u, at + e) - surface(u, at - e));
+        if (glm::length(normal) > 1e-9f) break;
+      }
+      mesh.normals.push_back(glm::length(normal) > 1e-9f ? glm::normalize(normal) : glm::vec3(0.0f));
       mesh.uvs.emplace_back(u, v);
       mesh.colors.push_back(color);
     }

@@ -28,23 +28,45 @@ inline ViewTriangle view_triangle(__global const float* positions, __global cons
     return tri;
 }
 
-/* Separating-axis test of the triangle against the square [lo, hi] (texel units). The
- * square's own axes are covered by the caller's bounding-box loop. */
-inline bool overlaps_square(const ViewTriangle* tri, const float2 lo, const float2 hi)
+/* Clips the triangle to the square [lo, hi] (texel units; Sutherland-Hodgman, one edge of
+ * the square at a time) and returns the depth range over what is left: exact, since depth is
+ * linear along every edge of the clipped polygon. False when nothing is left. */
+inline bool depth_over_square(const ViewTriangle* tri, const float2 lo, const float2 hi, float* near, float* far)
 {
-    const float2 centre = 0.5f * (lo + hi), extent = 0.5f * (hi - lo);
-    for (int e = 0; e < 3; ++e) {
-        const int f = (e + 1) % 3;
-        const float2 n = (float2)(tri->b[e] - tri->b[f], tri->a[f] - tri->a[e]);
-        float t_min = INFINITY, t_max = -INFINITY;
-        for (int k = 0; k < 3; ++k) {
-            const float t = n.x * tri->a[k] + n.y * tri->b[k];
-            t_min = fmin(t_min, t);
-            t_max = fmax(t_max, t);
-        }
-        const float c = dot(n, centre), r = fabs(n.x) * extent.x + fabs(n.y) * extent.y;
-        if (t_max < c - r || t_min > c + r) return false;
+    const float a_min = fmin(fmin(tri->a[0], tri->a[1]), tri->a[2]), a_max = fmax(fmax(tri->a[0], tri->a[1]), tri->a[2]);
+    const float b_min = fmin(fmin(tri->b[0], tri->b[1]), tri->b[2]), b_max = fmax(fmax(tri->b[0], tri->b[1]), tri->b[2]);
+    if (a_min >= lo.x && a_max <= hi.x && b_min >= lo.y && b_max <= hi.y) {
+        /* Wholly inside, as most triangles of a dense mesh are: nothing to clip. */
+        *near = fmin(fmin(tri->d[0], tri->d[1]), tri->d[2]);
+        *far = fmax(fmax(tri->d[0], tri->d[1]), tri->d[2]);
+        return true;
     }
+    float3 polygon[2][7]; /* a triangle cut by four lines has at most 7 corners */
+    int count = 3;
+    for (int k = 0; k < 3; ++k) polygon[0][k] = (float3)(tri->a[k], tri->b[k], tri->d[k]);
+    for (int edge = 0; edge < 4; ++edge) {
+        const int from = edge & 1, to = from ^ 1; /* ping-pong between the two corner lists */
+        const float bound = edge == 0 ? lo.x : edge == 1 ? hi.x : edge == 2 ? lo.y : hi.y;
+        const float side = edge % 2 == 0 ? 1.0f : -1.0f; /* inside: side * (c - bound) >= 0 */
+        int kept = 0;
+        for (int k = 0; k < count; ++k) {
+            const float3 p = polygon[from][k], q = polygon[from][(k + 1) % count];
+            const float cp = edge < 2 ? p.x : p.y, cq = edge < 2 ? q.x : q.y;
+            const bool p_in = side * (cp - bound) >= 0.0f, q_in = side * (cq - bound) >= 0.0f;
+            if (p_in) polygon[to][kept++] = p;
+            if (p_in != q_in) polygon[to][kept++] = p + (q - p) * ((bound - cp) / (cq - cp));
+        }
+        count = kept;
+        if (count == 0) return false;
+    }
+    /* Four clips end in list 0. */
+    float n = INFINITY, f = -INFINITY;
+    for (int k = 0; k < count; ++k) {
+        n = fmin(n, polygon[0][k].z);
+        f = fmax(f, polygon[0][k].z);
+    }
+    *near = n;
+    *far = f;
     return true;
 }
 
@@ -58,40 +80,32 @@ __kernel void bake_intervals(__global const float* positions, __global const uin
     const float g = view.guard / view.h; /* guard in texels */
     const float a_min = fmin(fmin(tri.a[0], tri.a[1]), tri.a[2]), a_max = fmax(fmax(tri.a[0], tri.a[1]), tri.a[2]);
     const float b_min = fmin(fmin(tri.b[0], tri.b[1]), tri.b[2]), b_max = fmax(fmax(tri.b[0], tri.b[1]), tri.b[2]);
-    const float d_min = fmin(fmin(tri.d[0], tri.d[1]), tri.d[2]), d_max = fmax(fmax(tri.d[0], tri.d[1]), tri.d[2]);
     const int i0 = max(0, (int)floor(a_min - g)), i1 = min(view.width - 1, (int)floor(a_max + g));
     const int j0 = max(0, (int)floor(b_min - g)), j1 = min(view.height - 1, (int)floor(b_max + g));
-
-    /* Depth is linear over the triangle's plane: d = d0 + slope . ((a, b) - (a0, b0)). A plane
-     * seen edge-on has no usable slope; its vertex range is then the bound. */
-    const float ea1 = tri.a[1] - tri.a[0], eb1 = tri.b[1] - tri.b[0], ed1 = tri.d[1] - tri.d[0];
-    const float ea2 = tri.a[2] - tri.a[0], eb2 = tri.b[2] - tri.b[0], ed2 = tri.d[2] - tri.d[0];
-    const float area2 = ea1 * eb2 - ea2 * eb1;
-    const float scale = fabs(ea1 * eb2) + fabs(ea2 * eb1);
-    const bool has_slope = fabs(area2) > 1e-4f * scale && fabs(area2) > 0.0f;
-    const float slope_a = has_slope ? (ed1 * eb2 - ed2 * eb1) / area2 : 0.0f;
-    const float slope_b = has_slope ? (ea1 * ed2 - ea2 * ed1) / area2 : 0.0f;
-
     for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i) {
-            const float2 lo = (float2)(i - g, j - g), hi = (float2)(i + 1 + g, j + 1 + g);
-            if (!overlaps_square(&tri, lo, hi)) continue;
-            float near = d_min, far = d_max;
-            if (has_slope) {
-                /* Range of the plane over the square: at its corners. */
-                const float d_lo = tri.d[0] + slope_a * ((slope_a > 0 ? lo.x : hi.x) - tri.a[0]) +
-                                   slope_b * ((slope_b > 0 ? lo.y : hi.y) - tri.b[0]);
-                const float d_hi = tri.d[0] + slope_a * ((slope_a > 0 ? hi.x : lo.x) - tri.a[0]) +
-                                   slope_b * ((slope_b > 0 ? hi.y : lo.y) - tri.b[0]);
-                if (d_lo - view.guard <= far && d_hi + view.guard >= near) {
-                    near = fmax(near, d_lo);
-                    far = fmin(far, d_hi);
-                }
-            }
+            float near, far;
+            if (!depth_over_square(&tri, (float2)(i - g, j - g), (float2)(i + 1 + g, j + 1 + g), &near, &far))
+                continue;
             const int texel = j * view.width + i;
             atomic_min(&near_key[texel], float_key(near - view.guard));
             atomic_max(&far_key[texel], float_key(far + view.guard));
         }
+}
+
+/* Edge function of the directed edge p -> q at point x: twice the signed area of (p, q, x).
+ * Evaluated with the edge's endpoints in a canonical order, so the two triangles sharing an
+ * edge get the same value with opposite signs: a centre on a shared edge is then claimed by
+ * at least one of them, never lost to rounding (a watertight test). */
+inline float edge_function(float pa, float pb, float qa, float qb, const float xa, const float xb)
+{
+    const bool swap = pa > qa || (pa == qa && pb > qb);
+    if (swap) {
+        const float ta = pa, tb = pb;
+        pa = qa, pb = qb, qa = ta, qb = tb;
+    }
+    const float e = (qa - pa) * (xb - pb) - (qb - pb) * (xa - pa);
+    return swap ? -e : e;
 }
 
 /* Surfaces seen at texel centres. pass 0: the nearest and farthest depth at each centre;
@@ -103,8 +117,6 @@ __kernel void bake_centers(__global const float* positions, __global const uint*
     const int t = get_global_id(0);
     if (t >= view.triangles) return;
     const ViewTriangle tri = view_triangle(positions, indices, t, view);
-    const float area2 = (tri.a[1] - tri.a[0]) * (tri.b[2] - tri.b[0]) - (tri.a[2] - tri.a[0]) * (tri.b[1] - tri.b[0]);
-    if (area2 == 0.0f) return; /* edge-on: seen at no centre */
 
     const float a_min = fmin(fmin(tri.a[0], tri.a[1]), tri.a[2]), a_max = fmax(fmax(tri.a[0], tri.a[1]), tri.a[2]);
     const float b_min = fmin(fmin(tri.b[0], tri.b[1]), tri.b[2]), b_max = fmax(fmax(tri.b[0], tri.b[1]), tri.b[2]);
@@ -113,12 +125,15 @@ __kernel void bake_centers(__global const float* positions, __global const uint*
     for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i) {
             const float pa = i + 0.5f, pb = j + 0.5f;
-            /* Barycentric weights from edge functions; inside when all agree with the area's sign. */
-            const float w0 = ((tri.a[1] - pa) * (tri.b[2] - pb) - (tri.a[2] - pa) * (tri.b[1] - pb)) / area2;
-            const float w1 = ((tri.a[2] - pa) * (tri.b[0] - pb) - (tri.a[0] - pa) * (tri.b[2] - pb)) / area2;
-            const float w2 = 1.0f - w0 - w1;
-            if (w0 < 0.0f || w1 < 0.0f || w2 < 0.0f) continue;
-            const int key = float_key(w0 * tri.d[0] + w1 * tri.d[1] + w2 * tri.d[2]);
+            /* w_k: the edge function of the edge opposite vertex k. Inside when all share a sign. */
+            const float w0 = edge_function(tri.a[1], tri.b[1], tri.a[2], tri.b[2], pa, pb);
+            const float w1 = edge_function(tri.a[2], tri.b[2], tri.a[0], tri.b[0], pa, pb);
+            const float w2 = edge_function(tri.a[0], tri.b[0], tri.a[1], tri.b[1], pa, pb);
+            const float total = w0 + w1 + w2;
+            if (total == 0.0f) continue; /* edge-on: seen at no centre */
+            if (total > 0.0f ? (w0 < 0.0f || w1 < 0.0f || w2 < 0.0f) : (w0 > 0.0f || w1 > 0.0f || w2 > 0.0f))
+                continue;
+            const int key = float_key((w0 * tri.d[0] + w1 * tri.d[1] + w2 * tri.d[2]) / total);
             const int texel = j * view.width + i;
             if (pass == 0) {
                 atomic_min(&front_key[texel], key);

@@ -110,49 +110,187 @@ void expect_cylinders_empty(const Mesh& mesh, const Impostor& impostor) {
   }
 }
 
-// Nearest hit along the view axis through (a, b): depth and triangle, by brute force in double.
-bool cast(const Mesh& mesh, const ImpostorView& view, double a, double b, bool front, double& depth,
-          std::size_t& hit) {
-  bool found = false;
-  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
-    const glm::uvec3 tri = mesh.triangles[t];
-    double pa[3], pb[3], pd[3];
-    for (int k = 0; k < 3; ++k) {
-      pa[k] = mesh.positions[tri[k]][view.axis_a], pb[k] = mesh.positions[tri[k]][view.axis_b];
-      pd[k] = mesh.positions[tri[k]][view.axis_d];
-    }
-    const double area = (pa[1] - pa[0]) * (pb[2] - pb[0]) - (pa[2] - pa[0]) * (pb[1] - pb[0]);
-    if (area == 0) continue;
-    const double w0 = ((pa[1] - a) * (pb[2] - b) - (pa[2] - a) * (pb[1] - b)) / area;
-    const double w1 = ((pa[2] - a) * (pb[0] - b) - (pa[0] - a) * (pb[2] - b)) / area;
-    const double w2 = 1 - w0 - w1;
-    if (w0 < 0 || w1 < 0 || w2 < 0) continue;
-    const double d = w0 * pd[0] + w1 * pd[1] + w2 * pd[2];
-    if (!found || (front ? d < depth : d > depth)) depth = d, hit = t, found = true;
+// What a ray along the view axis through each texel centre hits, by brute force in double
+// over the triangles whose projected bounds hold the centre.
+struct Surface {
+  double depth;
+  std::size_t triangle;
+  glm::vec3 weights;
+};
+struct CentreHit {
+  bool hit = false;
+  double front = INFINITY, back = -INFINITY;
+  std::vector<Surface> surfaces;  // every triangle the ray meets, or passes within rounding of
+  // The surfaces within `tolerance` of the nearest (farthest): where triangles meet, any of them
+  // is the surface seen.
+  std::vector<Surface> at(double depth, double tolerance) const {
+    std::vector<Surface> out;
+    for (const Surface& s : surfaces)
+      if (std::abs(s.depth - depth) <= tolerance) out.push_back(s);
+    return out;
   }
-  return found;
+};
+
+// Twice the signed area of (p, q, x), with p and q in lexicographic order so that the two
+// triangles of a shared edge agree exactly: no centre on an edge is lost to rounding.
+double watertight_edge(double pa, double pb, double qa, double qb, double xa, double xb) {
+  const bool swap = pa > qa || (pa == qa && pb > qb);
+  if (swap) std::swap(pa, qa), std::swap(pb, qb);
+  const double e = (qa - pa) * (xb - pb) - (qb - pb) * (xa - pa);
+  return swap ? -e : e;
 }
 
+std::vector<CentreHit> cast_centres(const Mesh& mesh, const Impostor& impostor, const ImpostorView& view) {
+  std::vector<CentreHit> hits(view.texels());
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t) {
+    const glm::uvec3 tri = mesh.triangles[t];
+    double a[3], b[3], d[3];
+    for (int k = 0; k < 3; ++k) {
+      a[k] = (double(mesh.positions[tri[k]][view.axis_a]) - impostor.box.min[view.axis_a]) / impostor.h;
+      b[k] = (double(mesh.positions[tri[k]][view.axis_b]) - impostor.box.min[view.axis_b]) / impostor.h;
+      d[k] = mesh.positions[tri[k]][view.axis_d];
+    }
+    // Centres inside the bounds, or within rounding of them (see below).
+    const int i0 = std::max(0, int(std::ceil(std::min({a[0], a[1], a[2]}) - 0.5 - 1e-4)));
+    const int i1 = std::min(view.width - 1, int(std::floor(std::max({a[0], a[1], a[2]}) - 0.5 + 1e-4)));
+    const int j0 = std::max(0, int(std::ceil(std::min({b[0], b[1], b[2]}) - 0.5 - 1e-4)));
+    const int j1 = std::min(view.height - 1, int(std::floor(std::max({b[0], b[1], b[2]}) - 0.5 + 1e-4)));
+    for (int j = j0; j <= j1; ++j)
+      for (int i = i0; i <= i1; ++i) {
+        const double pa = i + 0.5, pb = j + 0.5;
+        const double e[3] = {watertight_edge(a[1], b[1], a[2], b[2], pa, pb),
+                             watertight_edge(a[2], b[2], a[0], b[0], pa, pb),
+                             watertight_edge(a[0], b[0], a[1], b[1], pa, pb)};
+        const double total = e[0] + e[1] + e[2];
+        if (total == 0) continue;
+        const double w0 = e[0] / total, w1 = e[1] / total, w2 = e[2] / total;
+        // A centre within float rounding of an edge may fall to either side in the kernel: such
+        // a triangle is a candidate for the surface seen, but does not make the centre seen.
+        if (std::min({w0, w1, w2}) < -1e-5) continue;
+        const double depth = w0 * d[0] + w1 * d[1] + w2 * d[2];
+        CentreHit& hit = hits[std::size_t(j) * view.width + i];
+        hit.surfaces.push_back({depth, t, glm::vec3(float(w0), float(w1), float(w2))});
+        const bool inside = total > 0 ? std::min({e[0], e[1], e[2]}) >= 0 : std::max({e[0], e[1], e[2]}) <= 0;
+        if (!inside) continue;
+        hit.hit = true;
+        hit.front = std::min(hit.front, depth);
+        hit.back = std::max(hit.back, depth);
+      }
+  }
+  return hits;
+}
+
+bool same_attributes(const AttributeMap& map, std::size_t x, std::size_t y) {
+  return map.normal[x] == map.normal[y] && map.albedo[x] == map.albedo[y];
+}
+
+// At centres the stored normal and albedo are those of the surface a ray cast finds; texels
+// whose centre sees nothing copy the attributes of a texel at the least centre distance whose
+// centre sees a surface.
 void expect_attributes_match_ray_casts(const Mesh& mesh, const Impostor& impostor) {
   for (const ImpostorView& view : impostor.views) {
+    SCOPED_TRACE("view along axis " + std::to_string(view.axis_d));
+    const std::vector<CentreHit> hits = cast_centres(mesh, impostor, view);
     int compared = 0, agreeing = 0;
-    const int step_i = std::max(1, view.width / 24), step_j = std::max(1, view.height / 24);
-    for (int j = 0; j < view.height; j += step_j)
-      for (int i = 0; i < view.width; i += step_i) {
+    const double tie = 1e-5 * glm::length(impostor.box.extent());  // the kernel decides depth in float
+    std::vector<glm::ivec2> seen;
+    for (int j = 0; j < view.height; ++j)
+      for (int i = 0; i < view.width; ++i) {
         const std::size_t t = std::size_t(j) * view.width + i;
-        const double a = impostor.box.min[view.axis_a] + (i + 0.5) * impostor.h;
-        const double b = impostor.box.min[view.axis_b] + (j + 0.5) * impostor.h;
-        double depth = 0;
-        std::size_t hit = 0;
-        if (!cast(mesh, view, a, b, true, depth, hit)) continue;
+        if (!hits[t].hit) continue;
+        seen.emplace_back(i, j);
         ++compared;
-        // The normal of the nearest surface at the centre (smooth normals: compare directions).
-        agreeing += glm::dot(view.front.normal[t], mesh.normal(hit, glm::vec3(1.0f / 3))) > 0.5f &&
-                    std::abs(glm::length(view.front.normal[t]) - 1) < 1e-4f;
-        EXPECT_GE(depth, view.near[t] - 1e-5);
+        EXPECT_GE(hits[t].front, view.near[t]);
+        EXPECT_LE(hits[t].back, view.far[t]);
+        auto matches = [&](const AttributeMap& map, const std::vector<Surface>& candidates) {
+          for (const Surface& s : candidates)
+            if (glm::dot(map.normal[t], mesh.normal(s.triangle, s.weights)) > 0.999f &&
+                glm::length(map.albedo[t] - glm::clamp(mesh.albedo(s.triangle, s.weights), glm::vec4(0.0f),
+                                                       glm::vec4(1.0f))) < 0.01f)
+              return true;
+          return false;
+        };
+        agreeing += matches(view.front, hits[t].at(hits[t].front, tie)) &&
+                    matches(view.back, hits[t].at(hits[t].back, tie));
       }
     ASSERT_GT(compared, 0);
-    EXPECT_GE(agreeing, 0.97 * compared) << "view " << view.axis_d;
+    EXPECT_EQ(agreeing, compared) << agreeing << " of " << compared << " centres agree";
+
+    int dilated = 0, copied = 0;
+    for (int j = 0; j < view.height; ++j)
+      for (int i = 0; i < view.width; ++i) {
+        const std::size_t t = std::size_t(j) * view.width + i;
+        if (hits[t].hit) continue;
+        ++dilated;
+        int best = INT32_MAX;
+        for (glm::ivec2 s : seen) best = std::min(best, (s.x - i) * (s.x - i) + (s.y - j) * (s.y - j));
+        bool found = false;
+        for (glm::ivec2 s : seen) {
+          const std::size_t source = std::size_t(s.y) * view.width + s.x;
+          found = found || ((s.x - i) * (s.x - i) + (s.y - j) * (s.y - j) == best &&
+                            same_attributes(view.front, t, source) && same_attributes(view.back, t, source));
+        }
+        copied += found;
+      }
+    EXPECT_EQ(copied, dilated) << copied << " of " << dilated << " dilated texels copy a nearest seen texel";
+  }
+}
+
+// The tightest conservative interval, computed exactly: each triangle clipped to each texel
+// square (Sutherland-Hodgman in double), its depth range over what is left. The bake may be
+// looser only by its float guard.
+void expect_intervals_tight(const Mesh& mesh, const Impostor& impostor) {
+  const double grow = 1e-3;  // texels the squares grow by: more than the kernel's guard
+  const double depth_tolerance = 1e-5 * glm::length(impostor.box.extent()) + 1e-3 * impostor.h;
+  for (const ImpostorView& view : impostor.views) {
+    SCOPED_TRACE("view along axis " + std::to_string(view.axis_d));
+    const std::size_t n = view.texels();
+    std::vector<double> exact_near(n, INFINITY), exact_far(n, -INFINITY);
+    for (const glm::uvec3& tri : mesh.triangles) {
+      glm::dvec3 p[3];
+      for (int k = 0; k < 3; ++k)
+        p[k] = glm::dvec3(
+            (double(mesh.positions[tri[k]][view.axis_a]) - impostor.box.min[view.axis_a]) / impostor.h,
+            (double(mesh.positions[tri[k]][view.axis_b]) - impostor.box.min[view.axis_b]) / impostor.h,
+            mesh.positions[tri[k]][view.axis_d]);
+      const int i0 = std::max(0, int(std::floor(std::min({p[0].x, p[1].x, p[2].x}) - grow)));
+      const int i1 = std::min(view.width - 1, int(std::floor(std::max({p[0].x, p[1].x, p[2].x}) + grow)));
+      const int j0 = std::max(0, int(std::floor(std::min({p[0].y, p[1].y, p[2].y}) - grow)));
+      const int j1 = std::min(view.height - 1, int(std::floor(std::max({p[0].y, p[1].y, p[2].y}) + grow)));
+      for (int j = j0; j <= j1; ++j)
+        for (int i = i0; i <= i1; ++i) {
+          std::vector<glm::dvec3> polygon(p, p + 3);
+          const double bounds[4] = {i - grow, i + 1 + grow, j - grow, j + 1 + grow};
+          for (int edge = 0; edge < 4 && !polygon.empty(); ++edge) {
+            auto coordinate = [edge](const glm::dvec3& q) { return edge < 2 ? q.x : q.y; };
+            auto inside = [&](const glm::dvec3& q) {
+              return edge % 2 == 0 ? coordinate(q) >= bounds[edge] : coordinate(q) <= bounds[edge];
+            };
+            std::vector<glm::dvec3> clipped;
+            for (std::size_t k = 0; k < polygon.size(); ++k) {
+              const glm::dvec3 &from = polygon[k], &to = polygon[(k + 1) % polygon.size()];
+              if (inside(from)) clipped.push_back(from);
+              if (inside(from) != inside(to))
+                clipped.push_back(from + (to - from) * ((bounds[edge] - coordinate(from)) /
+                                                        (coordinate(to) - coordinate(from))));
+            }
+            polygon = std::move(clipped);
+          }
+          const std::size_t t = std::size_t(j) * view.width + i;
+          for (const glm::dvec3& q : polygon)
+            exact_near[t] = std::min(exact_near[t], q.z), exact_far[t] = std::max(exact_far[t], q.z);
+        }
+    }
+    int covered = 0;
+    for (std::size_t t = 0; t < n; ++t) {
+      if (!view.covered(t)) continue;  // that empty texels are empty is expect_conservative's test
+      ++covered;
+      ASSERT_LT(exact_near[t], INFINITY)
+          << "texel " << t << " is covered but no triangle reaches its footprint";
+      ASSERT_GE(view.near[t], exact_near[t] - depth_tolerance) << "texel " << t << ": near looser than exact";
+      ASSERT_LE(view.far[t], exact_far[t] + depth_tolerance) << "texel " << t << ": far looser than exact";
+    }
+    EXPECT_GT(covered, 0);
   }
 }
 
@@ -172,6 +310,7 @@ TEST_P(ProceduralBake, ConservativeBoundsDistancesCylindersAttributes) {
   expect_distance_lower_bounds(impostor);
   expect_cylinders_empty(mesh, impostor);
   expect_attributes_match_ray_casts(mesh, impostor);
+  expect_intervals_tight(mesh, impostor);
 }
 
 INSTANTIATE_TEST_SUITE_P(Meshes, ProceduralBake, ::testing::ValuesIn(procedural_names()),
@@ -181,7 +320,7 @@ const std::filesystem::path kModels = TRIVIEW_SHARED_MODELS;
 
 class ModelBake : public ::testing::TestWithParam<std::string> {};
 
-TEST_P(ModelBake, ConservativeAndDistances) {
+TEST_P(ModelBake, ConservativeTightDistancesAttributes) {
   const std::filesystem::path file = kModels / GetParam();
   if (!std::filesystem::exists(file))
     GTEST_SKIP() << file << " is absent: the shared test models are not beside this checkout";
@@ -189,6 +328,8 @@ TEST_P(ModelBake, ConservativeAndDistances) {
   const Impostor impostor = bake_impostor(context(), mesh, at_resolution(96));
   expect_conservative(mesh, impostor);
   expect_distance_lower_bounds(impostor);
+  expect_intervals_tight(mesh, impostor);
+  expect_attributes_match_ray_casts(mesh, impostor);
 }
 
 INSTANTIATE_TEST_SUITE_P(Shared, ModelBake,
