@@ -1,4 +1,5 @@
 // `triview bake` and `triview info` from the outside: loaders, bad input, exit codes.
+#include <OpenImageIO/strutil.h>
 #include <gtest/gtest.h>
 
 #include <filesystem>
@@ -92,38 +93,93 @@ TEST(MeshLoader, PlyAsciiAndBinary) {
   }
 }
 
-TEST(MeshLoader, GltfAppliesNodeTransforms) {
-  const std::string dir = temp_dir("gltf");
-  // One triangle (0,0,0) (1,0,0) (0,1,0), in a node translated by (10, 0, 0) and scaled by 2,
-  // itself the child of a node translated by (0, 5, 0).
-  const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
-  write_file(dir + "/tri.bin", std::string(reinterpret_cast<const char*>(positions), sizeof positions));
-  write_file(dir + "/tri.gltf", R"({
+// One triangle (0,0,0) (1,0,0) (0,1,0), in a node translated by (10, 0, 0) and scaled by 2,
+// itself the child of a node translated by (0, 5, 0); `buffer` is the glTF buffer object.
+std::string triangle_gltf(const std::string& buffer) {
+  return R"({
     "asset": {"version": "2.0"},
     "scene": 0, "scenes": [{"nodes": [0]}],
     "nodes": [{"translation": [0, 5, 0], "children": [1]},
               {"translation": [10, 0, 0], "scale": [2, 2, 2], "mesh": 0}],
     "meshes": [{"primitives": [{"attributes": {"POSITION": 0}}]}],
-    "buffers": [{"uri": "tri.bin", "byteLength": 36}],
+    "buffers": [)" +
+         buffer + R"(],
     "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 36}],
     "accessors": [{"bufferView": 0, "componentType": 5126, "count": 3, "type": "VEC3",
                    "min": [0, 0, 0], "max": [1, 1, 0]}]
-  })");
-  const Mesh mesh = load_mesh(dir + "/tri.gltf");
+  })";
+}
+
+std::string triangle_positions() {
+  const float positions[9] = {0, 0, 0, 1, 0, 0, 0, 1, 0};
+  return std::string(reinterpret_cast<const char*>(positions), sizeof positions);
+}
+
+// A GLB container: 12-byte header, then a JSON and a BIN chunk, each padded to 4 bytes.
+std::string glb(std::string json, std::string bin) {
+  json.resize((json.size() + 3) / 4 * 4, ' ');
+  bin.resize((bin.size() + 3) / 4 * 4, '\0');
+  std::string out;
+  auto u32 = [&out](std::uint32_t v) { out.append(reinterpret_cast<const char*>(&v), 4); };
+  out += "glTF";
+  u32(2);
+  u32(std::uint32_t(12 + 8 + json.size() + 8 + bin.size()));
+  u32(std::uint32_t(json.size()));
+  out += "JSON";
+  out += json;
+  u32(std::uint32_t(bin.size()));
+  out += std::string("BIN\0", 4);
+  out += bin;
+  return out;
+}
+
+void expect_transformed_triangle(const Mesh& mesh) {
   ASSERT_EQ(mesh.triangle_count(), 1u);
   EXPECT_EQ(mesh.positions[0], glm::vec3(10, 5, 0));
   EXPECT_EQ(mesh.positions[1], glm::vec3(12, 5, 0));
   EXPECT_EQ(mesh.positions[2], glm::vec3(10, 7, 0));
 }
 
-TEST(MeshLoader, TexturedObjBakesItsTexture) {
-  const std::filesystem::path spot = std::filesystem::path(TRIVIEW_SHARED_MODELS) / "spot/spot.obj";
-  if (!std::filesystem::exists(spot))
-    GTEST_SKIP() << spot << " is absent: the shared test models are not beside this checkout";
-  const Mesh mesh = load_mesh(spot);
-  ASSERT_EQ(mesh.textures.size(), 1u);
-  EXPECT_GT(mesh.textures[0].width, 0);
-  ASSERT_EQ(mesh.materials[mesh.triangle_material[0]].texture, 0);
+TEST(MeshLoader, GltfWithExternalBufferAppliesNodeTransforms) {
+  const std::string dir = temp_dir("gltf-external");
+  write_file(dir + "/tri.bin", triangle_positions());
+  write_file(dir + "/tri.gltf", triangle_gltf(R"({"uri": "tri.bin", "byteLength": 36})"));
+  expect_transformed_triangle(load_mesh(dir + "/tri.gltf"));
+}
+
+TEST(MeshLoader, GltfWithEmbeddedBuffer) {
+  const std::string dir = temp_dir("gltf-embedded");
+  write_file(dir + "/tri.gltf",
+             triangle_gltf(R"({"uri": "data:application/octet-stream;base64,)" +
+                           OIIO::Strutil::base64_encode(triangle_positions()) + R"(", "byteLength": 36})"));
+  expect_transformed_triangle(load_mesh(dir + "/tri.gltf"));
+}
+
+TEST(MeshLoader, BinaryGlb) {
+  const std::string dir = temp_dir("glb");
+  write_file(dir + "/tri.glb", glb(triangle_gltf(R"({"byteLength": 36})"), triangle_positions()));
+  expect_transformed_triangle(load_mesh(dir + "/tri.glb"));
+  // And a truncated one is refused with its name.
+  write_file(dir + "/cut.glb", read_file(dir + "/tri.glb").substr(0, 40));
+  try {
+    load_mesh(dir + "/cut.glb");
+    FAIL() << "expected InputError";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "cut.glb")) << e.what();
+  }
+}
+
+// Diffuse textures come with the mesh: an OBJ's MTL map and a glTF's external image.
+TEST(MeshLoader, TexturesLoad) {
+  for (const char* name : {"spot/spot.obj", "CesiumMan.gltf"}) {
+    const std::filesystem::path file = std::filesystem::path(TRIVIEW_SHARED_MODELS) / name;
+    if (!std::filesystem::exists(file))
+      GTEST_SKIP() << file << " is absent: the shared test models are not beside this checkout";
+    const Mesh mesh = load_mesh(file);
+    ASSERT_EQ(mesh.textures.size(), 1u) << name;
+    EXPECT_GT(mesh.textures[0].width, 0) << name;
+    EXPECT_EQ(mesh.materials[mesh.triangle_material[0]].texture, 0) << name;
+  }
 }
 
 }  // namespace
