@@ -11,8 +11,8 @@ namespace {
 
 constexpr float kPi = glm::pi<float>();
 
-// Appends a (u, v) grid in [0, 1]^2 mapped through `surface`, as triangles wound so that
-// cross(dP/du, dP/dv) faces out.
+// Appends a (u, v) grid in [0, 1]^2 mapped through `surface`, as triangles that face along
+// cross(dP/du, dP/dv): a surface faces out when that does.
 void append_grid(Mesh& mesh, int nu, int nv, glm::vec4 color,
                  const std::function<glm::vec3(float, float)>& surface) {
   const auto base = std::uint32_t(mesh.positions.size());
@@ -52,12 +52,13 @@ void append_sphere(Mesh& mesh, glm::vec3 center, float radius, glm::vec4 color) 
 // A torus of major radius R and minor radius r around `axis` (0 x, 1 y, 2 z) through `center`.
 void append_torus(Mesh& mesh, glm::vec3 center, float R, float r, int axis, glm::vec4 color) {
   append_grid(mesh, 64, 24, color, [=](float u, float v) {
-    const float a = 2 * kPi * u, b = 2 * kPi * v;
+    const float a = 2 * kPi * u, b = -2 * kPi * v;  // b runs so that the grid faces out
     const glm::vec3 p((R + r * std::cos(b)) * std::cos(a), r * std::sin(b),
                       (R + r * std::cos(b)) * std::sin(a));
-    // p has its axis along y; rotate so the axis is along `axis`.
-    if (axis == 0) return center + glm::vec3(p.y, p.x, p.z);
-    if (axis == 2) return center + glm::vec3(p.x, p.z, p.y);
+    // p has its axis along y; a cyclic permutation (a rotation, so the winding survives) puts
+    // it along `axis`.
+    if (axis == 0) return center + glm::vec3(p.y, p.z, p.x);
+    if (axis == 2) return center + glm::vec3(p.z, p.x, p.y);
     return center + p;
   });
 }

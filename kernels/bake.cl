@@ -10,9 +10,11 @@ inline int float_key(const float f)
     return bits >= 0 ? bits : bits ^ 0x7fffffff;
 }
 
-/* The triangle in view coordinates: a, b in texels from the view origin, d in object units. */
+/* The triangle in view coordinates: a, b in texels from the view origin, d in object units;
+ * with its bounds. */
 typedef struct {
     float a[3], b[3], d[3];
+    float a_min, a_max, b_min, b_max, d_min, d_max;
 } ViewTriangle;
 
 inline ViewTriangle view_triangle(__global const float* positions, __global const uint* indices, const int t,
@@ -25,6 +27,12 @@ inline ViewTriangle view_triangle(__global const float* positions, __global cons
         tri.b[k] = (positions[3 * v + view.axis_b] - view.origin_b) / view.h;
         tri.d[k] = positions[3 * v + view.axis_d];
     }
+    tri.a_min = fmin(fmin(tri.a[0], tri.a[1]), tri.a[2]);
+    tri.a_max = fmax(fmax(tri.a[0], tri.a[1]), tri.a[2]);
+    tri.b_min = fmin(fmin(tri.b[0], tri.b[1]), tri.b[2]);
+    tri.b_max = fmax(fmax(tri.b[0], tri.b[1]), tri.b[2]);
+    tri.d_min = fmin(fmin(tri.d[0], tri.d[1]), tri.d[2]);
+    tri.d_max = fmax(fmax(tri.d[0], tri.d[1]), tri.d[2]);
     return tri;
 }
 
@@ -33,12 +41,10 @@ inline ViewTriangle view_triangle(__global const float* positions, __global cons
  * linear along every edge of the clipped polygon. False when nothing is left. */
 inline bool depth_over_square(const ViewTriangle* tri, const float2 lo, const float2 hi, float* near, float* far)
 {
-    const float a_min = fmin(fmin(tri->a[0], tri->a[1]), tri->a[2]), a_max = fmax(fmax(tri->a[0], tri->a[1]), tri->a[2]);
-    const float b_min = fmin(fmin(tri->b[0], tri->b[1]), tri->b[2]), b_max = fmax(fmax(tri->b[0], tri->b[1]), tri->b[2]);
-    if (a_min >= lo.x && a_max <= hi.x && b_min >= lo.y && b_max <= hi.y) {
+    if (tri->a_min >= lo.x && tri->a_max <= hi.x && tri->b_min >= lo.y && tri->b_max <= hi.y) {
         /* Wholly inside, as most triangles of a dense mesh are: nothing to clip. */
-        *near = fmin(fmin(tri->d[0], tri->d[1]), tri->d[2]);
-        *far = fmax(fmax(tri->d[0], tri->d[1]), tri->d[2]);
+        *near = tri->d_min;
+        *far = tri->d_max;
         return true;
     }
     float3 polygon[2][7]; /* a triangle cut by four lines has at most 7 corners */
@@ -78,10 +84,8 @@ __kernel void bake_intervals(__global const float* positions, __global const uin
     const ViewTriangle tri = view_triangle(positions, indices, t, view);
 
     const float g = view.guard / view.h; /* guard in texels */
-    const float a_min = fmin(fmin(tri.a[0], tri.a[1]), tri.a[2]), a_max = fmax(fmax(tri.a[0], tri.a[1]), tri.a[2]);
-    const float b_min = fmin(fmin(tri.b[0], tri.b[1]), tri.b[2]), b_max = fmax(fmax(tri.b[0], tri.b[1]), tri.b[2]);
-    const int i0 = max(0, (int)floor(a_min - g)), i1 = min(view.width - 1, (int)floor(a_max + g));
-    const int j0 = max(0, (int)floor(b_min - g)), j1 = min(view.height - 1, (int)floor(b_max + g));
+    const int i0 = max(0, (int)floor(tri.a_min - g)), i1 = min(view.width - 1, (int)floor(tri.a_max + g));
+    const int j0 = max(0, (int)floor(tri.b_min - g)), j1 = min(view.height - 1, (int)floor(tri.b_max + g));
     for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i) {
             float near, far;
@@ -118,10 +122,8 @@ __kernel void bake_centers(__global const float* positions, __global const uint*
     if (t >= view.triangles) return;
     const ViewTriangle tri = view_triangle(positions, indices, t, view);
 
-    const float a_min = fmin(fmin(tri.a[0], tri.a[1]), tri.a[2]), a_max = fmax(fmax(tri.a[0], tri.a[1]), tri.a[2]);
-    const float b_min = fmin(fmin(tri.b[0], tri.b[1]), tri.b[2]), b_max = fmax(fmax(tri.b[0], tri.b[1]), tri.b[2]);
-    const int i0 = max(0, (int)ceil(a_min - 0.5f)), i1 = min(view.width - 1, (int)floor(a_max - 0.5f));
-    const int j0 = max(0, (int)ceil(b_min - 0.5f)), j1 = min(view.height - 1, (int)floor(b_max - 0.5f));
+    const int i0 = max(0, (int)ceil(tri.a_min - 0.5f)), i1 = min(view.width - 1, (int)floor(tri.a_max - 0.5f));
+    const int j0 = max(0, (int)ceil(tri.b_min - 0.5f)), j1 = min(view.height - 1, (int)floor(tri.b_max - 0.5f));
     for (int j = j0; j <= j1; ++j)
         for (int i = i0; i <= i1; ++i) {
             const float pa = i + 0.5f, pb = j + 0.5f;

@@ -6,6 +6,7 @@
 #include <fstream>
 
 #include "bake/mesh_loader.hpp"
+#include "bake/procedural.hpp"
 #include "host/errors.hpp"
 #include "tests/test_support.hpp"
 
@@ -179,6 +180,34 @@ TEST(MeshLoader, TexturesLoad) {
     ASSERT_EQ(mesh.textures.size(), 1u) << name;
     EXPECT_GT(mesh.textures[0].width, 0) << name;
     EXPECT_EQ(mesh.materials[mesh.triangle_material[0]].texture, 0) << name;
+  }
+}
+
+}  // namespace
+}  // namespace triview::test
+
+namespace triview::test {
+namespace {
+
+// Every built-in mesh is closed and wound outward (positive signed volume), and its vertex
+// normals point the way its triangles face.
+TEST(ProceduralMesh, OutwardWindingAndNormals) {
+  for (const std::string& name : procedural_names()) {
+    const Mesh mesh = procedural_mesh(name);
+    double volume = 0;
+    int facing = 0, faces = 0;
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+      const glm::uvec3 tri = mesh.triangles[t];
+      const glm::dvec3 a = mesh.positions[tri.x], b = mesh.positions[tri.y], c = mesh.positions[tri.z];
+      volume += glm::dot(a, glm::cross(b, c)) / 6;
+      const glm::dvec3 face = glm::cross(b - a, c - a);
+      // Slivers (a pole's zero-area triangles, up to rounding) face nowhere in particular.
+      if (glm::length(face) < 1e-6 * (glm::dot(b - a, b - a) + glm::dot(c - a, c - a))) continue;
+      ++faces;
+      facing += glm::dot(glm::dvec3(mesh.normal(t, glm::vec3(1.0f / 3))), face) > 0;
+    }
+    EXPECT_GT(volume, 0) << name << " is wound inward";
+    EXPECT_EQ(facing, faces) << name << ": vertex normals against the winding";
   }
 }
 
