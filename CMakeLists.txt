@@ -50,6 +50,7 @@ add_library(triview_core STATIC
   bake/impostor_file.cpp
   bake/mesh.cpp
   bake/mesh_loader.cpp
+  bake/mesh_normals.cpp
   bake/procedural.cpp
   host/atomic_file.cpp
   host/cl_context.cpp

@@ -1,7 +1,9 @@
 #include "bake/mesh.hpp"
 
+#include <algorithm>
 #include <cmath>
 
+#include "bake/mesh_normals.hpp"
 #include "host/errors.hpp"
 
 namespace triview {
@@ -78,26 +80,7 @@ void finish_and_validate(Mesh& mesh) {
   for (Material& material : mesh.materials)
     if (material.texture >= int(mesh.textures.size())) material.texture = -1;
 
-  // Vertices without a usable normal get the area-weighted normal of their triangles.
-  mesh.normals.resize(n, glm::vec3(0.0f));
-  std::vector<bool> missing(n);
-  for (std::size_t i = 0; i < n; ++i) {
-    const glm::vec3& normal = mesh.normals[i];
-    missing[i] = !(std::isfinite(normal.x) && std::isfinite(normal.y) && std::isfinite(normal.z) &&
-                   glm::length(normal) > 0.0f);
-    if (missing[i]) mesh.normals[i] = glm::vec3(0.0f);
-  }
-  for (const glm::uvec3& tri : mesh.triangles) {
-    // The cross product's length is twice the area: area-weighted by construction.
-    const glm::vec3 face = glm::cross(mesh.positions[tri.y] - mesh.positions[tri.x],
-                                      mesh.positions[tri.z] - mesh.positions[tri.x]);
-    for (int k = 0; k < 3; ++k)
-      if (missing[tri[k]]) mesh.normals[tri[k]] += face;
-  }
-  for (glm::vec3& normal : mesh.normals) {
-    const float length = glm::length(normal);
-    normal = length > 0 ? normal / length : glm::vec3(0, 0, 1);
-  }
+  fill_missing_normals(mesh);
 }
 
 }  // namespace triview

@@ -255,8 +255,9 @@ Texture load_texture_file(const std::filesystem::path& path, const std::string& 
 Mesh load_with_assimp(const std::filesystem::path& path) {
   const std::string file = path.string();
   Assimp::Importer importer;
-  const aiScene* scene = importer.ReadFile(file, aiProcess_Triangulate | aiProcess_PreTransformVertices |
-                                                     aiProcess_FlipUVs | aiProcess_ValidateDataStructure);
+  const aiScene* scene = importer.ReadFile(file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
+                                                     aiProcess_PreTransformVertices | aiProcess_FlipUVs |
+                                                     aiProcess_ValidateDataStructure);
   if (!scene || !scene->mRootNode) {
     std::string message = importer.GetErrorString();
     std::replace(message.begin(), message.end(), '\n', ' ');

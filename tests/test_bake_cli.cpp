@@ -170,6 +170,43 @@ TEST(MeshLoader, BinaryGlb) {
   }
 }
 
+// Computed normals are smooth across a texture seam and sharp across a crease.
+TEST(MeshLoader, ComputedNormalsSmoothSeamsKeepCreases) {
+  const std::string dir = temp_dir("normals");
+  // A shallow roof of two triangles (7 degrees between them) whose shared edge is a uv seam:
+  // one normal on the ridge.
+  write_file(dir + "/roof.obj",
+             "v 0 0 0\nv 1 0 0.0625\nv 1 1 0.0625\nv 0 1 0\nv 2 0 0\nv 2 1 0\n"
+             "vt 0 0\nvt 1 0\nvt 1 1\nvt 0 1\nvt 0.5 0\nvt 0.5 1\n"
+             "f 1/1 2/2 3/3\nf 1/1 3/3 4/4\nf 2/5 5/2 6/3\nf 2/5 6/3 3/6\n");
+  Mesh roof = load_mesh(dir + "/roof.obj");
+  std::vector<glm::vec3> ridge;
+  for (std::size_t i = 0; i < roof.vertex_count(); ++i)
+    if (roof.positions[i] == glm::vec3(1, 0, 0.0625f)) ridge.push_back(roof.normals[i]);
+  ASSERT_GE(ridge.size(), 2u) << "the seam should split the ridge vertex";
+  const glm::vec3 left = glm::normalize(glm::vec3(-0.0625f, 0, 1)),
+                  right = glm::normalize(glm::vec3(0.0625f, 0, 1));
+  for (const glm::vec3& n : ridge) {
+    EXPECT_NEAR(glm::length(n - ridge[0]), 0.0f, 1e-6f);  // one normal across the seam
+    EXPECT_GT(glm::dot(n, left), glm::dot(left, right));  // between the two slopes
+    EXPECT_GT(glm::dot(n, right), glm::dot(left, right));
+  }
+  // A cube's corners keep three distinct face normals.
+  write_file(dir + "/cube.obj",
+             "v 0 0 0\nv 1 0 0\nv 1 1 0\nv 0 1 0\nv 0 0 1\nv 1 0 1\nv 1 1 1\nv 0 1 1\n"
+             "vn 0 0 0\n"  // present but unusable: computed instead
+             "f 1 4 3\nf 1 3 2\nf 5 6 7\nf 5 7 8\nf 1 2 6\nf 1 6 5\nf 4 8 7\nf 4 7 3\n"
+             "f 1 5 8\nf 1 8 4\nf 2 3 7\nf 2 7 6\n");
+  const Mesh cube = load_mesh(dir + "/cube.obj");
+  for (std::size_t t = 0; t < cube.triangle_count(); ++t) {
+    const glm::uvec3 tri = cube.triangles[t];
+    const glm::vec3 face = glm::normalize(glm::cross(cube.positions[tri.y] - cube.positions[tri.x],
+                                                     cube.positions[tri.z] - cube.positions[tri.x]));
+    for (int k = 0; k < 3; ++k)
+      EXPECT_NEAR(glm::dot(cube.normals[tri[k]], face), 1.0f, 1e-5f) << "triangle " << t;
+  }
+}
+
 // Diffuse textures come with the mesh: an OBJ's MTL map and a glTF's external image.
 TEST(MeshLoader, TexturesLoad) {
   for (const char* name : {"spot/spot.obj", "CesiumMan.gltf"}) {
