@@ -34,6 +34,7 @@ find_package(Threads REQUIRED)
 find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(assimp REQUIRED)
+find_package(nlohmann_json REQUIRED)
 # OpenCV is a benchmark peer only; everything builds without it.
 find_package(OpenCV QUIET COMPONENTS core imgproc)
 
@@ -56,18 +57,25 @@ add_library(triview_core STATIC
   host/cl_context.cpp
   host/cl_devices.cpp
   host/cl_error.cpp
+  host/compute_renderer.cpp
   host/demo.cpp
   host/edt.cpp
+  host/framebuffer.cpp
   host/image_io.cpp
   host/kernel_source.cpp
   host/program_cache.cpp
+  host/render_command.cpp
+  host/scene.cpp
+  host/scene_assets.cpp
+  host/tile_binning.cpp
   ${PROJECT_BINARY_DIR}/generated/embedded_kernels.cpp)
 target_include_directories(triview_core PUBLIC
   ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_BINARY_DIR}/generated)
 target_compile_definitions(triview_core PUBLIC
   CL_HPP_ENABLE_EXCEPTIONS CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120)
 target_link_libraries(triview_core PUBLIC OpenCL::OpenCL OpenCL::HeadersCpp OpenImageIO::OpenImageIO
-                                          Threads::Threads glm::glm TinyGLTF::TinyGLTF assimp::assimp)
+                                          Threads::Threads glm::glm TinyGLTF::TinyGLTF assimp::assimp
+                                          nlohmann_json::nlohmann_json)
 
 add_library(triview_bench STATIC bench/bake_bench.cpp bench/bench_stats.cpp bench/edt_bench.cpp)
 target_link_libraries(triview_bench PUBLIC triview_core)

@@ -12,4 +12,8 @@ namespace triview {
 void write_rgb8(const std::filesystem::path& path, int width, int height,
                 const std::vector<std::uint8_t>& rgb);
 
+// The same with an alpha channel.
+void write_rgba8(const std::filesystem::path& path, int width, int height,
+                 const std::vector<std::uint8_t>& rgba);
+
 }  // namespace triview

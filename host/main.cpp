@@ -12,6 +12,7 @@
 #include "host/cl_error.hpp"
 #include "host/demo.hpp"
 #include "host/errors.hpp"
+#include "host/render_command.hpp"
 #include "host/units.hpp"
 #include "version.hpp"
 
@@ -81,6 +82,25 @@ int run(int argc, char** argv) {
       ->capture_default_str();
   bake->add_flag("--cube", bake_command.parameters.cube, "Bake in the paper's cube instead of the tight box");
 
+  CLI::App* render = app.add_subcommand("render", "Render a scene file on the compute path");
+  RenderCommand render_command;
+  std::string render_scene, render_output, render_heat_map;
+  int render_width = 0, render_height = 0;
+  render->add_option("scene", render_scene, "Scene file (.json)")->required();
+  render
+      ->add_option("-o,--output", render_output,
+                   "Image to write: .png (8-bit colour) or .exr (float, all outputs)")
+      ->required();
+  render->add_option("--width", render_width, "Override the camera's width")->check(CLI::Range(1, 16384));
+  render->add_option("--height", render_height, "Override the camera's height")->check(CLI::Range(1, 16384));
+  render->add_option("--repeat", render_command.repeat, "Frames timed for --stats, after one warm-up")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  render->add_flag("--stats", render_command.stats,
+                   "Print pass times, the kernel variant and iteration statistics");
+  render->add_option("--heat-map", render_heat_map,
+                     "Also write the iteration heat map (the paper's figure 12)");
+
   CLI::App* info =
       app.add_subcommand("info", "Describe an impostor file: metadata, silhouette coverage, memory");
   std::string info_file;
@@ -137,6 +157,14 @@ int run(int argc, char** argv) {
         demo_output.c_str(), report.size, report.size, report.max_distance, report.transform_ms,
         cl.info().name.c_str());
     return kExitOk;
+  }
+  if (*render) {
+    render_command.scene = render_scene;
+    render_command.output = render_output;
+    render_command.heat_map = render_heat_map;
+    if (render_width) render_command.width = render_width;
+    if (render_height) render_command.height = render_height;
+    return run_render(cl, render_command);
   }
   if (*bake) {
     bake_command.output = bake_output;

@@ -1,0 +1,241 @@
+#include "host/compute_renderer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+
+#include "host/cl_error.hpp"
+#include "host/errors.hpp"
+#include "host/tile_binning.hpp"
+#include "trace_shared.h"
+
+namespace triview {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+void store_affine(const glm::mat4& m, tv_float out[12]) {
+  for (int r = 0; r < 3; ++r)
+    for (int c = 0; c < 4; ++c) out[4 * r + c] = m[c][r];  // glm is column-major
+}
+
+// The texels of every view as the tracer reads them: near, far, dist outside the silhouette
+// or cyl_front inside it (never both, so one channel serves), cyl_back.
+void append_texels(const Impostor& imp, std::vector<glm::vec4>& texels, std::vector<glm::vec4>& attributes,
+                   TraceImpostor& out) {
+  for (int v = 0; v < 3; ++v) {
+    const ImpostorView& view = imp.views[v];
+    out.texel_offset[v] = tv_int(texels.size());
+    for (std::size_t t = 0; t < view.texels(); ++t) {
+      texels.emplace_back(view.near[t], view.far[t], view.covered(t) ? view.cyl_front[t] : view.dist[t],
+                          view.cyl_back[t]);
+      attributes.emplace_back(view.front.normal[t], 0.0f);
+      attributes.push_back(view.front.albedo[t]);
+      attributes.emplace_back(view.back.normal[t], 0.0f);
+      attributes.push_back(view.back.albedo[t]);
+    }
+  }
+}
+
+}  // namespace
+
+ComputeRenderer::ComputeRenderer(ClContext& cl, const Scene& scene, std::vector<Impostor> impostors)
+    : cl_(cl), scene_(scene), impostors_(std::move(impostors)), outputs_(scene.effects.outputs) {
+  if (impostors_.size() != scene_.objects.size())
+    throw RuntimeError("one impostor per scene object expected");
+  std::vector<TraceImpostor> trace_impostors;
+  std::vector<glm::vec4> texels, attributes;
+  for (const Impostor& imp : impostors_) {
+    TraceImpostor t{};
+    for (int k = 0; k < 3; ++k) {
+      t.box_min[k] = imp.box.min[k];
+      t.box_max[k] = imp.box.max[k];
+      t.cells[k] = tv_int(std::lround(imp.box.extent()[k] / imp.h));
+    }
+    t.h = imp.h;
+    t.bias = imp.parameters.epsilon * imp.h;
+    t.cylinder_radius = imp.parameters.radius * imp.h;
+    append_texels(imp, texels, attributes, t);
+    trace_impostors.push_back(t);
+  }
+  std::vector<TraceInstance> instances;
+  for (std::size_t o = 0; o < scene_.objects.size(); ++o)
+    for (const glm::mat4& to_world : scene_.objects[o].instances) {
+      TraceInstance instance{};
+      store_affine(to_world, instance.to_world);
+      store_affine(glm::inverse(to_world), instance.to_object);
+      const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(to_world)));
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) instance.normal_to_world[3 * r + c] = normal_matrix[c][r];
+      instance.impostor = tv_int(o);
+      instance.id = tv_int(instances.size());
+      instances.push_back(instance);
+      const Bounds& box = impostors_[o].box;
+      std::array<glm::vec3, 8> corners;
+      for (int k = 0; k < 8; ++k)
+        corners[k] =
+            glm::vec3(to_world * glm::vec4(k & 1 ? box.max.x : box.min.x, k & 2 ? box.max.y : box.min.y,
+                                           k & 4 ? box.max.z : box.min.z, 1.0f));
+      instance_corners_.push_back(corners);
+    }
+  instance_count_ = instances.size();
+
+  BuildOptions options;
+  options.define("SHADING", int(scene_.effects.shading))
+      .define("TEXTURE", scene_.effects.texture ? 1 : 0)
+      .define("OUT_DEPTH", outputs_.depth ? 1 : 0)
+      .define("OUT_NORMAL", outputs_.normal ? 1 : 0)
+      .define("OUT_ITERATIONS", outputs_.iterations ? 1 : 0)
+      .define("OUT_INSTANCE", outputs_.instance_id ? 1 : 0);
+  variant_ = options.str();
+  trace_ = cl.kernel("threeview_trace.cl", "threeview_trace", options);
+  try {
+    const cl::Context& context = cl.context();
+    auto upload = [&](const void* data, std::size_t bytes) {
+      return cl::Buffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, std::max<std::size_t>(bytes, 16),
+                        bytes ? const_cast<void*>(data) : nullptr);
+    };
+    impostor_buffer_ = upload(trace_impostors.data(), trace_impostors.size() * sizeof(TraceImpostor));
+    instance_buffer_ = upload(instances.data(), instances.size() * sizeof(TraceInstance));
+    texels_ = upload(texels.data(), texels.size() * sizeof(glm::vec4));
+    attributes_ = upload(attributes.data(), attributes.size() * sizeof(glm::vec4));
+  } catch (const cl::Error& error) {
+    throw RuntimeError("uploading the scene: " + describe(error));
+  }
+}
+
+Framebuffer ComputeRenderer::render(PassTimes* times) {
+  const Camera& camera = scene_.camera;
+  const int width = camera.width, height = camera.height;
+  const std::size_t pixels = std::size_t(width) * height;
+  auto start = Clock::now();
+
+  TraceFrame frame{};
+  const glm::vec3 forward = glm::normalize(camera.target - camera.position);
+  const glm::vec3 right = glm::normalize(glm::cross(forward, camera.up));
+  const glm::vec3 up = glm::cross(right, forward);
+  for (int k = 0; k < 3; ++k) {
+    frame.position[k] = camera.position[k];
+    frame.forward[k] = forward[k];
+    frame.right[k] = right[k];
+    frame.up[k] = up[k];
+    frame.ambient[k] = scene_.effects.ambient[k];
+  }
+  frame.tan_half_fov_y = std::tan(glm::radians(camera.fov_y_deg) / 2);
+  frame.aspect = float(width) / float(height);
+  frame.near_plane = camera.near_plane;
+  frame.far_plane = camera.far_plane;
+  frame.width = width;
+  frame.height = height;
+  frame.light_count = tv_int(scene_.lights.size());
+  for (std::size_t l = 0; l < scene_.lights.size(); ++l)
+    for (int k = 0; k < 3; ++k) {
+      frame.light_direction[l][k] = scene_.lights[l].direction[k];
+      frame.light_color[l][k] = scene_.lights[l].color[k];
+    }
+  for (int k = 0; k < 4; ++k) frame.background[k] = scene_.render.background[k];
+  frame.max_iterations = scene_.render.max_iterations;
+  frame.min_step = scene_.render.min_step;
+  frame.mode = tv_int(scene_.render.mode);
+
+  // Each instance's screen rectangle and nearest possible distance.
+  std::vector<ScreenRect> rects;
+  for (std::size_t i = 0; i < instance_count_; ++i) {
+    float nearest = INFINITY;
+    glm::vec2 lo(INFINITY), hi(-INFINITY);
+    bool behind = false;
+    for (const glm::vec3& corner : instance_corners_[i]) {
+      const glm::vec3 rel = corner - camera.position;
+      const float z = glm::dot(rel, forward);
+      nearest = std::min(nearest, z);
+      if (z <= camera.near_plane) {
+        behind = true;
+        continue;
+      }
+      const glm::vec2 ndc(glm::dot(rel, right) / (z * frame.tan_half_fov_y * frame.aspect),
+                          glm::dot(rel, up) / (z * frame.tan_half_fov_y));
+      lo = glm::min(lo, ndc);
+      hi = glm::max(hi, ndc);
+    }
+    if (nearest > camera.far_plane) continue;
+    ScreenRect r{0, 0, width - 1, height - 1, std::max(0.0f, nearest), std::int32_t(i)};
+    if (!behind) {
+      // Pixel x covers ndc [2x/W - 1, 2(x+1)/W - 1]; a pixel is traced if its centre may hit.
+      const float x0 = (lo.x + 1) * 0.5f * width - 0.5f, x1 = (hi.x + 1) * 0.5f * width - 0.5f;
+      const float y0 = (1 - hi.y) * 0.5f * height - 0.5f, y1 = (1 - lo.y) * 0.5f * height - 0.5f;
+      if (x1 < 0 || y1 < 0 || x0 > width - 1 || y0 > height - 1) continue;
+      r.x0 = std::max(0, int(std::floor(x0)));
+      r.y0 = std::max(0, int(std::floor(y0)));
+      r.x1 = std::min(width - 1, int(std::ceil(x1)));
+      r.y1 = std::min(height - 1, int(std::ceil(y1)));
+    }
+    rects.push_back(r);
+  }
+  const TileBins bins = bin_rects(rects, width, height, 16);
+  frame.tile_size = bins.tile;
+  frame.tiles_x = bins.tiles_x;
+
+  Framebuffer fb;
+  fb.width = width;
+  fb.height = height;
+  fb.outputs = outputs_;
+  fb.color.resize(pixels);
+  try {
+    const cl::Context& context = cl_.context();
+    cl::CommandQueue& queue = cl_.queue();
+    auto upload = [&](const auto& vector) {
+      const std::size_t bytes = vector.size() * sizeof(vector[0]);
+      return cl::Buffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, std::max<std::size_t>(bytes, 16),
+                        bytes ? const_cast<void*>(static_cast<const void*>(vector.data())) : nullptr);
+    };
+    cl::Buffer offsets = upload(bins.offsets), items = upload(bins.items), depths = upload(bins.depths);
+    auto output = [&](bool wanted, std::size_t bytes_per_pixel) {
+      return cl::Buffer(context, CL_MEM_WRITE_ONLY, wanted ? pixels * bytes_per_pixel : 16);
+    };
+    cl::Buffer color = output(true, 16), depth = output(outputs_.depth, 8),
+               normal = output(outputs_.normal, 16), iterations = output(outputs_.iterations, 4),
+               instance = output(outputs_.instance_id, 4);
+    if (times) times->bin_ms = ms_since(start);
+
+    set_args(trace_, frame, impostor_buffer_, instance_buffer_, offsets, items, depths, texels_, attributes_,
+             color, depth, normal, iterations, instance);
+    start = Clock::now();
+    queue.enqueueNDRangeKernel(trace_, cl::NullRange, cl::NDRange(round_up(width, 8), round_up(height, 8)),
+                               cl::NDRange(8, 8));
+    queue.finish();
+    if (times) times->trace_ms = ms_since(start);
+
+    start = Clock::now();
+    queue.enqueueReadBuffer(color, CL_FALSE, 0, pixels * 16, fb.color.data());
+    std::vector<glm::vec2> depth_pairs;
+    std::vector<glm::vec4> normals;
+    if (outputs_.depth) {
+      depth_pairs.resize(pixels);
+      queue.enqueueReadBuffer(depth, CL_FALSE, 0, pixels * 8, depth_pairs.data());
+    }
+    if (outputs_.normal) {
+      normals.resize(pixels);
+      queue.enqueueReadBuffer(normal, CL_FALSE, 0, pixels * 16, normals.data());
+    }
+    if (outputs_.iterations) {
+      fb.iterations.resize(pixels);
+      queue.enqueueReadBuffer(iterations, CL_FALSE, 0, pixels * 4, fb.iterations.data());
+    }
+    if (outputs_.instance_id) {
+      fb.instance_id.resize(pixels);
+      queue.enqueueReadBuffer(instance, CL_FALSE, 0, pixels * 4, fb.instance_id.data());
+    }
+    queue.finish();
+    for (const glm::vec2& d : depth_pairs) fb.depth.push_back(d.x), fb.gl_depth.push_back(d.y);
+    for (const glm::vec4& n : normals) fb.normal.emplace_back(n);
+    if (times) times->read_ms = ms_since(start);
+  } catch (const cl::Error& error) {
+    throw RuntimeError("tracing " + scene_.file.string() + ": " + describe(error));
+  }
+  return fb;
+}
+
+}  // namespace triview

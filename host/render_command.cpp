@@ -1,0 +1,88 @@
+#include "host/render_command.hpp"
+
+#include <algorithm>
+#include <cstdio>
+#include <vector>
+
+#include "host/compute_renderer.hpp"
+#include "host/errors.hpp"
+#include "host/framebuffer.hpp"
+#include "host/image_io.hpp"
+#include "host/scene.hpp"
+#include "host/scene_assets.hpp"
+
+namespace triview {
+namespace {
+
+double median(std::vector<double> values) {
+  std::ranges::sort(values);
+  const std::size_t n = values.size();
+  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
+}
+
+}  // namespace
+
+IterationStats iteration_stats(const Framebuffer& frame) {
+  IterationStats stats;
+  std::vector<int> traced;
+  for (std::size_t i = 0; i < frame.iterations.size(); ++i)
+    if (frame.iterations[i] > 0) {
+      traced.push_back(frame.iterations[i]);
+      stats.hits += frame.instance_id[i] >= 0;
+    }
+  stats.traced = traced.size();
+  if (traced.empty()) return stats;
+  std::ranges::sort(traced);
+  double sum = 0;
+  for (int n : traced) sum += n;
+  stats.average = sum / double(traced.size());
+  stats.min = traced.front();
+  stats.max = traced.back();
+  stats.p90 = traced[std::min(traced.size() - 1, std::size_t(0.9 * double(traced.size())))];
+  return stats;
+}
+
+int run_render(ClContext& cl, const RenderCommand& command) {
+  Scene scene = read_scene(command.scene);
+  if (command.width) scene.camera.width = *command.width;
+  if (command.height) scene.camera.height = *command.height;
+  if (command.stats || !command.heat_map.empty()) {
+    // Statistics and the heat map are read from these two buffers.
+    scene.effects.outputs.iterations = true;
+    scene.effects.outputs.instance_id = true;
+  }
+  std::vector<Impostor> impostors;
+  for (const SceneObject& object : scene.objects) impostors.push_back(object_impostor(cl, object));
+  ComputeRenderer renderer(cl, scene, std::move(impostors));
+
+  std::vector<PassTimes> times;
+  Framebuffer frame;
+  for (int f = 0; f <= (command.stats ? command.repeat : 0); ++f) {
+    PassTimes t;
+    frame = renderer.render(&t);
+    if (f > 0) times.push_back(t);  // frame 0 is the warm-up
+  }
+  write_framebuffer(command.output, frame);
+  if (!command.heat_map.empty())
+    write_rgb8(command.heat_map, frame.width, frame.height,
+               iteration_heat_map(frame, scene.render.max_iterations));
+  std::printf("wrote %s (%dx%d)\n", command.output.c_str(), frame.width, frame.height);
+  if (!command.stats) return kExitOk;
+
+  auto pick = [&](double PassTimes::*field) {
+    std::vector<double> v;
+    for (const PassTimes& t : times) v.push_back(t.*field);
+    return median(v);
+  };
+  const IterationStats s = iteration_stats(frame);
+  std::printf("variant   %s\n", renderer.variant().c_str());
+  std::printf("passes    bin %.3f ms, trace %.3f ms, read %.3f ms (median of %d frames after a warm-up)\n",
+              pick(&PassTimes::bin_ms), pick(&PassTimes::trace_ms), pick(&PassTimes::read_ms),
+              command.repeat);
+  std::printf("pixels    %zu traced, %zu hit\n", s.traced, s.hits);
+  std::printf("iterations  average %.2f  min %d  max %d  90th percentile %d\n", s.average, s.min, s.max,
+              s.p90);
+  return kExitOk;
+}
+
+}  // namespace triview

@@ -1,0 +1,32 @@
+#pragma once
+// `triview render`.
+#include <filesystem>
+#include <optional>
+#include <string>
+
+#include "host/cl_context.hpp"
+
+namespace triview {
+
+struct RenderCommand {
+  std::filesystem::path scene;
+  std::filesystem::path output;
+  std::optional<int> width, height;  // override the camera's
+  int repeat = 1;                    // frames timed for --stats, after one warm-up
+  bool stats = false;
+  std::filesystem::path heat_map;  // empty: none
+};
+
+int run_render(ClContext& cl, const RenderCommand& command);
+
+// Iteration statistics over the pixels whose rays were traced (iterations > 0): the paper's
+// figure 14 columns.
+struct IterationStats {
+  std::size_t traced = 0, hits = 0;
+  double average = 0;
+  int min = 0, max = 0, p90 = 0;
+};
+struct Framebuffer;
+IterationStats iteration_stats(const Framebuffer& frame);
+
+}  // namespace triview

@@ -1,0 +1,322 @@
+#include "host/scene.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "bake/bake.hpp"
+#include "host/errors.hpp"
+#include "trace_shared.h"
+
+namespace triview {
+namespace {
+
+using Json = nlohmann::json;
+
+// A JSON value and where it sits in the file, so every error names the field.
+class Field {
+ public:
+  Field(const Json& value, std::string path, const std::string& file)
+      : value_(value), path_(std::move(path)), file_(file) {}
+
+  [[noreturn]] void fail(const std::string& message) const {
+    throw InputError(file_ + ": " + (path_.empty() ? "" : path_ + ": ") + message);
+  }
+  const Json& json() const { return value_; }
+  const std::string& path() const { return path_; }
+
+  // The object's keys must all be in `allowed`.
+  void expect_object(std::initializer_list<const char*> allowed) const {
+    if (!value_.is_object()) fail("must be an object");
+    std::set<std::string> known(allowed.begin(), allowed.end());
+    for (const auto& item : value_.items())
+      if (!known.contains(item.key())) {
+        std::string list;
+        for (const char* name : allowed) list += (list.empty() ? "" : ", ") + std::string(name);
+        Field(item.value(), join(item.key()), file_).fail("unknown field (known here: " + list + ")");
+      }
+  }
+  bool has(const char* key) const { return value_.contains(key); }
+  Field operator[](const char* key) const { return Field(value_.at(key), join(key), file_); }
+  Field operator[](std::size_t index) const {
+    return Field(value_.at(index), path_ + "[" + std::to_string(index) + "]", file_);
+  }
+
+  double number() const {
+    if (!value_.is_number()) fail("must be a number");
+    const double v = value_.get<double>();
+    if (!std::isfinite(v)) fail("must be finite");
+    return v;
+  }
+  double number_in(double lo, double hi, bool open = false) const {
+    const double v = number();
+    if (open ? !(v > lo && v < hi) : !(v >= lo && v <= hi))
+      fail(std::string("must be in ") + (open ? "(" : "[") + format(lo) + ", " + format(hi) +
+           (open ? ")" : "]") + ", got " + format(v));
+    return v;
+  }
+  int integer_in(long long lo, long long hi) const {
+    if (!value_.is_number_integer()) fail("must be an integer");
+    const long long v = value_.get<long long>();
+    if (v < lo || v > hi)
+      fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+    return int(v);
+  }
+  bool boolean() const {
+    if (!value_.is_boolean()) fail("must be true or false");
+    return value_.get<bool>();
+  }
+  std::string string() const {
+    if (!value_.is_string()) fail("must be a string");
+    return value_.get<std::string>();
+  }
+  template <int N>
+  glm::vec<N, float> vec() const {
+    if (!value_.is_array() || value_.size() != N)
+      fail("must be an array of " + std::to_string(N) + " numbers");
+    glm::vec<N, float> v;
+    for (int i = 0; i < N; ++i) v[i] = float((*this)[std::size_t(i)].number());
+    return v;
+  }
+  std::size_t size() const {
+    if (!value_.is_array()) fail("must be an array");
+    return value_.size();
+  }
+  // One of `choices`, returned as its index.
+  int choice(std::initializer_list<const char*> choices) const {
+    const std::string v = string();
+    int i = 0;
+    std::string list;
+    for (const char* c : choices) {
+      if (v == c) return i;
+      list += (list.empty() ? "" : " | ") + std::string(c);
+      ++i;
+    }
+    fail("must be one of " + list + ", got '" + v + "'");
+  }
+
+ private:
+  std::string join(const std::string& key) const { return path_.empty() ? key : path_ + "." + key; }
+  static std::string format(double v) {
+    std::ostringstream out;
+    out << v;
+    return out.str();
+  }
+  const Json& value_;
+  std::string path_;
+  const std::string& file_;
+};
+
+Camera read_camera(const Field& f) {
+  f.expect_object({"position", "target", "up", "fov_y", "width", "height", "near", "far"});
+  Camera c;
+  if (f.has("position")) c.position = f["position"].vec<3>();
+  if (f.has("target")) c.target = f["target"].vec<3>();
+  if (f.has("up")) c.up = f["up"].vec<3>();
+  if (f.has("fov_y")) c.fov_y_deg = float(f["fov_y"].number_in(0, 180, true));
+  if (f.has("width")) c.width = f["width"].integer_in(1, 16384);
+  if (f.has("height")) c.height = f["height"].integer_in(1, 16384);
+  if (f.has("near")) c.near_plane = float(f["near"].number_in(0, 1e30, true));
+  if (f.has("far")) c.far_plane = float(f["far"].number_in(0, 1e30, true));
+  if (!(c.far_plane > c.near_plane)) f.fail("far must be greater than near");
+  const glm::vec3 forward = c.target - c.position;
+  if (glm::length(forward) == 0) f.fail("position and target must differ");
+  if (glm::length(c.up) == 0 ||
+      glm::length(glm::cross(forward, c.up)) <= 1e-6f * glm::length(forward) * glm::length(c.up))
+    f.fail("up must not be zero or parallel to the view direction");
+  return c;
+}
+
+std::vector<DirectionalLight> read_lights(const Field& f) {
+  std::vector<DirectionalLight> lights;
+  if (f.size() > TRIVIEW_MAX_LIGHTS) f.fail("at most " + std::to_string(TRIVIEW_MAX_LIGHTS) + " lights");
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const Field light = f[i];
+    light.expect_object({"type", "direction", "color"});
+    if (light.has("type")) light["type"].choice({"directional"});
+    DirectionalLight l;
+    if (light.has("direction")) l.direction = light["direction"].vec<3>();
+    if (glm::length(l.direction) == 0) light.fail("direction must not be zero");
+    l.direction = glm::normalize(l.direction);
+    if (light.has("color")) l.color = light["color"].vec<3>();
+    lights.push_back(l);
+  }
+  return lights;
+}
+
+Effects read_effects(const Field& f) {
+  f.expect_object({"shading", "texture", "outputs", "ambient"});
+  Effects e;
+  if (f.has("shading")) e.shading = Shading(f["shading"].choice({"none", "lambert", "phong"}));
+  if (f.has("texture")) e.texture = f["texture"].boolean();
+  if (f.has("ambient")) e.ambient = f["ambient"].vec<3>();
+  if (f.has("outputs")) {
+    const Field outputs = f["outputs"];
+    e.outputs = Outputs{false, false, false, false, false};
+    for (std::size_t i = 0; i < outputs.size(); ++i) {
+      switch (outputs[i].choice({"color", "depth", "normal", "iterations", "instance_id"})) {
+        case 0:
+          e.outputs.color = true;
+          break;
+        case 1:
+          e.outputs.depth = true;
+          break;
+        case 2:
+          e.outputs.normal = true;
+          break;
+        case 3:
+          e.outputs.iterations = true;
+          break;
+        default:
+          e.outputs.instance_id = true;
+          break;
+      }
+    }
+    e.outputs.color = true;  // the picture itself is always made
+  }
+  return e;
+}
+
+Transform read_transform(const Field& f) {
+  f.expect_object({"translate", "rotate_deg", "scale"});
+  Transform t;
+  if (f.has("translate")) t.translate = f["translate"].vec<3>();
+  if (f.has("rotate_deg")) t.rotate_deg = f["rotate_deg"].vec<3>();
+  if (f.has("scale")) {
+    const Field s = f["scale"];
+    t.scale = s.json().is_number() ? glm::vec3(float(s.number())) : s.vec<3>();
+    if (t.scale.x == 0 || t.scale.y == 0 || t.scale.z == 0) s.fail("no component may be zero");
+  }
+  return t;
+}
+
+// Where each instance goes, relative to the object's transform.
+std::vector<glm::vec3> read_instances(const Field& f) {
+  f.expect_object({"grid", "random"});
+  if (f.has("grid") == f.has("random")) f.fail("give exactly one of grid or random");
+  std::vector<glm::vec3> offsets;
+  if (f.has("grid")) {
+    const Field g = f["grid"];
+    g.expect_object({"count", "spacing"});
+    const Field count = g["count"];
+    if (count.size() != 3) count.fail("must be an array of 3 counts");
+    const glm::ivec3 n(count[std::size_t(0)].integer_in(1, 1 << 20),
+                       count[std::size_t(1)].integer_in(1, 1 << 20),
+                       count[std::size_t(2)].integer_in(1, 1 << 20));
+    if (std::int64_t(n.x) * n.y * n.z > (1 << 20)) count.fail("at most 1048576 instances");
+    const glm::vec3 spacing = g.has("spacing") ? g["spacing"].vec<3>() : glm::vec3(2.5f);
+    const glm::vec3 centre = 0.5f * glm::vec3(n - 1) * spacing;
+    for (int z = 0; z < n.z; ++z)
+      for (int y = 0; y < n.y; ++y)
+        for (int x = 0; x < n.x; ++x) offsets.push_back(glm::vec3(x, y, z) * spacing - centre);
+  } else {
+    const Field r = f["random"];
+    r.expect_object({"count", "seed", "min", "max"});
+    const int count = r["count"].integer_in(1, 1 << 20);
+    const unsigned seed = r.has("seed") ? unsigned(r["seed"].integer_in(0, 0xffffffffll)) : 1u;
+    const glm::vec3 lo = r.has("min") ? r["min"].vec<3>() : glm::vec3(-10, 0, -10);
+    const glm::vec3 hi = r.has("max") ? r["max"].vec<3>() : glm::vec3(10, 0, 10);
+    if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) r.fail("min must not exceed max");
+    // A fixed generator and a fixed draw order: the same seed places the same crowd everywhere.
+    std::mt19937 random(seed);
+    auto uniform = [&random](float a, float b) {
+      return a + (b - a) * float(random() >> 8) / float(1 << 24);
+    };
+    for (int i = 0; i < count; ++i) {
+      const float x = uniform(lo.x, hi.x), y = uniform(lo.y, hi.y), z = uniform(lo.z, hi.z);
+      offsets.emplace_back(x, y, z);
+    }
+  }
+  return offsets;
+}
+
+SceneObject read_object(const Field& f, std::size_t index, const std::filesystem::path& base) {
+  f.expect_object({"name", "impostor", "mesh", "bake", "transform", "instances"});
+  SceneObject object;
+  object.name = f.has("name") ? f["name"].string() : "objects[" + std::to_string(index) + "]";
+  if (!f.has("impostor") && !f.has("mesh")) f.fail("needs an impostor file, a mesh, or both");
+  if (f.has("impostor")) object.impostor = base / f["impostor"].string();
+  if (f.has("mesh")) {
+    object.mesh = f["mesh"].string();
+    if (!object.mesh.starts_with("builtin:")) object.mesh = (base / object.mesh).string();
+  }
+  if (f.has("bake")) {
+    const Field b = f["bake"];
+    b.expect_object({"res", "radius", "epsilon", "cube"});
+    if (b.has("res")) object.bake.resolution = b["res"].integer_in(1, 16384);
+    if (b.has("radius")) object.bake.radius = float(b["radius"].number_in(0, 1024));
+    if (b.has("epsilon")) object.bake.epsilon = float(b["epsilon"].number_in(0, 16));
+    if (b.has("cube")) object.bake.cube = b["cube"].boolean();
+  }
+  const glm::mat4 model = f.has("transform") ? read_transform(f["transform"]).matrix() : glm::mat4(1.0f);
+  if (f.has("instances")) {
+    for (const glm::vec3& offset : read_instances(f["instances"]))
+      object.instances.push_back(glm::translate(glm::mat4(1.0f), offset) * model);
+  } else {
+    object.instances.push_back(model);
+  }
+  return object;
+}
+
+RenderSettings read_render(const Field& f) {
+  f.expect_object({"technique", "mode", "max_iterations", "min_step", "background"});
+  RenderSettings r;
+  if (f.has("technique")) f["technique"].choice({"threeview"});
+  if (f.has("mode")) r.mode = TraceMode(f["mode"].choice({"df", "cdf", "cylinder"}));
+  if (f.has("max_iterations")) r.max_iterations = f["max_iterations"].integer_in(1, 1 << 20);
+  if (f.has("min_step")) r.min_step = float(f["min_step"].number_in(0, 1024));
+  if (f.has("background")) r.background = f["background"].vec<4>();
+  return r;
+}
+
+}  // namespace
+
+glm::mat4 Transform::matrix() const {
+  glm::mat4 m = glm::translate(glm::mat4(1.0f), translate);
+  m = glm::rotate(m, glm::radians(rotate_deg.z), glm::vec3(0, 0, 1));
+  m = glm::rotate(m, glm::radians(rotate_deg.y), glm::vec3(0, 1, 0));
+  m = glm::rotate(m, glm::radians(rotate_deg.x), glm::vec3(1, 0, 0));
+  return glm::scale(m, scale);
+}
+
+Scene parse_scene(const std::string& text, const std::filesystem::path& path) {
+  const std::string file = path.string();
+  Json json;
+  try {
+    json = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw InputError(
+        file + ": not valid JSON: " + std::string(e.what()).substr(std::string(e.what()).find(']') + 2));
+  }
+  const Field root(json, "", file);
+  root.expect_object({"camera", "lights", "effects", "objects", "render"});
+  Scene scene;
+  scene.file = path;
+  if (root.has("camera")) scene.camera = read_camera(root["camera"]);
+  if (root.has("lights"))
+    scene.lights = read_lights(root["lights"]);
+  else
+    scene.lights.push_back(DirectionalLight{glm::normalize(glm::vec3(-0.4f, -1.0f, -0.6f)), glm::vec3(1)});
+  if (root.has("effects")) scene.effects = read_effects(root["effects"]);
+  if (!root.has("objects")) root.fail("objects: missing (a scene needs at least one object)");
+  const Field objects = root["objects"];
+  if (objects.size() == 0) objects.fail("needs at least one object");
+  const std::filesystem::path base = path.parent_path();
+  for (std::size_t i = 0; i < objects.size(); ++i) scene.objects.push_back(read_object(objects[i], i, base));
+  if (root.has("render")) scene.render = read_render(root["render"]);
+  return scene;
+}
+
+Scene read_scene(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot read (missing or not readable)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene(text.str(), path);
+}
+
+}  // namespace triview

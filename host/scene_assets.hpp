@@ -1,0 +1,17 @@
+#pragma once
+// The impostor each scene object draws: read from its file, or baked from its mesh and kept
+// in a cache keyed by the mesh's bytes and the bake parameters.
+#include <filesystem>
+
+#include "bake/impostor.hpp"
+#include "host/cl_context.hpp"
+#include "host/scene.hpp"
+
+namespace triview {
+
+// $TRIVIEW_CACHE_DIR, else $XDG_CACHE_HOME/triview, else ~/.cache/triview; "off" disables.
+std::filesystem::path bake_cache_dir();
+
+Impostor object_impostor(ClContext& cl, const SceneObject& object);
+
+}  // namespace triview

@@ -1,0 +1,64 @@
+#ifndef TRIVIEW_TRACE_SHARED_H
+#define TRIVIEW_TRACE_SHARED_H
+/* Shared by kernels/threeview_trace.cl and host/render.cpp: valid OpenCL C 1.2 and C++.
+ * Only 4-byte scalars and arrays of them, so the layout is the same on both sides. */
+#include "bake_shared.h" /* tv_int, tv_float */
+
+#define TRIVIEW_MAX_LIGHTS 4
+#define TRIVIEW_NO_INSTANCE (-1)
+
+/* Safe-step estimates (render.mode). */
+#define TRIVIEW_MODE_DF 0
+#define TRIVIEW_MODE_CDF 1
+#define TRIVIEW_MODE_CYLINDER 2
+
+/* The camera and everything per frame. */
+typedef struct {
+    tv_float position[3];
+    tv_float forward[3]; /* unit vectors */
+    tv_float right[3];
+    tv_float up[3];
+    tv_float tan_half_fov_y;
+    tv_float aspect;
+    tv_float near_plane;
+    tv_float far_plane;
+    tv_int width;
+    tv_int height;
+    tv_int tile_size;
+    tv_int tiles_x;
+    tv_int light_count;
+    tv_float light_direction[TRIVIEW_MAX_LIGHTS][3]; /* unit, pointing from the light */
+    tv_float light_color[TRIVIEW_MAX_LIGHTS][3];
+    tv_float ambient[3];
+    tv_float background[4];
+    tv_int max_iterations;
+    tv_float min_step; /* texels: below this safe step the march goes cell by cell */
+    tv_int mode;
+    tv_int pad;
+} TraceFrame;
+
+/* One impostor as the tracer sees it. Texels of view v start at texel_offset[v] in the
+ * texel buffer (float4: near, far, dist outside the silhouette or cyl_front inside,
+ * cyl_back), attributes at the same offsets (two float4 per side: normal, albedo). */
+typedef struct {
+    tv_float box_min[3];
+    tv_float box_max[3];
+    tv_float h;
+    tv_float bias;            /* epsilon h: widening of the interval tests */
+    tv_float cylinder_radius; /* r h */
+    tv_int cells[3];          /* texels along x, y, z */
+    tv_int texel_offset[3];   /* views along z, x, y */
+    tv_int pad;
+} TraceImpostor;
+
+/* One instance: object-to-world and its inverse (row-major 3x4), which impostor. */
+typedef struct {
+    tv_float to_world[12];
+    tv_float to_object[12];
+    tv_float normal_to_world[9]; /* inverse transpose of the linear part */
+    tv_int impostor;
+    tv_int id;
+    tv_int pad;
+} TraceInstance;
+
+#endif

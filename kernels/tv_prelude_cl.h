@@ -1,0 +1,21 @@
+#ifndef TRIVIEW_TV_PRELUDE_CL_H
+#define TRIVIEW_TV_PRELUDE_CL_H
+/* The OpenCL C side of the small language the shared trace headers are written in; the
+ * GLSL side defines the same names (vec3, ivec3, TV_* ...). */
+typedef float2 vec2;
+typedef float3 vec3;
+typedef float4 vec4;
+typedef int3 ivec3;
+#define TV_INLINE inline
+#define TV_VEC2(a, b) ((float2)((a), (b)))
+#define TV_VEC3(a, b, c) ((float3)((a), (b), (c)))
+#define TV_VEC4(a, b, c, d) ((float4)((a), (b), (c), (d)))
+#define TV_IVEC3(a, b, c) ((int3)((a), (b), (c)))
+#define TV_ABS(x) fabs(x)
+#define TV_FLOAT(x) ((float)(x))
+#define TV_FLOOR_INT(x) ((int)floor(x))
+#define TV_STRUCT_BEGIN(name) typedef struct {
+#define TV_STRUCT_END(name) } name;
+/* A large finite number: GLSL has no portable infinity. */
+#define TV_FAR 3.0e38f
+#endif
