@@ -28,9 +28,11 @@ TV_STRUCT_BEGIN(TvMarch)
 TV_STRUCT_END(TvMarch)
 
 /* The interval of t in which o + t d lies in [lo, hi] along one axis, intersected into
- * [t0, t1]. Exact for d == 0 and -0 (no division), and for rays in a face plane. */
+ * range; empty (x > y) when lo > hi. Exact for d == 0 and -0 (no division), and for rays in
+ * a face plane. */
 TV_INLINE vec2 tv_slab(float o, float d, float lo, float hi, vec2 range)
 {
+    if (lo > hi) return TV_VEC2(1.0f, 0.0f); /* an empty texel: nothing to enter */
     if (d == 0.0f) {
         if (o < lo || o > hi) return TV_VEC2(1.0f, 0.0f); /* empty */
         return range;
