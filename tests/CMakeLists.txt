@@ -9,6 +9,7 @@ add_executable(triview_tests
   test_edt_threads.cpp
   test_kernel_source.cpp
   test_program_cache.cpp
+  test_scene.cpp
   test_trace.cpp
   test_main.cpp)
 target_link_libraries(triview_tests PRIVATE triview_core GTest::gtest)

@@ -1,0 +1,185 @@
+// Scene files: every field read, every bad field named; `triview render` from the outside.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "host/errors.hpp"
+#include "host/scene.hpp"
+#include "tests/test_support.hpp"
+
+namespace triview::test {
+namespace {
+
+Scene parse(const std::string& json) { return parse_scene(json, "/scenes/test.json"); }
+
+// The error a bad scene raises.
+std::string error_of(const std::string& json) {
+  try {
+    parse(json);
+  } catch (const InputError& e) {
+    return e.what();
+  }
+  return "(no error)";
+}
+
+const char* kMinimal = R"({"objects": [{"mesh": "builtin:torus"}]})";
+
+TEST(Scene, DefaultsForAMinimalScene) {
+  const Scene scene = parse(kMinimal);
+  EXPECT_EQ(scene.camera.width, 512);
+  EXPECT_EQ(scene.lights.size(), 1u);
+  EXPECT_EQ(scene.effects.shading, Shading::lambert);
+  EXPECT_TRUE(scene.effects.outputs.color);
+  EXPECT_FALSE(scene.effects.outputs.depth);
+  EXPECT_EQ(scene.render.mode, TraceMode::cylinder);
+  EXPECT_EQ(scene.render.max_iterations, 256);
+  ASSERT_EQ(scene.objects.size(), 1u);
+  EXPECT_EQ(scene.objects[0].mesh, "builtin:torus");
+  EXPECT_EQ(scene.objects[0].instances.size(), 1u);
+}
+
+TEST(Scene, EveryField) {
+  const Scene scene = parse(R"({
+    "camera": {"position": [1, 2, 3], "target": [0, 1, 0], "up": [0, 1, 0], "fov_y": 30,
+               "width": 320, "height": 200, "near": 0.5, "far": 50},
+    "lights": [{"type": "directional", "direction": [0, -2, 0], "color": [0.5, 0.5, 1]}],
+    "effects": {"shading": "phong", "texture": false, "outputs": ["depth", "iterations"], "ambient": [0, 0, 0]},
+    "objects": [{"name": "bunny", "impostor": "bunny.exr", "mesh": "models/bunny.obj",
+                 "bake": {"res": 128, "radius": 10, "epsilon": 0.01, "cube": true},
+                 "transform": {"translate": [1, 0, 0], "rotate_deg": [0, 90, 0], "scale": 2},
+                 "instances": {"grid": {"count": [3, 1, 2], "spacing": [2, 2, 2]}}},
+                {"mesh": "builtin:tree", "instances": {"random": {"count": 5, "seed": 7, "min": [-1, 0, -1], "max": [1, 0, 1]}}}],
+    "render": {"technique": "threeview", "mode": "df", "max_iterations": 64, "min_step": 0.5,
+               "background": [0.1, 0.2, 0.3, 1]}
+  })");
+  EXPECT_EQ(scene.camera.height, 200);
+  EXPECT_FLOAT_EQ(scene.camera.fov_y_deg, 30);
+  EXPECT_FLOAT_EQ(scene.lights[0].direction.y, -1);  // normalized
+  EXPECT_EQ(scene.effects.shading, Shading::phong);
+  EXPECT_FALSE(scene.effects.texture);
+  EXPECT_TRUE(scene.effects.outputs.depth && scene.effects.outputs.iterations && scene.effects.outputs.color);
+  EXPECT_FALSE(scene.effects.outputs.normal);
+  EXPECT_EQ(scene.objects[0].impostor, std::filesystem::path("/scenes/bunny.exr"));  // relative to the scene
+  EXPECT_EQ(scene.objects[0].mesh, "/scenes/models/bunny.obj");
+  EXPECT_EQ(scene.objects[0].bake.resolution, 128);
+  EXPECT_TRUE(scene.objects[0].bake.cube);
+  EXPECT_EQ(scene.objects[0].instances.size(), 6u);
+  EXPECT_EQ(scene.objects[1].instances.size(), 5u);
+  EXPECT_EQ(scene.render.mode, TraceMode::df);
+  EXPECT_FLOAT_EQ(scene.render.min_step, 0.5f);
+  // Scale 2 and a grid offset: the first instance's origin sits at translate + offset.
+  const glm::vec4 origin = scene.objects[0].instances[0] * glm::vec4(0, 0, 0, 1);
+  EXPECT_FLOAT_EQ(origin.x, 1 - 2);
+  EXPECT_FLOAT_EQ(origin.z, -1);
+}
+
+TEST(Scene, RandomPlacementIsSeeded) {
+  const char* json =
+      R"({"objects": [{"mesh": "builtin:sphere", "instances": {"random": {"count": 20, "seed": 3}}}]})";
+  EXPECT_EQ(parse(json).objects[0].instances, parse(json).objects[0].instances);
+}
+
+TEST(Scene, BadFieldsAreNamed) {
+  const std::pair<std::string, std::string> cases[] = {
+      {"{", "not valid JSON"},
+      {"[]", "must be an object"},
+      {"{}", "objects: missing"},
+      {R"({"objects": []})", "objects: needs at least one object"},
+      {R"({"objects": [{}]})", "objects[0]: needs an impostor file, a mesh, or both"},
+      {R"({"objects": [{"mesh": 3}]})", "objects[0].mesh: must be a string"},
+      {R"({"camera": {"fov_y": 190}, "objects": [{"mesh": "x"}]})",
+       "camera.fov_y: must be in (0, 180), got 190"},
+      {R"({"camera": {"width": 0}, "objects": [{"mesh": "x"}]})",
+       "camera.width: must be in [1, 16384], got 0"},
+      {R"({"camera": {"position": [1, 2]}, "objects": [{"mesh": "x"}]})",
+       "camera.position: must be an array of 3"},
+      {R"({"camera": {"position": [0, 0, 0], "target": [0, 0, 0]}, "objects": [{"mesh": "x"}]})",
+       "camera: position and target must differ"},
+      {R"({"camera": {"near": 2, "far": 1}, "objects": [{"mesh": "x"}]})",
+       "camera: far must be greater than near"},
+      {R"({"camara": {}, "objects": [{"mesh": "x"}]})", "camara: unknown field"},
+      {R"({"effects": {"shading": "toon"}, "objects": [{"mesh": "x"}]})",
+       "effects.shading: must be one of none | lambert | phong, got 'toon'"},
+      {R"({"effects": {"outputs": ["colour"]}, "objects": [{"mesh": "x"}]})",
+       "effects.outputs[0]: must be one of"},
+      {R"({"lights": [{"direction": [0, 0, 0]}], "objects": [{"mesh": "x"}]})",
+       "lights[0]: direction must not be zero"},
+      {R"({"render": {"mode": "sphere"}, "objects": [{"mesh": "x"}]})",
+       "render.mode: must be one of df | cdf | cylinder"},
+      {R"({"render": {"technique": "billboard"}, "objects": [{"mesh": "x"}]})",
+       "render.technique: must be one of"},
+      {R"({"render": {"max_iterations": 1.5}, "objects": [{"mesh": "x"}]})",
+       "render.max_iterations: must be an integer"},
+      {R"({"objects": [{"mesh": "x", "transform": {"scale": [1, 0, 1]}}]})",
+       "objects[0].transform.scale: no component may be zero"},
+      {R"({"objects": [{"mesh": "x", "instances": {}}]})",
+       "objects[0].instances: give exactly one of grid or random"},
+      {R"({"objects": [{"mesh": "x", "instances": {"random": {"count": 0}}}]})",
+       "objects[0].instances.random.count: must be in [1, 1048576], got 0"},
+      {R"({"objects": [{"mesh": "x", "bake": {"res": 0}}]})",
+       "objects[0].bake.res: must be in [1, 16384], got 0"},
+  };
+  for (const auto& [json, expected] : cases) {
+    const std::string error = error_of(json);
+    EXPECT_TRUE(contains(error, "/scenes/test.json: ")) << error;
+    EXPECT_TRUE(contains(error, expected)) << json << "\n  gave: " << error;
+  }
+}
+
+TEST(RenderCli, WritesPngAndExrWithTheRequestedOutputs) {
+  const std::string dir = temp_dir("render-cli");
+  write_file(dir + "/scene.json", R"({
+    "camera": {"position": [2, 1.5, 2.5], "target": [0, 0, 0], "width": 48, "height": 32},
+    "effects": {"outputs": ["color", "depth", "normal", "iterations", "instance_id"]},
+    "objects": [{"mesh": "builtin:interlocked_tori", "bake": {"res": 48}}]
+  })");
+  const std::string cache = "TRIVIEW_CACHE_DIR=" + dir + "/cache";
+  Process p = run_triview("render " + dir + "/scene.json -o " + dir +
+                              "/out.png --stats --repeat 2 --heat-map " + dir + "/heat.png",
+                          cache);
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  for (const char* line : {"variant", "-DOUT_NORMAL=1", "passes", "traced", "iterations  average"})
+    EXPECT_TRUE(contains(p.output, line)) << line << " in " << p.output;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/heat.png"));
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir + "/cache"), {}), 1)
+      << "the bake is cached";
+  p = run_triview("render " + dir + "/scene.json -o " + dir + "/out.exr --width 20 --height 10", cache);
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_TRUE(contains(p.output, "(20x10)")) << p.output;
+  const Process info = run_command("oiiotool --info -v " + dir + "/out.exr");
+  for (const char* channel : {"Z", "gl_depth", "N.X", "iterations", "instance_id"})
+    EXPECT_TRUE(contains(info.output, channel)) << channel << " in " << info.output;
+}
+
+TEST(RenderCli, SameBytesWithOneAndTwoThreads) {
+  const std::string dir = temp_dir("render-threads");
+  write_file(dir + "/scene.json", R"({
+    "camera": {"position": [2, 1.5, 2.5], "target": [0, 0, 0], "width": 64, "height": 64},
+    "effects": {"outputs": ["color", "depth", "normal", "iterations", "instance_id"]},
+    "objects": [{"mesh": "builtin:tree", "bake": {"res": 48}, "instances": {"grid": {"count": [2, 1, 2]}}}]
+  })");
+  for (int threads = 1; threads <= 2; ++threads) {
+    const Process p =
+        run_triview("render " + dir + "/scene.json -o " + dir + "/t" + std::to_string(threads) + ".exr",
+                    "TRIVIEW_CACHE_DIR=off POCL_MAX_PTHREAD_COUNT=" + std::to_string(threads));
+    ASSERT_EQ(p.exit_code, 0) << p.output;
+  }
+  EXPECT_EQ(read_file(dir + "/t1.exr"), read_file(dir + "/t2.exr"));
+}
+
+TEST(RenderCli, BadScenesExitTwoAndWriteNothing) {
+  const std::string dir = temp_dir("render-bad");
+  write_file(dir + "/bad.json", R"({"objects": [{"mesh": "builtin:torus"}], "render": {"mode": "warp"}})");
+  write_file(dir + "/missing_mesh.json", R"({"objects": [{"mesh": "nowhere.obj"}]})");
+  write_file(dir + "/missing_impostor.json", R"({"objects": [{"impostor": "nowhere.exr"}]})");
+  for (const std::string scene : {"bad.json", "missing_mesh.json", "missing_impostor.json", "absent.json"}) {
+    const Process p =
+        run_triview("render " + dir + "/" + scene + " -o " + dir + "/out.png", "TRIVIEW_CACHE_DIR=off");
+    EXPECT_EQ(p.exit_code, 2) << scene << ": " << p.output;
+    EXPECT_EQ(std::count(p.output.begin(), p.output.end(), '\n'), 1) << scene << ": " << p.output;
+    EXPECT_FALSE(std::filesystem::exists(dir + "/out.png")) << scene;
+  }
+}
+
+}  // namespace
+}  // namespace triview::test
