@@ -1,25 +1,23 @@
 #pragma once
-// `triview demo`: the built-in default job. For now a signed distance field of a built-in
-// shape, computed with the OpenCL distance transform and written as a picture.
+// `triview demo`: the built-in default job, a scene of the project's own meshes as 3-view
+// impostors, traced on the compute path. It grows into the default crowd as crowds land.
 #include <filesystem>
 
 #include "host/cl_context.hpp"
-#include "host/edt.hpp"
+#include "host/scene.hpp"
 
 namespace triview {
 
-// The front silhouette of two tori that interlock at right angles (the 3-view paper's
-// figure 8a): a ring with a bar through it, centred in a size x size mask.
-Mask interlocked_tori_silhouette(int size);
+// The interlocked tori (figure 8a), the tree (8c) and the aircraft (6), side by side, lit.
+Scene demo_scene(int size);
 
 struct DemoReport {
   int size = 0;
-  double transform_ms = 0;  // both distance transforms, upload and read-back included
-  double max_distance = 0;  // largest unsigned distance in the picture, in pixels
+  double bake_ms = 0;   // baking (or reading from the cache) the three impostors
+  double trace_ms = 0;  // the trace kernel
+  std::string device;
 };
 
-// Computes the signed distance field (outside: distance to the shape; inside: distance to the
-// background) and writes it to `output` as a colour picture with iso-distance bands.
 DemoReport run_demo(ClContext& cl, int size, const std::filesystem::path& output);
 
 }  // namespace triview

@@ -11,6 +11,7 @@
 #include "host/cl_devices.hpp"
 #include "host/cl_error.hpp"
 #include "host/demo.hpp"
+#include "host/edt.hpp"
 #include "host/errors.hpp"
 #include "host/render_command.hpp"
 #include "host/units.hpp"
@@ -59,7 +60,8 @@ int run(int argc, char** argv) {
 
   CLI::App* devices = app.add_subcommand("devices", "List OpenCL platforms and devices with their limits");
 
-  CLI::App* demo = app.add_subcommand("demo", "Render the built-in default scene to a picture");
+  CLI::App* demo =
+      app.add_subcommand("demo", "Render the built-in default scene (3-view impostors) to a picture");
   std::string demo_output = "triview-demo.png";
   int demo_size = 512;
   demo->add_option("-o,--output", demo_output, "Output image (png, exr, tif, jpg)")->capture_default_str();
@@ -152,10 +154,10 @@ int run(int argc, char** argv) {
   if (*demo) {
     const DemoReport report = run_demo(cl, demo_size, demo_output);
     std::printf(
-        "wrote %s: signed distance field of the built-in interlocked tori, %dx%d, max distance %.1f px, "
-        "two exact transforms in %.1f ms on %s\n",
-        demo_output.c_str(), report.size, report.size, report.max_distance, report.transform_ms,
-        cl.info().name.c_str());
+        "wrote %s: the built-in interlocked tori, tree and aircraft as 3-view impostors, %dx%d; "
+        "bake %.0f ms (cached after the first run), trace %.1f ms on %s\n",
+        demo_output.c_str(), report.size, report.size, report.bake_ms, report.trace_ms,
+        report.device.c_str());
     return kExitOk;
   }
   if (*render) {
