@@ -37,6 +37,7 @@ find_package(assimp REQUIRED)
 find_package(nlohmann_json REQUIRED)
 # OpenCV is a benchmark peer only; everything builds without it.
 find_package(OpenCV QUIET COMPONENTS core imgproc)
+find_package(embree 3 QUIET)
 
 include(cmake/EmbedKernels.cmake)
 file(GLOB TRIVIEW_KERNEL_FILES CONFIGURE_DEPENDS
@@ -77,7 +78,7 @@ target_link_libraries(triview_core PUBLIC OpenCL::OpenCL OpenCL::HeadersCpp Open
                                           Threads::Threads glm::glm TinyGLTF::TinyGLTF assimp::assimp
                                           nlohmann_json::nlohmann_json)
 
-add_library(triview_bench STATIC bench/bake_bench.cpp bench/bench_stats.cpp bench/edt_bench.cpp)
+add_library(triview_bench STATIC bench/bake_bench.cpp bench/bench_stats.cpp bench/edt_bench.cpp bench/trace_bench.cpp)
 target_link_libraries(triview_bench PUBLIC triview_core)
 if(OpenCV_FOUND)
   target_compile_definitions(triview_bench PRIVATE TRIVIEW_HAVE_OPENCV)
@@ -85,6 +86,14 @@ if(OpenCV_FOUND)
   message(STATUS "OpenCV ${OpenCV_VERSION} found: `triview bench edt` compares against it")
 else()
   message(STATUS "OpenCV not found: `triview bench edt` will run without its peer")
+endif()
+
+if(embree_FOUND)
+  target_compile_definitions(triview_bench PRIVATE TRIVIEW_HAVE_EMBREE)
+  target_link_libraries(triview_bench PRIVATE embree)
+  message(STATUS "Embree ${embree_VERSION} found: `triview bench trace` compares against it")
+else()
+  message(STATUS "Embree not found: `triview bench trace` will run without its peer")
 endif()
 
 add_executable(triview host/main.cpp)

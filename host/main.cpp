@@ -7,6 +7,7 @@
 #include "bake/commands.hpp"
 #include "bench/bake_bench.hpp"
 #include "bench/edt_bench.hpp"
+#include "bench/trace_bench.hpp"
 #include "host/cl_context.hpp"
 #include "host/cl_devices.hpp"
 #include "host/cl_error.hpp"
@@ -134,6 +135,23 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1, 1000));
   bench_bake->add_option("--csv", bake_csv, "Also write the results as CSV to this file");
 
+  CLI::App* bench_trace =
+      bench->add_subcommand("trace", "The tracer by impostor resolution and mode, beside Embree on the mesh");
+  bench::TraceBenchOptions trace_options;
+  std::vector<std::string> trace_meshes;
+  std::string trace_csv;
+  bench_trace->add_option("--mesh", trace_meshes, "Meshes to trace (default the shared bunny and F-16)");
+  bench_trace->add_option("--res", trace_options.resolutions, "Impostor resolutions")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_trace->add_option("--size", trace_options.size, "Frame width and height")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_trace->add_option("--repeat", trace_options.repeats, "Timed frames per case (after one warm-up)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  bench_trace->add_option("--csv", trace_csv, "Also write the results as CSV to this file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -176,6 +194,11 @@ int run(int argc, char** argv) {
     bake_options.mesh = bake_mesh;
     bake_options.csv = bake_csv;
     return bench::run_bake_bench(cl, bake_options, std::cout);
+  }
+  if (*bench_trace) {
+    for (const std::string& mesh : trace_meshes) trace_options.meshes.emplace_back(mesh);
+    trace_options.csv = trace_csv;
+    return bench::run_trace_bench(cl, trace_options, std::cout);
   }
   if (*bench_edt) {
     edt_options.csv = edt_csv;

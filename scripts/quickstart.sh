@@ -14,7 +14,7 @@ packages=(
   cmake ninja-build g++ pkg-config
   pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers clinfo
   libopenimageio-dev libcli11-dev libgtest-dev libglm-dev libtinygltf-dev libstb-dev nlohmann-json3-dev libassimp-dev
-  libopencv-dev # benchmark peer only
+  libopencv-dev libembree-dev # benchmark peers only
 )
 
 missing=()

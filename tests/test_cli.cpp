@@ -106,5 +106,18 @@ TEST(Cli, BenchEdtWritesCsv) {
   EXPECT_GE(rows, 2);
 }
 
+TEST(Cli, BenchTraceWritesCsv) {
+  const std::string dir = temp_dir("bench-trace");
+  write_file(dir + "/tet.obj", "v 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nf 1 3 2\nf 1 2 4\nf 1 4 3\nf 2 3 4\n");
+  const Process p = run_triview("bench trace --mesh " + dir +
+                                "/tet.obj --res 16 --size 24 --repeat 1 --csv " + dir + "/trace.csv");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  for (const char* row : {"tet.obj                 16 df", "cylinder", "embree"})
+    EXPECT_TRUE(contains(p.output, row)) << row << " in " << p.output;
+  const std::string csv = read_file(dir + "/trace.csv");
+  EXPECT_EQ(csv.rfind("case,impl,median_ms,iterations_avg,iterations_p90", 0), 0u) << csv;
+  EXPECT_TRUE(contains(csv, "threeview_cylinder")) << csv;
+}
+
 }  // namespace
 }  // namespace triview::test

@@ -1,0 +1,214 @@
+#include "bench/trace_bench.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <map>
+#include <thread>
+
+#include "bake/bake.hpp"
+#include "bake/mesh_loader.hpp"
+#include "bench/bench_stats.hpp"
+#include "host/compute_renderer.hpp"
+#include "host/errors.hpp"
+#include "host/render_command.hpp"
+
+#ifdef TRIVIEW_HAVE_EMBREE
+#include <embree3/rtcore.h>
+#endif
+
+namespace triview::bench {
+namespace {
+
+// Figure 14 of the paper, cylinder mode: average and 90th-percentile iterations.
+const std::map<std::string, std::pair<double, int>> kPaperCylinder = {{"stanford-bunny.obj", {13.38, 29}},
+                                                                      {"f16.obj", {5.54, 10}}};
+
+// The same framing for every model: from above and to the side, the bounds filling the view.
+Camera bench_camera(const Bounds& bounds, int size) {
+  Camera camera;
+  const glm::vec3 centre = 0.5f * (bounds.min + bounds.max);
+  const float radius = 0.5f * glm::length(bounds.extent());
+  camera.target = centre;
+  camera.position = centre + 2.6f * radius * glm::normalize(glm::vec3(1.0f, 0.6f, 1.2f));
+  camera.fov_y_deg = 40;
+  camera.width = camera.height = size;
+  camera.near_plane = 1e-3f * radius;
+  camera.far_plane = 100 * radius;
+  return camera;
+}
+
+#ifdef TRIVIEW_HAVE_EMBREE
+// Embree casting one primary ray per pixel at the mesh, on every core; returns hit pixels.
+class EmbreePeer {
+ public:
+  explicit EmbreePeer(const Mesh& mesh) {
+    device_ = rtcNewDevice(nullptr);
+    scene_ = rtcNewScene(device_);
+    RTCGeometry geometry = rtcNewGeometry(device_, RTC_GEOMETRY_TYPE_TRIANGLE);
+    auto* vertices = static_cast<float*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_VERTEX, 0, RTC_FORMAT_FLOAT3, 3 * sizeof(float), mesh.vertex_count()));
+    for (std::size_t v = 0; v < mesh.vertex_count(); ++v)
+      for (int k = 0; k < 3; ++k) vertices[3 * v + k] = mesh.positions[v][k];
+    auto* indices = static_cast<unsigned*>(rtcSetNewGeometryBuffer(
+        geometry, RTC_BUFFER_TYPE_INDEX, 0, RTC_FORMAT_UINT3, 3 * sizeof(unsigned), mesh.triangle_count()));
+    for (std::size_t t = 0; t < mesh.triangle_count(); ++t)
+      for (int k = 0; k < 3; ++k) indices[3 * t + k] = mesh.triangles[t][k];
+    rtcCommitGeometry(geometry);
+    rtcAttachGeometry(scene_, geometry);
+    rtcReleaseGeometry(geometry);
+    rtcCommitScene(scene_);
+  }
+  ~EmbreePeer() {
+    rtcReleaseScene(scene_);
+    rtcReleaseDevice(device_);
+  }
+  EmbreePeer(const EmbreePeer&) = delete;
+  EmbreePeer& operator=(const EmbreePeer&) = delete;
+
+  std::vector<std::uint8_t> cast(const Camera& camera) const {
+    const glm::vec3 forward = glm::normalize(camera.target - camera.position);
+    const glm::vec3 right = glm::normalize(glm::cross(forward, camera.up)), up = glm::cross(right, forward);
+    const float tan_half = std::tan(glm::radians(camera.fov_y_deg) / 2),
+                aspect = float(camera.width) / camera.height;
+    std::vector<std::uint8_t> hits(std::size_t(camera.width) * camera.height);
+    const unsigned workers = std::max(1u, std::thread::hardware_concurrency());
+    std::vector<std::thread> threads;
+    for (unsigned w = 0; w < workers; ++w)
+      threads.emplace_back([&, w] {
+        RTCIntersectContext context;
+        rtcInitIntersectContext(&context);
+        for (int y = int(w); y < camera.height; y += int(workers))
+          for (int x = 0; x < camera.width; ++x) {
+            const float u = (2.0f * (x + 0.5f) / camera.width - 1.0f) * tan_half * aspect;
+            const float v = (1.0f - 2.0f * (y + 0.5f) / camera.height) * tan_half;
+            const glm::vec3 d = glm::normalize(forward + u * right + v * up);
+            RTCRayHit ray{};
+            ray.ray.org_x = camera.position.x, ray.ray.org_y = camera.position.y,
+            ray.ray.org_z = camera.position.z;
+            ray.ray.dir_x = d.x, ray.ray.dir_y = d.y, ray.ray.dir_z = d.z;
+            ray.ray.tnear = camera.near_plane;
+            ray.ray.tfar = camera.far_plane;
+            ray.ray.mask = 0xffffffffu;
+            ray.hit.geomID = RTC_INVALID_GEOMETRY_ID;
+            rtcIntersect1(scene_, &context, &ray);
+            hits[std::size_t(y) * camera.width + x] = ray.hit.geomID != RTC_INVALID_GEOMETRY_ID;
+          }
+      });
+    for (std::thread& t : threads) t.join();
+    return hits;
+  }
+
+ private:
+  RTCDevice device_;
+  RTCScene scene_;
+};
+#endif
+
+}  // namespace
+
+int run_trace_bench(ClContext& cl, const TraceBenchOptions& options, std::ostream& out) {
+  std::vector<std::filesystem::path> meshes = options.meshes;
+  if (meshes.empty()) {
+    for (const char* name : {"stanford-bunny.obj", "f16.obj"}) {
+      const std::filesystem::path file = std::filesystem::path("../shared/models") / name;
+      if (std::filesystem::exists(file))
+        meshes.push_back(file);
+      else
+        out << file.string() << " is absent: skipped (give meshes with --mesh)\n";
+    }
+  }
+  if (meshes.empty()) throw InputError("no meshes to trace: give one with --mesh");
+#ifndef TRIVIEW_HAVE_EMBREE
+  out << "Embree is missing from this build (install libembree-dev and reconfigure): no peer column\n";
+#endif
+  CsvTable csv({"case", "impl", "median_ms", "iterations_avg", "iterations_p90", "iterations_max",
+                "hit_pixels", "silhouette_iou_vs_mesh"});
+  char line[320];
+  std::snprintf(line, sizeof line, "%-20s %5s %-9s %10s %8s %6s %6s %8s %9s\n", "model", "res", "mode", "ms",
+                "avg", "p90", "max", "vs_mesh", "iou");
+  out << "device: " << cl.info().name << ", frame " << options.size << "x" << options.size << "\n" << line;
+  for (const std::filesystem::path& file : meshes) {
+    const Mesh mesh = load_mesh(file);
+    const std::string model = file.filename().string();
+    const Camera camera = bench_camera(bounds_of(mesh), options.size);
+    double peer_ms = 0;
+    std::vector<std::uint8_t> peer_hits;
+#ifdef TRIVIEW_HAVE_EMBREE
+    const EmbreePeer peer(mesh);
+    peer_ms = time_runs(options.repeats, [&] { peer_hits = peer.cast(camera); }).median_ms;
+    std::snprintf(line, sizeof line, "%-20s %5s %-9s %10.3f %8s %6s %6s %8s %9s\n", model.c_str(), "-",
+                  "embree", peer_ms, "-", "-", "-", "1.00x", "-");
+    out << line << std::flush;
+    csv.add_row({model, "embree_mesh", format_ms(peer_ms), "", "", "", "", ""});
+#endif
+    for (int res : options.resolutions) {
+      BakeParameters parameters;
+      parameters.resolution = res;
+      Scene scene;
+      scene.file = file;
+      scene.camera = camera;
+      scene.effects.outputs = Outputs{true, false, false, true, true};
+      scene.objects.resize(1);
+      scene.objects[0].name = model;
+      scene.objects[0].instances.push_back(glm::mat4(1.0f));
+      const Impostor impostor = bake_impostor(cl, mesh, parameters);
+      for (TraceMode mode : {TraceMode::df, TraceMode::cdf, TraceMode::cylinder}) {
+        scene.render.mode = mode;
+        ComputeRenderer renderer(cl, scene, {impostor});
+        Framebuffer frame;
+        std::vector<double> trace_ms;
+        for (int f = 0; f <= options.repeats; ++f) {
+          PassTimes times;
+          frame = renderer.render(&times);
+          if (f > 0) trace_ms.push_back(times.trace_ms);
+        }
+        std::ranges::sort(trace_ms);
+        const double ms = trace_ms[trace_ms.size() / 2];
+        const IterationStats s = iteration_stats(frame);
+        std::string iou = "-", ratio = "-";
+        if (!peer_hits.empty()) {
+          std::size_t both = 0, either = 0;
+          for (std::size_t i = 0; i < peer_hits.size(); ++i) {
+            const bool ours = frame.instance_id[i] >= 0;
+            both += ours && peer_hits[i];
+            either += ours || peer_hits[i];
+          }
+          char text[32];
+          std::snprintf(text, sizeof text, "%.4f", either ? double(both) / double(either) : 1.0);
+          iou = text;
+          std::snprintf(text, sizeof text, "%.2fx", ms / peer_ms);
+          ratio = text;
+        }
+        const char* mode_name = mode == TraceMode::df ? "df" : mode == TraceMode::cdf ? "cdf" : "cylinder";
+        std::snprintf(line, sizeof line, "%-20s %5d %-9s %10.3f %8.2f %6d %6d %8s %9s\n", model.c_str(), res,
+                      mode_name, ms, s.average, s.p90, s.max, ratio.c_str(), iou.c_str());
+        out << line << std::flush;
+        csv.add_row({model + "_" + std::to_string(res), std::string("threeview_") + mode_name, format_ms(ms),
+                     std::to_string(s.average), std::to_string(s.p90), std::to_string(s.max),
+                     std::to_string(s.hits), iou});
+        const auto paper = kPaperCylinder.find(model);
+        if (mode == TraceMode::cylinder && res == 256 && paper != kPaperCylinder.end()) {
+          std::snprintf(line, sizeof line,
+                        "  paper figure 14 (cylinder): average %.2f, p90 %d; here %.2f, %d: %s\n",
+                        paper->second.first, paper->second.second, s.average, s.p90,
+                        s.average <= paper->second.first && s.p90 <= paper->second.second ? "target met"
+                                                                                          : "target NOT met");
+          out << line;
+        }
+      }
+    }
+  }
+  out << "ms: trace kernel, median of " << options.repeats
+      << " frames after a warm-up; vs_mesh: time over Embree's for the same rays (all cores); iou: hit "
+         "pixels "
+         "against the mesh's\n";
+  if (!options.csv.empty()) {
+    csv.write(options.csv);
+    out << "wrote " << options.csv.string() << "\n";
+  }
+  return 0;
+}
+
+}  // namespace triview::bench
