@@ -7,15 +7,12 @@
 
 #include "bake/bake.hpp"
 #include "bake/impostor_file.hpp"
-#include "bake/mesh_loader.hpp"
 #include "bake/procedural.hpp"
 #include "host/errors.hpp"
 #include "host/units.hpp"
 
 namespace triview {
 namespace {
-
-constexpr std::string_view kBuiltinPrefix = "builtin:";
 
 double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
@@ -30,9 +27,7 @@ int run_bake(ClContext& cl, const BakeCommand& command) {
   check_bake_parameters(command.parameters);
 
   const auto start = std::chrono::steady_clock::now();
-  const bool builtin = command.input.starts_with(kBuiltinPrefix);
-  const Mesh mesh =
-      builtin ? procedural_mesh(command.input.substr(kBuiltinPrefix.size())) : load_mesh(command.input);
+  const Mesh mesh = load_mesh_or_builtin(command.input);
   const double load_s = seconds_since(start);
 
   const bool show_progress = ::isatty(STDERR_FILENO);

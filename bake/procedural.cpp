@@ -4,6 +4,7 @@
 #include <functional>
 #include <glm/gtc/constants.hpp>
 
+#include "bake/mesh_loader.hpp"
 #include "host/errors.hpp"
 
 namespace triview {
@@ -139,6 +140,10 @@ const std::vector<std::string>& procedural_names() {
   static const std::vector<std::string> names = {
       "sphere", "torus", "interlocked_tori", "truncated_sphere", "thin_plate", "aircraft", "tree"};
   return names;
+}
+
+Mesh load_mesh_or_builtin(const std::string& source) {
+  return is_builtin(source) ? procedural_mesh(source.substr(kBuiltinPrefix.size())) : load_mesh(source);
 }
 
 Mesh procedural_mesh(const std::string& name) {

@@ -9,6 +9,7 @@
 #include <sstream>
 
 #include "bake/bake.hpp"
+#include "bake/procedural.hpp"
 #include "host/errors.hpp"
 #include "trace_shared.h"
 
@@ -157,25 +158,11 @@ Effects read_effects(const Field& f) {
   if (f.has("outputs")) {
     const Field outputs = f["outputs"];
     e.outputs = Outputs{false, false, false, false, false};
-    for (std::size_t i = 0; i < outputs.size(); ++i) {
-      switch (outputs[i].choice({"color", "depth", "normal", "iterations", "instance_id"})) {
-        case 0:
-          e.outputs.color = true;
-          break;
-        case 1:
-          e.outputs.depth = true;
-          break;
-        case 2:
-          e.outputs.normal = true;
-          break;
-        case 3:
-          e.outputs.iterations = true;
-          break;
-        default:
-          e.outputs.instance_id = true;
-          break;
-      }
-    }
+    // In the order of the names below.
+    bool Outputs::*const fields[] = {&Outputs::color, &Outputs::depth, &Outputs::normal, &Outputs::iterations,
+                                     &Outputs::instance_id};
+    for (std::size_t i = 0; i < outputs.size(); ++i)
+      e.outputs.*fields[outputs[i].choice({"color", "depth", "normal", "iterations", "instance_id"})] = true;
     e.outputs.color = true;  // the picture itself is always made
   }
   return e;
@@ -242,7 +229,7 @@ SceneObject read_object(const Field& f, std::size_t index, const std::filesystem
   if (f.has("impostor")) object.impostor = base / f["impostor"].string();
   if (f.has("mesh")) {
     object.mesh = f["mesh"].string();
-    if (!object.mesh.starts_with("builtin:")) object.mesh = (base / object.mesh).string();
+    if (!is_builtin(object.mesh)) object.mesh = (base / object.mesh).string();
   }
   if (f.has("bake")) {
     const Field b = f["bake"];

@@ -7,7 +7,6 @@
 
 #include "bake/bake.hpp"
 #include "bake/impostor_file.hpp"
-#include "bake/mesh_loader.hpp"
 #include "bake/procedural.hpp"
 #include "host/errors.hpp"
 #include "host/program_cache.hpp"
@@ -27,7 +26,7 @@ std::filesystem::path bake_cache_dir() {
 Impostor object_impostor(ClContext& cl, const SceneObject& object) {
   if (!object.impostor.empty()) return read_impostor(object.impostor);
 
-  const bool builtin = object.mesh.starts_with("builtin:");
+  const bool builtin = is_builtin(object.mesh);
   std::string key_text = builtin ? object.mesh : std::string();
   if (!builtin) {
     std::ifstream in(object.mesh, std::ios::binary);
@@ -51,7 +50,7 @@ Impostor object_impostor(ClContext& cl, const SceneObject& object) {
       // A damaged cache entry is rebuilt below.
     }
   }
-  const Mesh mesh = builtin ? procedural_mesh(object.mesh.substr(8)) : load_mesh(object.mesh);
+  const Mesh mesh = load_mesh_or_builtin(object.mesh);
   Impostor impostor = bake_impostor(cl, mesh, object.bake);
   if (!cached.empty()) {
     std::error_code error;
