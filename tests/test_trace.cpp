@@ -367,6 +367,27 @@ TEST(Trace, InstancesNearestWinsAndIdsAreRight) {
   EXPECT_EQ(fb.instance_id[24 * 96 + 96 / 2 + 96 / 8], 1);  // right sphere
 }
 
+TEST(Trace, OnlyTheEffectsAskedFor) {
+  const Impostor& imp = baked("torus");
+  Scene scene = one_object_scene({1.5f, 1.5f, 2}, glm::vec3(0), 32, 32);
+  scene.effects.shading = Shading::none;
+  scene.effects.texture = false;
+  scene.effects.outputs = Outputs{true, false, false, false, false};
+  ComputeRenderer renderer(context(), scene, {imp});
+  EXPECT_TRUE(contains(renderer.variant(), "-DSHADING=0")) << renderer.variant();
+  EXPECT_TRUE(contains(renderer.variant(), "-DTEXTURE=0")) << renderer.variant();
+  EXPECT_TRUE(contains(renderer.variant(), "-DOUT_DEPTH=0")) << renderer.variant();
+  const Framebuffer fb = renderer.render();
+  EXPECT_TRUE(fb.depth.empty() && fb.normal.empty() && fb.iterations.empty() && fb.instance_id.empty());
+  int hits = 0;
+  for (const glm::vec4& c : fb.color)
+    if (c.a == 1) {
+      ++hits;
+      ASSERT_EQ(c, glm::vec4(0.8f, 0.8f, 0.8f, 1)) << "unlit, untextured: the uniform grey";
+    }
+  EXPECT_GT(hits, 50);
+}
+
 TEST(Trace, SameBytesEveryRun) {
   const Impostor& imp = baked("interlocked_tori");
   const Scene scene = one_object_scene({2, 1.5f, 2.5f}, glm::vec3(0), 64, 64);
