@@ -17,6 +17,15 @@ double ms_since(Clock::time_point start) {
   return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
 }
 
+// A read-only device copy of `data`. An empty vector still gets a (small, unread) buffer, since
+// every kernel argument must be one.
+template <class T>
+cl::Buffer upload(const cl::Context& context, const std::vector<T>& data) {
+  if (data.empty()) return cl::Buffer(context, CL_MEM_READ_ONLY, 16);
+  return cl::Buffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, data.size() * sizeof(T),
+                    const_cast<T*>(data.data()));
+}
+
 void store_affine(const glm::mat4& m, tv_float out[12]) {
   for (int r = 0; r < 3; ++r)
     for (int c = 0; c < 4; ++c) out[4 * r + c] = m[c][r];  // glm is column-major
@@ -94,14 +103,10 @@ ComputeRenderer::ComputeRenderer(ClContext& cl, const Scene& scene, std::vector<
   trace_ = cl.kernel("threeview_trace.cl", "threeview_trace", options);
   try {
     const cl::Context& context = cl.context();
-    auto upload = [&](const void* data, std::size_t bytes) {
-      return cl::Buffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, std::max<std::size_t>(bytes, 16),
-                        bytes ? const_cast<void*>(data) : nullptr);
-    };
-    impostor_buffer_ = upload(trace_impostors.data(), trace_impostors.size() * sizeof(TraceImpostor));
-    instance_buffer_ = upload(instances.data(), instances.size() * sizeof(TraceInstance));
-    texels_ = upload(texels.data(), texels.size() * sizeof(glm::vec4));
-    attributes_ = upload(attributes.data(), attributes.size() * sizeof(glm::vec4));
+    impostor_buffer_ = upload(context, trace_impostors);
+    instance_buffer_ = upload(context, instances);
+    texels_ = upload(context, texels);
+    attributes_ = upload(context, attributes);
   } catch (const cl::Error& error) {
     throw RuntimeError("uploading the scene: " + describe(error));
   }
@@ -186,12 +191,8 @@ Framebuffer ComputeRenderer::render(PassTimes* times) {
   try {
     const cl::Context& context = cl_.context();
     cl::CommandQueue& queue = cl_.queue();
-    auto upload = [&](const auto& vector) {
-      const std::size_t bytes = vector.size() * sizeof(vector[0]);
-      return cl::Buffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, std::max<std::size_t>(bytes, 16),
-                        bytes ? const_cast<void*>(static_cast<const void*>(vector.data())) : nullptr);
-    };
-    cl::Buffer offsets = upload(bins.offsets), items = upload(bins.items), depths = upload(bins.depths);
+    cl::Buffer offsets = upload(context, bins.offsets), items = upload(context, bins.items),
+               depths = upload(context, bins.depths);
     auto output = [&](bool wanted, std::size_t bytes_per_pixel) {
       return cl::Buffer(context, CL_MEM_WRITE_ONLY, wanted ? pixels * bytes_per_pixel : 16);
     };
