@@ -7,6 +7,7 @@
 #include "host/cl_error.hpp"
 #include "host/errors.hpp"
 #include "host/tile_binning.hpp"
+#include "host/units.hpp"
 #include "trace_shared.h"
 
 namespace triview {
@@ -116,6 +117,15 @@ Framebuffer ComputeRenderer::render(PassTimes* times) {
   const Camera& camera = scene_.camera;
   const int width = camera.width, height = camera.height;
   const std::size_t pixels = std::size_t(width) * height;
+  // Colour, then depth pair, normal, iterations, instance id as asked; device and host both.
+  const std::uint64_t bytes_per_pixel = 16 + (outputs_.depth ? 8 : 0) + (outputs_.normal ? 16 : 0) +
+                                        (outputs_.iterations ? 4 : 0) + (outputs_.instance_id ? 4 : 0);
+  if (pixels * bytes_per_pixel > cl_.info().max_allocation ||
+      2 * pixels * bytes_per_pixel > cl_.info().global_memory)
+    throw InputError(scene_.file.string() + ": camera " + std::to_string(width) + "x" +
+                     std::to_string(height) + ": the frame needs " + mebibytes(2 * pixels * bytes_per_pixel) +
+                     ", device '" + cl_.info().name + "' has " + mebibytes(cl_.info().global_memory) + " (" +
+                     mebibytes(cl_.info().max_allocation) + " per buffer)");
   auto start = Clock::now();
 
   TraceFrame frame{};

@@ -172,7 +172,12 @@ TEST(RenderCli, BadScenesExitTwoAndWriteNothing) {
   write_file(dir + "/bad.json", R"({"objects": [{"mesh": "builtin:torus"}], "render": {"mode": "warp"}})");
   write_file(dir + "/missing_mesh.json", R"({"objects": [{"mesh": "nowhere.obj"}]})");
   write_file(dir + "/missing_impostor.json", R"({"objects": [{"impostor": "nowhere.exr"}]})");
-  for (const std::string scene : {"bad.json", "missing_mesh.json", "missing_impostor.json", "absent.json"}) {
+  // 16384 x 16384 with every output: 14 GiB on the device and as much on the host.
+  write_file(dir + "/huge.json", R"({"camera": {"width": 16384, "height": 16384},
+    "effects": {"outputs": ["color", "depth", "normal", "iterations", "instance_id"]},
+    "objects": [{"mesh": "builtin:sphere", "bake": {"res": 16}}]})");
+  for (const std::string scene :
+       {"bad.json", "missing_mesh.json", "missing_impostor.json", "absent.json", "huge.json"}) {
     const Process p =
         run_triview("render " + dir + "/" + scene + " -o " + dir + "/out.png", "TRIVIEW_CACHE_DIR=off");
     EXPECT_EQ(p.exit_code, 2) << scene << ": " << p.output;
