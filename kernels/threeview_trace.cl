@@ -33,6 +33,7 @@
     tv_texels[((view) == 0 ? tv_offsets.x : (view) == 1 ? tv_offsets.y : tv_offsets.z) + \
               (j) * ((view) == 0 ? tv_widths.x : (view) == 1 ? tv_widths.y : tv_widths.z) + (i)]
 #include "threeview_step.h"
+#include "shading.h"
 
 inline float3 load3(const float* v) { return (float3)(v[0], v[1], v[2]); }
 
@@ -135,17 +136,10 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
 #else
         float3 lit = albedo * load3(frame.ambient);
         const float3 to_eye = -dir;
-        /* Two-sided: a normal facing away from the eye is flipped, as a raster path culls nothing. */
-        const float3 n = dot(best_normal, to_eye) < 0.0f ? -best_normal : best_normal;
-        for (int l = 0; l < frame.light_count; ++l) {
-            const float3 to_light = -load3(frame.light_direction[l]);
-            const float3 light = load3(frame.light_color[l]);
-            lit += albedo * light * fmax(dot(n, to_light), 0.0f);
-#if SHADING == 2
-            const float3 halfway = normalize(to_light + to_eye);
-            lit += 0.25f * light * pow(fmax(dot(n, halfway), 0.0f), 32.0f);
-#endif
-        }
+        const float3 n = tv_facing(best_normal, to_eye);
+        for (int l = 0; l < frame.light_count; ++l)
+            lit += tv_light_term(albedo, n, to_eye, -load3(frame.light_direction[l]), load3(frame.light_color[l]),
+                                 SHADING == 2);
 #endif
         color = (float4)(lit, 1.0f);
     }
@@ -154,8 +148,7 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
     /* Linear: distance along the camera axis; GL: window depth in [0, 1] for near/far. */
     const float n_plane = frame.near_plane, f_plane = frame.far_plane;
     const float z_eye = best_instance >= 0 ? best_t * dot(dir, forward) : f_plane;
-    const float z_clamped = clamp(z_eye, n_plane, f_plane);
-    const float gl_depth = (f_plane * (z_clamped - n_plane)) / (z_clamped * (f_plane - n_plane));
+    const float gl_depth = tv_gl_depth(z_eye, n_plane, f_plane);
     out_depth[pixel] = (float2)(z_eye, best_instance >= 0 ? gl_depth : 1.0f);
 #endif
 #if OUT_NORMAL
