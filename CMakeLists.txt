@@ -41,7 +41,8 @@ find_package(embree 3 QUIET)
 
 include(cmake/EmbedKernels.cmake)
 file(GLOB TRIVIEW_KERNEL_FILES CONFIGURE_DEPENDS
-     ${PROJECT_SOURCE_DIR}/kernels/*.cl ${PROJECT_SOURCE_DIR}/kernels/*.h)
+     ${PROJECT_SOURCE_DIR}/kernels/*.cl ${PROJECT_SOURCE_DIR}/kernels/*.h
+     ${PROJECT_SOURCE_DIR}/kernels/*.glsl)
 triview_embed_kernels(${PROJECT_BINARY_DIR}/generated/embedded_kernels.cpp ${TRIVIEW_KERNEL_FILES})
 
 configure_file(host/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.hpp @ONLY)
@@ -69,6 +70,7 @@ add_library(triview_core STATIC
   host/scene.cpp
   host/scene_assets.cpp
   host/tile_binning.cpp
+  host/trace_packing.cpp
   ${PROJECT_BINARY_DIR}/generated/embedded_kernels.cpp)
 target_include_directories(triview_core PUBLIC
   ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_BINARY_DIR}/generated)
@@ -96,8 +98,23 @@ else()
   message(STATUS "Embree not found: `triview bench trace` will run without its peer")
 endif()
 
+# The GL display layer and raster path. EGL and OSMesa are opened at run time (only their
+# headers are needed here); GLFW, for `triview view`, is linked when found.
+find_package(glfw3 3.3 QUIET)
+add_library(triview_display STATIC
+  display/frame_target.cpp
+  display/gl_api.cpp
+  display/gl_context.cpp
+  display/gl_objects.cpp
+  display/presenter.cpp
+  display/gl_render_command.cpp
+  display/raster_frame.cpp
+  display/raster_geometry.cpp
+  display/raster_threeview.cpp)
+target_link_libraries(triview_display PUBLIC triview_core ${CMAKE_DL_LIBS})
+
 add_executable(triview host/main.cpp)
-target_link_libraries(triview PRIVATE triview_core triview_bench CLI11::CLI11)
+target_link_libraries(triview PRIVATE triview_core triview_display triview_bench CLI11::CLI11)
 
 if(TRIVIEW_BUILD_TESTS)
   enable_testing()

@@ -8,6 +8,7 @@
 #include "bench/bake_bench.hpp"
 #include "bench/edt_bench.hpp"
 #include "bench/trace_bench.hpp"
+#include "display/gl_render_command.hpp"
 #include "host/cl_context.hpp"
 #include "host/cl_devices.hpp"
 #include "host/cl_error.hpp"
@@ -103,6 +104,17 @@ int run(int argc, char** argv) {
                    "Print pass times, the kernel variant and iteration statistics");
   render->add_option("--heat-map", render_heat_map,
                      "Also write the iteration heat map (the paper's figure 12)");
+  std::string render_path = "compute", gl_backend = "auto";
+  GlRenderOptions gl_render;
+  render->add_option("--path", render_path, "compute (OpenCL) or raster (OpenGL)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"compute", "raster"}));
+  render->add_flag("--present", gl_render.present,
+                   "Route the frame through the GL display layer (texture, full-screen pass, read back)");
+  app.add_option("--gl", gl_backend,
+                 "GL context: auto (EGL, then OSMesa), egl or osmesa; default $TRIVIEW_GL")
+      ->envname("TRIVIEW_GL")
+      ->capture_default_str();
 
   CLI::App* info =
       app.add_subcommand("info", "Describe an impostor file: metadata, silhouette coverage, memory");
@@ -184,6 +196,9 @@ int run(int argc, char** argv) {
     render_command.heat_map = render_heat_map;
     if (render_width) render_command.width = render_width;
     if (render_height) render_command.height = render_height;
+    gl_render.raster = render_path == "raster";
+    gl_render.backend = parse_gl_backend(gl_backend);
+    if (gl_render.raster || gl_render.present) return run_render_gl(cl, render_command, gl_render);
     return run_render(cl, render_command);
   }
   if (*bake) {

@@ -1,0 +1,102 @@
+#include "display/raster_geometry.hpp"
+
+#include <chrono>
+
+#include "display/raster_frame.hpp"
+#include "host/errors.hpp"
+
+namespace triview {
+namespace {
+
+struct MeshVertex {  // kernels/raster_mesh.vert.glsl
+  float position[3];
+  float normal[3];
+  float uv[2];
+  float albedo[4];
+};
+
+GlTexture upload_texture(const Texture& texture) {
+  GlTexture t = make_texture(GL_RGBA32F, texture.width, texture.height);
+  gl::glPixelStorei(GL_UNPACK_ALIGNMENT, 1);
+  gl::glTextureSubImage2D(t.get(), 0, 0, 0, texture.width, texture.height, GL_RGBA, GL_FLOAT,
+                          texture.texels.data());
+  // Bilinear and repeating, as Texture::sample and the bake read it; rows top first there
+  // and in GL alike, so v needs no flip.
+  gl::glTextureParameteri(t.get(), GL_TEXTURE_MIN_FILTER, GL_LINEAR);
+  gl::glTextureParameteri(t.get(), GL_TEXTURE_MAG_FILTER, GL_LINEAR);
+  gl::glTextureParameteri(t.get(), GL_TEXTURE_WRAP_S, GL_REPEAT);
+  gl::glTextureParameteri(t.get(), GL_TEXTURE_WRAP_T, GL_REPEAT);
+  return t;
+}
+
+}  // namespace
+
+RasterGeometry::RasterGeometry(const Scene& scene, const std::vector<Mesh>& meshes)
+    : scene_(scene),
+      program_(make_program("raster_mesh.vert.glsl", "raster_mesh.frag.glsl", raster_defines(scene))),
+      empty_(make_vertex_array()),
+      target_(scene.camera.width, scene.camera.height) {
+  if (meshes.size() != scene.objects.size()) throw RuntimeError("one mesh per scene object expected");
+  std::vector<MeshVertex> vertices;
+  int instances_so_far = 0;
+  for (std::size_t o = 0; o < meshes.size(); ++o) {
+    const Mesh& mesh = meshes[o];
+    first_instance_.push_back(instances_so_far);
+    instances_so_far += int(scene.objects[o].instances.size());
+    const int texture_base = int(textures_.size());
+    for (const Texture& texture : mesh.textures) textures_.push_back(upload_texture(texture));
+    // Triangles grouped by material, so each batch binds one texture.
+    for (std::size_t m = 0; m < mesh.materials.size(); ++m) {
+      Batch batch{int(o), int(vertices.size()), 0,
+                  mesh.materials[m].texture >= 0 ? texture_base + mesh.materials[m].texture : -1};
+      for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
+        if (mesh.triangle_material[t] != int(m)) continue;
+        for (int k = 0; k < 3; ++k) {
+          const unsigned v = mesh.triangles[t][k];
+          const glm::vec4 color = mesh.materials[m].base_color * mesh.colors[v];
+          vertices.push_back(MeshVertex{{mesh.positions[v].x, mesh.positions[v].y, mesh.positions[v].z},
+                                        {mesh.normals[v].x, mesh.normals[v].y, mesh.normals[v].z},
+                                        {mesh.uvs[v].x, mesh.uvs[v].y},
+                                        {color.r, color.g, color.b, color.a}});
+        }
+      }
+      batch.vertex_count = int(vertices.size()) - batch.first_vertex;
+      if (batch.vertex_count) batches_.push_back(batch);
+    }
+  }
+  Texture white;
+  white.width = white.height = 1;
+  white.texels = {glm::vec4(1)};
+  textures_.push_back(upload_texture(white));
+  vertices_ = make_buffer(vertices.data(), vertices.size() * sizeof(MeshVertex));
+  const std::vector<TraceInstance> instances = scene_instances(scene);
+  instances_ = make_buffer(instances.data(), instances.size() * sizeof(TraceInstance));
+  set_frame_uniforms(program_.get(), scene_);
+  gl::check_errors("uploading meshes to GL");
+}
+
+Framebuffer RasterGeometry::render(double* draw_ms) {
+  const auto start = std::chrono::steady_clock::now();
+  target_.bind_and_clear(scene_.render.background, scene_.camera.far_plane);
+  gl::glEnable(GL_DEPTH_TEST);
+  gl::glDepthFunc(GL_LESS);
+  gl::glDisable(GL_CULL_FACE);  // two-sided, as the impostors' attributes are
+  gl::glUseProgram(program_.get());
+  gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, instances_.get());
+  gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, vertices_.get());
+  gl::glBindVertexArray(empty_.get());
+  const GLint first_instance = gl::glGetUniformLocation(program_.get(), "first_instance");
+  for (const Batch& batch : batches_) {
+    gl::glProgramUniform1i(program_.get(), first_instance, first_instance_[batch.object]);
+    gl::glBindTextureUnit(0, textures_[batch.texture >= 0 ? batch.texture : textures_.size() - 1].get());
+    gl::glDrawArraysInstanced(GL_TRIANGLES, batch.first_vertex, batch.vertex_count,
+                              GLsizei(scene_.objects[batch.object].instances.size()));
+  }
+  gl::glFinish();
+  gl::check_errors("drawing meshes");
+  if (draw_ms)
+    *draw_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return target_.read(scene_.effects.outputs);
+}
+
+}  // namespace triview

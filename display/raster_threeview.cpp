@@ -1,0 +1,57 @@
+#include "display/raster_threeview.hpp"
+
+#include <chrono>
+
+#include "display/raster_frame.hpp"
+#include "host/errors.hpp"
+#include "host/trace_packing.hpp"
+
+namespace triview {
+
+RasterThreeView::RasterThreeView(const Scene& scene, const std::vector<Impostor>& impostors)
+    : scene_(scene),
+      program_(
+          make_program("raster_threeview.vert.glsl", "raster_threeview.frag.glsl", raster_defines(scene))),
+      empty_(make_vertex_array()),
+      target_(scene.camera.width, scene.camera.height) {
+  if (impostors.size() != scene.objects.size()) throw RuntimeError("one impostor per scene object expected");
+  std::vector<glm::vec4> texels, attributes;
+  std::vector<TraceImpostor> packed;
+  for (const Impostor& imp : impostors) packed.push_back(pack_impostor(imp, texels, attributes));
+  const std::vector<TraceInstance> instances = scene_instances(scene);
+  instance_count_ = int(instances.size());
+  texels_ = make_buffer(texels.data(), texels.size() * sizeof(glm::vec4));
+  attributes_ = make_buffer(attributes.data(), attributes.size() * sizeof(glm::vec4));
+  instances_ = make_buffer(instances.data(), instances.size() * sizeof(TraceInstance));
+  impostors_ = make_buffer(packed.data(), packed.size() * sizeof(TraceImpostor));
+  set_frame_uniforms(program_.get(), scene_);
+  gl::check_errors("uploading the scene to GL");
+}
+
+Framebuffer RasterThreeView::render(double* draw_ms) {
+  const auto start = std::chrono::steady_clock::now();
+  target_.bind_and_clear(scene_.render.background, scene_.camera.far_plane);
+  gl::glEnable(GL_DEPTH_TEST);
+  gl::glDepthFunc(GL_LESS);
+  // Back faces only (see raster_threeview.vert.glsl); no near/far clipping of the proxy, as
+  // the compute path clips rays to the near plane only and clamps depth at far.
+  gl::glEnable(GL_CULL_FACE);
+  gl::glCullFace(GL_FRONT);
+  gl::glEnable(GL_DEPTH_CLAMP);
+  gl::glUseProgram(program_.get());
+  gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, texels_.get());
+  gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, attributes_.get());
+  gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, instances_.get());
+  gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, impostors_.get());
+  gl::glBindVertexArray(empty_.get());
+  gl::glDrawArraysInstanced(GL_TRIANGLES, 0, 36, instance_count_);
+  gl::glFinish();
+  gl::glDisable(GL_DEPTH_CLAMP);
+  gl::glDisable(GL_CULL_FACE);
+  gl::check_errors("drawing 3-view impostors");
+  if (draw_ms)
+    *draw_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  return target_.read(scene_.effects.outputs);
+}
+
+}  // namespace triview

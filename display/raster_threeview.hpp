@@ -1,0 +1,32 @@
+#pragma once
+// The raster path's 3-view impostors: every instance's box drawn as a proxy cube in one
+// instanced call, each fragment tracing kernels/threeview_step.h in GLSL and writing
+// gl_FragDepth, into the Framebuffer the compute path fills.
+#include <vector>
+
+#include "bake/impostor.hpp"
+#include "display/frame_target.hpp"
+#include "display/gl_objects.hpp"
+#include "host/framebuffer.hpp"
+#include "host/scene.hpp"
+
+namespace triview {
+
+class RasterThreeView {
+ public:
+  // `impostors[i]` draws scene.objects[i]. Needs a current GL context. InputError naming
+  // render.technique for a technique other than threeview.
+  RasterThreeView(const Scene& scene, const std::vector<Impostor>& impostors);
+  // One frame; `draw_ms` (if given) gets the time from the first draw to the finished frame.
+  Framebuffer render(double* draw_ms = nullptr);
+
+ private:
+  Scene scene_;
+  GlProgram program_;
+  GlBuffer texels_, attributes_, instances_, impostors_;
+  GlVertexArray empty_;
+  FrameTarget target_;
+  int instance_count_ = 0;
+};
+
+}  // namespace triview

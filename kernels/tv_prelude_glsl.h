@@ -1,0 +1,17 @@
+#ifndef TRIVIEW_TV_PRELUDE_GLSL_H
+#define TRIVIEW_TV_PRELUDE_GLSL_H
+/* The GLSL side of the small language the shared trace headers are written in (the OpenCL C
+ * side is tv_prelude_cl.h): the same names, mapped to GLSL 4.50 types and constructors. */
+#define TV_INLINE
+#define TV_VEC2(a, b) vec2((a), (b))
+#define TV_VEC3(a, b, c) vec3((a), (b), (c))
+#define TV_VEC4(a, b, c, d) vec4((a), (b), (c), (d))
+#define TV_IVEC3(a, b, c) ivec3((a), (b), (c))
+#define TV_ABS(x) abs(x)
+#define TV_FLOAT(x) float(x)
+#define TV_FLOOR_INT(x) int(floor(x))
+#define TV_STRUCT_BEGIN(name) struct name {
+#define TV_STRUCT_END(name) };
+/* A large finite number: GLSL has no portable infinity. */
+#define TV_FAR 3.0e38
+#endif
