@@ -62,6 +62,7 @@ add_library(triview_core STATIC
   host/compute_renderer.cpp
   host/demo.cpp
   host/edt.cpp
+  host/frame_compare.cpp
   host/framebuffer.cpp
   host/image_io.cpp
   host/kernel_source.cpp
@@ -102,6 +103,7 @@ endif()
 # headers are needed here); GLFW, for `triview view`, is linked when found.
 find_package(glfw3 3.3 QUIET)
 add_library(triview_display STATIC
+  display/compare_command.cpp
   display/frame_target.cpp
   display/gl_api.cpp
   display/gl_context.cpp

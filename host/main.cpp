@@ -8,6 +8,7 @@
 #include "bench/bake_bench.hpp"
 #include "bench/edt_bench.hpp"
 #include "bench/trace_bench.hpp"
+#include "display/compare_command.hpp"
 #include "display/gl_render_command.hpp"
 #include "host/cl_context.hpp"
 #include "host/cl_devices.hpp"
@@ -116,6 +117,16 @@ int run(int argc, char** argv) {
       ->envname("TRIVIEW_GL")
       ->capture_default_str();
 
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Render a scene on the compute path, the raster path and as geometry; compare the images");
+  CompareCommand compare_command;
+  std::string compare_scene, compare_dir = compare_command.output_dir.string();
+  compare->add_option("scene", compare_scene, "Scene file (.json); every object needs a mesh")->required();
+  compare->add_option("-o,--output", compare_dir, "Directory for the images")->capture_default_str();
+  compare->add_option("--repeat", compare_command.repeat, "Timed frames per path, after one warm-up")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+
   CLI::App* info =
       app.add_subcommand("info", "Describe an impostor file: metadata, silhouette coverage, memory");
   std::string info_file;
@@ -200,6 +211,12 @@ int run(int argc, char** argv) {
     gl_render.backend = parse_gl_backend(gl_backend);
     if (gl_render.raster || gl_render.present) return run_render_gl(cl, render_command, gl_render);
     return run_render(cl, render_command);
+  }
+  if (*compare) {
+    compare_command.scene = compare_scene;
+    compare_command.output_dir = compare_dir;
+    compare_command.backend = parse_gl_backend(gl_backend);
+    return run_compare(cl, compare_command, std::cout);
   }
   if (*bake) {
     bake_command.output = bake_output;
