@@ -69,6 +69,10 @@ using OSMesaGetProcAddressFn = void* (*)(const char*);
 OSMesaGetProcAddressFn osmesa_get_proc = nullptr;
 void* osmesa_lookup(const char* name) { return osmesa_get_proc(name); }
 
+// Function pointers belong to the library that gave them: the table is refilled whenever a
+// context of another backend is made current.
+const GlContext* table_owner = nullptr;
+
 bool has_extension(const char* list, const char* name) {
   if (!list) return false;
   const std::size_t n = std::strlen(name);
@@ -86,6 +90,7 @@ struct GlContext::Handles {
   OSMesaContext osmesa = nullptr;
   OSMesaMakeCurrentFn osmesa_make_current = nullptr;
   OSMesaDestroyContextFn osmesa_destroy = nullptr;
+  gl::ProcLookup lookup = nullptr;
   std::vector<unsigned char> osmesa_buffer = std::vector<unsigned char>(4);  // 1x1: FBOs do the work
 };
 
@@ -163,7 +168,8 @@ std::string create_egl(GlContext::Handles& out) {
         reasons += (reasons.empty() ? "" : "; ") + std::string("device ") + std::to_string(d) + ": " + why;
       }
   }
-  if (reasons.empty()) reasons = "neither the surfaceless platform nor EGL devices are offered";
+  if (reasons.empty())
+    reasons = "no EGL vendor offers the surfaceless platform or devices (Debian: libegl-mesa0 for Mesa)";
   throw RuntimeError("EGL: " + reasons);
 }
 
@@ -210,6 +216,8 @@ GlContext::GlContext(GlBackend backend) : handles_(std::make_unique<Handles>()) 
     try {
       backend_ = create(*handles_);
       gl::load_functions(lookup);
+      table_owner = this;
+      handles_->lookup = lookup;
       description_ = gl::describe_current_context();
       return true;
     } catch (const RuntimeError& error) {
@@ -223,6 +231,7 @@ GlContext::GlContext(GlBackend backend) : handles_(std::make_unique<Handles>()) 
 }
 
 GlContext::~GlContext() {
+  if (table_owner == this) table_owner = nullptr;
   if (handles_->egl) {
     handles_->egl->MakeCurrent(handles_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     handles_->egl->DestroyContext(handles_->display, handles_->context);
@@ -232,10 +241,17 @@ GlContext::~GlContext() {
 }
 
 void GlContext::make_current() {
-  if (handles_->egl)
+  if (handles_->egl) {
+    // Release first: EGL skips a make-current of the context it thinks is current, while an
+    // OSMesa context of the same Mesa may have replaced it underneath.
+    handles_->egl->MakeCurrent(handles_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, EGL_NO_CONTEXT);
     handles_->egl->MakeCurrent(handles_->display, EGL_NO_SURFACE, EGL_NO_SURFACE, handles_->context);
-  else if (handles_->osmesa)
+  } else if (handles_->osmesa)
     handles_->osmesa_make_current(handles_->osmesa, handles_->osmesa_buffer.data(), GL_UNSIGNED_BYTE, 1, 1);
+  if (table_owner != this) {
+    gl::load_functions(handles_->lookup);
+    table_owner = this;
+  }
 }
 
 }  // namespace triview

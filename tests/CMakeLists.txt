@@ -7,12 +7,14 @@ add_executable(triview_tests
   test_cli.cpp
   test_edt.cpp
   test_edt_threads.cpp
+  test_gl.cpp
+  test_gl_cli.cpp
   test_kernel_source.cpp
   test_program_cache.cpp
   test_scene.cpp
   test_trace.cpp
   test_main.cpp)
-target_link_libraries(triview_tests PRIVATE triview_core GTest::gtest)
+target_link_libraries(triview_tests PRIVATE triview_core triview_display GTest::gtest)
 target_compile_definitions(triview_tests PRIVATE TRIVIEW_EXE="$<TARGET_FILE:triview>"
                                                  TRIVIEW_SHARED_MODELS="${PROJECT_SOURCE_DIR}/../shared/models")
 add_dependencies(triview_tests triview)

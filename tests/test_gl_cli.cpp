@@ -1,0 +1,113 @@
+// The GL commands from the command line: render --present (the same bytes as the direct
+// write), render --path raster, compare (metrics and images), their bad input and a machine
+// without GL.
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "tests/test_support.hpp"
+
+namespace triview::test {
+namespace {
+
+std::string tori_scene(const std::string& dir, const std::string& extra_object = "") {
+  const std::string path = dir + "/scene.json";
+  write_file(path, R"({"camera": {"position": [2.2, 1.4, 2.6], "width": 97, "height": 64},
+    "effects": {"outputs": ["color", "depth", "normal", "iterations", "instance_id"]},
+    "objects": [{"name": "tori", "mesh": "builtin:interlocked_tori", "bake": {"res": 48}})" +
+                       extra_object + R"(]})");
+  return path;
+}
+
+// Each test bakes into its own cache, so runs never share state.
+std::string cache(const std::string& dir) { return "TRIVIEW_CACHE_DIR=" + dir + "/cache"; }
+
+TEST(GlCli, PresentWritesTheSameBytesAsTheDirectWrite) {
+  const std::string dir = temp_dir("gl-present");
+  const std::string scene = tori_scene(dir);
+  for (const char* extension : {".exr", ".png"}) {
+    const std::string direct = dir + "/direct" + extension, shown = dir + "/shown" + extension;
+    Process p = run_triview("render " + scene + " -o " + direct, cache(dir));
+    ASSERT_EQ(p.exit_code, 0) << p.output;
+    p = run_triview("render " + scene + " -o " + shown + " --present", cache(dir));
+    ASSERT_EQ(p.exit_code, 0) << p.output;
+    EXPECT_TRUE(contains(p.output, "through the GL display layer")) << p.output;
+    EXPECT_EQ(read_file(direct), read_file(shown)) << extension;
+    EXPECT_GT(read_file(direct).size(), 100u);
+  }
+}
+
+TEST(GlCli, RasterPathOnEglAndOsmesaGivesTheSameImage) {
+  const std::string dir = temp_dir("gl-raster");
+  const std::string scene = tori_scene(dir);
+  const Process egl =
+      run_triview("--gl egl render " + scene + " -o " + dir + "/egl.exr --path raster --stats", cache(dir));
+  ASSERT_EQ(egl.exit_code, 0) << egl.output;
+  EXPECT_TRUE(contains(egl.output, "gl        EGL")) << egl.output;
+  EXPECT_TRUE(contains(egl.output, "draw ")) << egl.output;
+  const Process osmesa = run_triview("render " + scene + " -o " + dir + "/osmesa.exr --path raster --stats",
+                                     cache(dir) + " TRIVIEW_GL=osmesa");
+  ASSERT_EQ(osmesa.exit_code, 0) << osmesa.output;
+  EXPECT_TRUE(contains(osmesa.output, "gl        OSMesa")) << osmesa.output;
+  EXPECT_GT(read_file(dir + "/egl.exr").size(), 1000u);
+  // The same rasterizer behind both gives the same bytes; a GPU behind EGL would not.
+  if (contains(egl.output, "llvmpipe") && contains(osmesa.output, "llvmpipe")) {
+    EXPECT_EQ(read_file(dir + "/egl.exr"), read_file(dir + "/osmesa.exr"));
+  }
+}
+
+TEST(GlCli, NoGlExitsWithOneNamingWhatIsMissing) {
+  const std::string dir = temp_dir("gl-none");
+  const std::string scene = tori_scene(dir);
+  // glvnd with no EGL vendor library: what a machine without Mesa's EGL looks like.
+  const Process p = run_triview("--gl egl render " + scene + " -o " + dir + "/out.png --path raster",
+                                cache(dir) + " __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json");
+  EXPECT_EQ(p.exit_code, 1) << p.output;
+  EXPECT_TRUE(contains(p.output, "no OpenGL 4.5 core context: EGL")) << p.output;
+  EXPECT_TRUE(contains(p.output, "libegl-mesa0")) << p.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
+}
+
+TEST(GlCli, BadGlBackendAndPathExitWithTwo) {
+  const std::string dir = temp_dir("gl-bad");
+  const std::string scene = tori_scene(dir);
+  Process p =
+      run_triview("--gl vulkan render " + scene + " -o " + dir + "/out.png --path raster", cache(dir));
+  EXPECT_EQ(p.exit_code, 2) << p.output;
+  EXPECT_TRUE(contains(p.output, "--gl")) << p.output;
+  p = run_triview("render " + scene + " -o " + dir + "/out.png --path sideways", cache(dir));
+  EXPECT_EQ(p.exit_code, 2) << p.output;
+  EXPECT_TRUE(contains(p.output, "--path")) << p.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
+}
+
+TEST(GlCli, ComparePrintsEveryPairAndWritesTheImages) {
+  const std::string dir = temp_dir("gl-compare");
+  const std::string scene = tori_scene(dir);
+  const Process p = run_triview("compare " + scene + " -o " + dir + "/out --repeat 2", cache(dir));
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  for (const char* line :
+       {"compute 3-view", "raster 3-view", "raster geometry", "compute vs raster 3-view",
+        "compute vs geometry", "raster vs geometry", "silhouette", "IoU", "depth RMSE", "colour PSNR"})
+    EXPECT_TRUE(contains(p.output, line)) << line << "\n" << p.output;
+  for (const char* image : {"compute", "raster", "geometry", "side_by_side", "diff_compute_raster",
+                            "diff_compute_geometry", "diff_raster_geometry"})
+    EXPECT_GT(std::filesystem::file_size(dir + "/out/" + image + ".png"), 100u) << image;
+  // Nothing but the seven pictures.
+  EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir + "/out"), {}), 7);
+}
+
+TEST(GlCli, CompareWithoutAMeshNamesTheObject) {
+  const std::string dir = temp_dir("gl-compare-nomesh");
+  Process p = run_triview("bake builtin:torus --res 32 -o " + dir + "/torus.exr");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  const std::string scene = tori_scene(dir, R"(, {"name": "only_impostor", "impostor": "torus.exr"})");
+  p = run_triview("compare " + scene + " -o " + dir + "/out", cache(dir));
+  EXPECT_EQ(p.exit_code, 2) << p.output;
+  EXPECT_TRUE(contains(p.output, "objects[1].mesh")) << p.output;
+  EXPECT_TRUE(contains(p.output, "only_impostor")) << p.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+}
+
+}  // namespace
+}  // namespace triview::test
