@@ -81,7 +81,8 @@ target_link_libraries(triview_core PUBLIC OpenCL::OpenCL OpenCL::HeadersCpp Open
                                           Threads::Threads glm::glm TinyGLTF::TinyGLTF assimp::assimp
                                           nlohmann_json::nlohmann_json)
 
-add_library(triview_bench STATIC bench/bake_bench.cpp bench/bench_stats.cpp bench/edt_bench.cpp bench/trace_bench.cpp)
+add_library(triview_bench STATIC bench/bake_bench.cpp bench/bench_stats.cpp bench/edt_bench.cpp bench/raster_bench.cpp
+                               bench/trace_bench.cpp)
 target_link_libraries(triview_bench PUBLIC triview_core)
 if(OpenCV_FOUND)
   target_compile_definitions(triview_bench PRIVATE TRIVIEW_HAVE_OPENCV)
@@ -114,6 +115,7 @@ add_library(triview_display STATIC
   display/raster_geometry.cpp
   display/raster_threeview.cpp)
 target_link_libraries(triview_display PUBLIC triview_core ${CMAKE_DL_LIBS})
+target_link_libraries(triview_bench PUBLIC triview_display)
 
 add_executable(triview host/main.cpp)
 target_link_libraries(triview PRIVATE triview_core triview_display triview_bench CLI11::CLI11)

@@ -11,27 +11,25 @@
 
 #include <string>
 
-#define TRIVIEW_GL_FUNCTIONS(X)                                                                              \
-  X(glGetString)                                                                                             \
-  X(glGetIntegerv)                                                                                           \
-  X(glGetError) X(glViewport) X(glEnable) X(glDisable) X(glCullFace) X(glDepthFunc) X(glDepthMask)           \
-      X(glFinish) X(glReadPixels) X(glPixelStorei) X(glClearBufferfv) X(glClearBufferiv) X(glCreateShader)   \
-          X(glShaderSource) X(glCompileShader) X(glGetShaderiv) X(glGetShaderInfoLog) X(glDeleteShader)      \
-              X(glCreateProgram) X(glAttachShader) X(glLinkProgram) X(glGetProgramiv) X(glGetProgramInfoLog) \
-                  X(glDeleteProgram) X(glUseProgram) X(glGetUniformLocation) X(glProgramUniform1i)           \
-                      X(glProgramUniform1f) X(glProgramUniform1fv) X(glProgramUniform3fv)                    \
-                          X(glProgramUniform4fv) X(glProgramUniformMatrix4fv) X(glCreateBuffers)             \
-                              X(glNamedBufferStorage) X(glBindBufferBase) X(glDeleteBuffers)                 \
-                                  X(glCreateVertexArrays) X(glBindVertexArray) X(glDeleteVertexArrays)       \
-                                      X(glCreateTextures) X(glTextureStorage2D) X(glTextureSubImage2D)       \
-                                          X(glTextureParameteri) X(glBindTextureUnit) X(glDeleteTextures)    \
-                                              X(glCreateFramebuffers) X(glNamedFramebufferTexture)           \
-                                                  X(glNamedFramebufferDrawBuffers)                           \
-                                                      X(glNamedFramebufferReadBuffer)                        \
-                                                          X(glCheckNamedFramebufferStatus)                   \
-                                                              X(glBindFramebuffer) X(glDeleteFramebuffers)   \
-                                                                  X(glDrawArrays) X(glDrawArraysInstanced)   \
-                                                                      X(glBlitNamedFramebuffer)
+// clang-format off
+#define TRIVIEW_GL_FUNCTIONS(X) \
+  X(glGetString) X(glGetIntegerv) X(glGetError) X(glViewport) \
+  X(glEnable) X(glDisable) X(glCullFace) X(glDepthFunc) \
+  X(glDepthMask) X(glFinish) X(glReadPixels) X(glPixelStorei) \
+  X(glClearBufferfv) X(glClearBufferiv) X(glCreateShader) X(glShaderSource) \
+  X(glCompileShader) X(glGetShaderiv) X(glGetShaderInfoLog) X(glDeleteShader) \
+  X(glCreateProgram) X(glAttachShader) X(glLinkProgram) X(glGetProgramiv) \
+  X(glGetProgramInfoLog) X(glDeleteProgram) X(glUseProgram) X(glGetUniformLocation) \
+  X(glProgramUniform1i) X(glProgramUniform1f) X(glProgramUniform1fv) X(glProgramUniform3fv) \
+  X(glProgramUniform4fv) X(glProgramUniformMatrix4fv) X(glCreateBuffers) X(glNamedBufferStorage) \
+  X(glBindBufferBase) X(glDeleteBuffers) X(glCreateVertexArrays) X(glBindVertexArray) \
+  X(glDeleteVertexArrays) X(glCreateTextures) X(glTextureStorage2D) X(glTextureSubImage2D) \
+  X(glTextureParameteri) X(glBindTextureUnit) X(glDeleteTextures) X(glCreateFramebuffers) \
+  X(glNamedFramebufferTexture) X(glNamedFramebufferDrawBuffers) X(glNamedFramebufferReadBuffer) X(glCheckNamedFramebufferStatus) \
+  X(glBindFramebuffer) X(glDeleteFramebuffers) X(glDrawArrays) X(glDrawArraysInstanced) \
+  X(glBlitNamedFramebuffer) X(glDrawElementsInstanced) X(glVertexArrayVertexBuffer) X(glVertexArrayElementBuffer) \
+  X(glVertexArrayAttribFormat) X(glVertexArrayAttribBinding) X(glEnableVertexArrayAttrib)
+// clang-format on
 
 namespace triview::gl {
 

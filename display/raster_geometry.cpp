@@ -1,6 +1,8 @@
 #include "display/raster_geometry.hpp"
 
 #include <chrono>
+#include <cstddef>
+#include <cstdint>
 
 #include "display/raster_frame.hpp"
 #include "host/errors.hpp"
@@ -8,7 +10,7 @@
 namespace triview {
 namespace {
 
-struct MeshVertex {  // kernels/raster_mesh.vert.glsl
+struct MeshVertex {  // the attributes of kernels/raster_mesh.vert.glsl
   float position[3];
   float normal[3];
   float uv[2];
@@ -38,6 +40,7 @@ RasterGeometry::RasterGeometry(const Scene& scene, const std::vector<Mesh>& mesh
       target_(scene.camera.width, scene.camera.height) {
   if (meshes.size() != scene.objects.size()) throw RuntimeError("one mesh per scene object expected");
   std::vector<MeshVertex> vertices;
+  std::vector<GLuint> indices;
   int instances_so_far = 0;
   for (std::size_t o = 0; o < meshes.size(); ++o) {
     const Mesh& mesh = meshes[o];
@@ -45,23 +48,29 @@ RasterGeometry::RasterGeometry(const Scene& scene, const std::vector<Mesh>& mesh
     instances_so_far += int(scene.objects[o].instances.size());
     const int texture_base = int(textures_.size());
     for (const Texture& texture : mesh.textures) textures_.push_back(upload_texture(texture));
-    // Triangles grouped by material, so each batch binds one texture.
+    // Triangles grouped by material, so each batch binds one texture; a vertex gets one copy
+    // per material that uses it, with the material's colour folded in.
     for (std::size_t m = 0; m < mesh.materials.size(); ++m) {
-      Batch batch{int(o), int(vertices.size()), 0,
+      Batch batch{int(o), int(indices.size()), 0,
                   mesh.materials[m].texture >= 0 ? texture_base + mesh.materials[m].texture : -1};
+      std::vector<GLuint> copy_of(mesh.vertex_count(), ~0u);
       for (std::size_t t = 0; t < mesh.triangle_count(); ++t) {
         if (mesh.triangle_material[t] != int(m)) continue;
         for (int k = 0; k < 3; ++k) {
           const unsigned v = mesh.triangles[t][k];
-          const glm::vec4 color = mesh.materials[m].base_color * mesh.colors[v];
-          vertices.push_back(MeshVertex{{mesh.positions[v].x, mesh.positions[v].y, mesh.positions[v].z},
-                                        {mesh.normals[v].x, mesh.normals[v].y, mesh.normals[v].z},
-                                        {mesh.uvs[v].x, mesh.uvs[v].y},
-                                        {color.r, color.g, color.b, color.a}});
+          if (copy_of[v] == ~0u) {
+            copy_of[v] = GLuint(vertices.size());
+            const glm::vec4 color = mesh.materials[m].base_color * mesh.colors[v];
+            vertices.push_back(MeshVertex{{mesh.positions[v].x, mesh.positions[v].y, mesh.positions[v].z},
+                                          {mesh.normals[v].x, mesh.normals[v].y, mesh.normals[v].z},
+                                          {mesh.uvs[v].x, mesh.uvs[v].y},
+                                          {color.r, color.g, color.b, color.a}});
+          }
+          indices.push_back(copy_of[v]);
         }
       }
-      batch.vertex_count = int(vertices.size()) - batch.first_vertex;
-      if (batch.vertex_count) batches_.push_back(batch);
+      batch.index_count = int(indices.size()) - batch.first_index;
+      if (batch.index_count) batches_.push_back(batch);
     }
   }
   Texture white;
@@ -69,6 +78,18 @@ RasterGeometry::RasterGeometry(const Scene& scene, const std::vector<Mesh>& mesh
   white.texels = {glm::vec4(1)};
   textures_.push_back(upload_texture(white));
   vertices_ = make_buffer(vertices.data(), vertices.size() * sizeof(MeshVertex));
+  indices_ = make_buffer(indices.data(), indices.size() * sizeof(GLuint));
+  const GLuint vao = empty_.get();
+  gl::glVertexArrayVertexBuffer(vao, 0, vertices_.get(), 0, sizeof(MeshVertex));
+  gl::glVertexArrayElementBuffer(vao, indices_.get());
+  const GLuint offsets[4] = {offsetof(MeshVertex, position), offsetof(MeshVertex, normal),
+                             offsetof(MeshVertex, uv), offsetof(MeshVertex, albedo)};
+  const GLint sizes[4] = {3, 3, 2, 4};
+  for (GLuint a = 0; a < 4; ++a) {
+    gl::glEnableVertexArrayAttrib(vao, a);
+    gl::glVertexArrayAttribFormat(vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a]);
+    gl::glVertexArrayAttribBinding(vao, a, 0);
+  }
   const std::vector<TraceInstance> instances = scene_instances(scene);
   instances_ = make_buffer(instances.data(), instances.size() * sizeof(TraceInstance));
   set_frame_uniforms(program_.get(), scene_);
@@ -83,14 +104,15 @@ Framebuffer RasterGeometry::render(double* draw_ms) {
   gl::glDisable(GL_CULL_FACE);  // two-sided, as the impostors' attributes are
   gl::glUseProgram(program_.get());
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, instances_.get());
-  gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, vertices_.get());
   gl::glBindVertexArray(empty_.get());
   const GLint first_instance = gl::glGetUniformLocation(program_.get(), "first_instance");
   for (const Batch& batch : batches_) {
     gl::glProgramUniform1i(program_.get(), first_instance, first_instance_[batch.object]);
     gl::glBindTextureUnit(0, textures_[batch.texture >= 0 ? batch.texture : textures_.size() - 1].get());
-    gl::glDrawArraysInstanced(GL_TRIANGLES, batch.first_vertex, batch.vertex_count,
-                              GLsizei(scene_.objects[batch.object].instances.size()));
+    gl::glDrawElementsInstanced(
+        GL_TRIANGLES, batch.index_count, GL_UNSIGNED_INT,
+        reinterpret_cast<const void*>(std::uintptr_t(batch.first_index) * sizeof(GLuint)),
+        GLsizei(scene_.objects[batch.object].instances.size()));
   }
   gl::glFinish();
   gl::check_errors("drawing meshes");

@@ -20,11 +20,11 @@ class RasterGeometry {
 
  private:
   struct Batch {  // one material of one object
-    int object = 0, first_vertex = 0, vertex_count = 0, texture = -1;
+    int object = 0, first_index = 0, index_count = 0, texture = -1;
   };
   Scene scene_;
   GlProgram program_;
-  GlBuffer vertices_, instances_;
+  GlBuffer vertices_, indices_, instances_;
   std::vector<GlTexture> textures_;  // per object and texture; the last is 1x1 white
   std::vector<Batch> batches_;
   std::vector<int> first_instance_;

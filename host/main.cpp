@@ -7,6 +7,7 @@
 #include "bake/commands.hpp"
 #include "bench/bake_bench.hpp"
 #include "bench/edt_bench.hpp"
+#include "bench/raster_bench.hpp"
 #include "bench/trace_bench.hpp"
 #include "display/compare_command.hpp"
 #include "display/gl_render_command.hpp"
@@ -175,6 +176,26 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1, 1000));
   bench_trace->add_option("--csv", trace_csv, "Also write the results as CSV to this file");
 
+  CLI::App* bench_raster = bench->add_subcommand(
+      "raster", "Geometry, compute 3-view and raster 3-view, one model and 100 in a frame, as ratios");
+  bench::RasterBenchOptions raster_options;
+  std::vector<std::string> raster_meshes;
+  std::string raster_csv;
+  bench_raster->add_option("--mesh", raster_meshes, "Meshes to draw (default the shared bunny and F-16)");
+  bench_raster->add_option("--count", raster_options.counts, "Instances per frame, on a square grid")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  bench_raster->add_option("--res", raster_options.resolution, "Impostor resolution")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_raster->add_option("--size", raster_options.size, "Frame width and height")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_raster->add_option("--repeat", raster_options.repeats, "Timed frames per case (after one warm-up)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  bench_raster->add_option("--csv", raster_csv, "Also write the results as CSV to this file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -231,6 +252,12 @@ int run(int argc, char** argv) {
     for (const std::string& mesh : trace_meshes) trace_options.meshes.emplace_back(mesh);
     trace_options.csv = trace_csv;
     return bench::run_trace_bench(cl, trace_options, std::cout);
+  }
+  if (*bench_raster) {
+    for (const std::string& mesh : raster_meshes) raster_options.meshes.emplace_back(mesh);
+    raster_options.csv = raster_csv;
+    raster_options.backend = parse_gl_backend(gl_backend);
+    return bench::run_raster_bench(cl, raster_options, std::cout);
   }
   if (*bench_edt) {
     edt_options.csv = edt_csv;
