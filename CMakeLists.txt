@@ -113,8 +113,16 @@ add_library(triview_display STATIC
   display/gl_render_command.cpp
   display/raster_frame.cpp
   display/raster_geometry.cpp
-  display/raster_threeview.cpp)
+  display/raster_threeview.cpp
+  display/viewer.cpp)
 target_link_libraries(triview_display PUBLIC triview_core ${CMAKE_DL_LIBS})
+if(glfw3_FOUND)
+  target_compile_definitions(triview_display PRIVATE TRIVIEW_HAVE_GLFW)
+  target_link_libraries(triview_display PRIVATE glfw)
+  message(STATUS "GLFW ${glfw3_VERSION} found: `triview view` opens windows")
+else()
+  message(STATUS "GLFW not found: `triview view` will say so")
+endif()
 target_link_libraries(triview_bench PUBLIC triview_display)
 
 add_executable(triview host/main.cpp)

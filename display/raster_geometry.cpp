@@ -121,4 +121,11 @@ Framebuffer RasterGeometry::render(double* draw_ms) {
   return target_.read(scene_.effects.outputs);
 }
 
+void RasterGeometry::set_camera(const Camera& camera) {
+  if (camera.width != scene_.camera.width || camera.height != scene_.camera.height)
+    throw RuntimeError("the raster path's image size is fixed when it is built");
+  scene_.camera = camera;
+  set_frame_uniforms(program_.get(), scene_);
+}
+
 }  // namespace triview

@@ -17,6 +17,8 @@ class RasterGeometry {
   // `meshes[i]` draws scene.objects[i]. Needs a current GL context.
   RasterGeometry(const Scene& scene, const std::vector<Mesh>& meshes);
   Framebuffer render(double* draw_ms = nullptr);
+  // Moves the camera; its image size must stay the same.
+  void set_camera(const Camera& camera);
 
  private:
   struct Batch {  // one material of one object

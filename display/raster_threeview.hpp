@@ -19,6 +19,8 @@ class RasterThreeView {
   RasterThreeView(const Scene& scene, const std::vector<Impostor>& impostors);
   // One frame; `draw_ms` (if given) gets the time from the first draw to the finished frame.
   Framebuffer render(double* draw_ms = nullptr);
+  // Moves the camera; its image size must stay the same.
+  void set_camera(const Camera& camera);
 
  private:
   Scene scene_;

@@ -11,6 +11,7 @@
 #include "bench/trace_bench.hpp"
 #include "display/compare_command.hpp"
 #include "display/gl_render_command.hpp"
+#include "display/viewer.hpp"
 #include "host/cl_context.hpp"
 #include "host/cl_devices.hpp"
 #include "host/cl_error.hpp"
@@ -128,6 +129,22 @@ int run(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
 
+  CLI::App* view = app.add_subcommand(
+      "view", "Open a window on a scene: orbit, switch compute / raster / geometry (keys 1 2 3), timings");
+  ViewCommand view_command;
+  std::string view_scene, view_screenshot;
+  view->add_option("scene", view_scene, "Scene file (.json)")->required();
+  view->add_option("--path", view_command.path, "The first frame's path: compute, raster or geometry")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"compute", "raster", "geometry"}));
+  view->add_option("--frames", view_command.frames,
+                   "Close after this many frames (0: when the window closes)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
+  view->add_option("--orbit", view_command.orbit_deg, "Turn the camera this many degrees each frame")
+      ->capture_default_str();
+  view->add_option("--screenshot", view_screenshot, "Write the last frame's window contents (with --frames)");
+
   CLI::App* info =
       app.add_subcommand("info", "Describe an impostor file: metadata, silhouette coverage, memory");
   std::string info_file;
@@ -232,6 +249,13 @@ int run(int argc, char** argv) {
     gl_render.backend = parse_gl_backend(gl_backend);
     if (gl_render.raster || gl_render.present) return run_render_gl(cl, render_command, gl_render);
     return run_render(cl, render_command);
+  }
+  if (*view) {
+    view_command.scene = view_scene;
+    view_command.screenshot = view_screenshot;
+    if (!view_command.screenshot.empty() && view_command.frames == 0)
+      throw InputError("--screenshot needs --frames N (the window's last frame is what it writes)");
+    return run_view(cl, view_command);
   }
   if (*compare) {
     compare_command.scene = compare_scene;

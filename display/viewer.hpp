@@ -1,0 +1,23 @@
+#pragma once
+// `triview view`: a window for people (GLFW). Orbit the camera with the left mouse button,
+// zoom with the wheel; keys 1, 2, 3 switch between the compute path, the raster 3-view path
+// and the real geometry; the window title shows the path and its frame time.
+#include <filesystem>
+#include <string>
+
+#include "host/cl_context.hpp"
+
+namespace triview {
+
+struct ViewCommand {
+  std::filesystem::path scene;
+  std::string path = "compute";      // compute, raster or geometry: the first frame's path
+  int frames = 0;                    // 0: until the window closes; else close after this many
+  float orbit_deg = 0;               // turn the camera about the target by this much each frame
+  std::filesystem::path screenshot;  // the last frame's window contents, as an image
+};
+
+// Exit 1 with a message when there is no display (or GLFW is missing from the build).
+int run_view(ClContext& cl, const ViewCommand& command);
+
+}  // namespace triview

@@ -1,0 +1,86 @@
+// `triview view` under a virtual X display (Xvfb): the window shows what `triview render`
+// writes, on each path; without a display it exits 1 with a message.
+#include <OpenImageIO/imagebuf.h>
+#include <gtest/gtest.h>
+
+#include <filesystem>
+
+#include "tests/test_support.hpp"
+
+namespace triview::test {
+namespace {
+
+bool have_xvfb() { return run_command("command -v xvfb-run && command -v Xvfb").exit_code == 0; }
+
+std::string xvfb(const std::string& arguments) {
+  return "xvfb-run -a -s '-screen 0 640x480x24' " + std::string(TRIVIEW_EXE) + " " + arguments;
+}
+
+std::string bunny_like_scene(const std::string& dir) {
+  const std::string path = dir + "/scene.json";
+  write_file(path, R"({"camera": {"position": [2.2, 1.4, 2.6], "width": 120, "height": 90},
+    "render": {"background": [0.1, 0.1, 0.15, 1]},
+    "objects": [{"mesh": "builtin:interlocked_tori", "bake": {"res": 48}}]})");
+  return path;
+}
+
+// Largest difference of any 8-bit channel; -1 when the images differ in size or do not read.
+int max_difference(const std::string& a, const std::string& b) {
+  OIIO::ImageBuf image_a(a), image_b(b);
+  if (!image_a.read(0, 0, true, OIIO::TypeDesc::UINT8) || !image_b.read(0, 0, true, OIIO::TypeDesc::UINT8))
+    return -1;
+  const OIIO::ImageSpec &sa = image_a.spec(), &sb = image_b.spec();
+  if (sa.width != sb.width || sa.height != sb.height || sa.nchannels != sb.nchannels) return -1;
+  std::vector<unsigned char> pa(sa.image_bytes()), pb(sb.image_bytes());
+  image_a.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, pa.data());
+  image_b.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, pb.data());
+  int worst = 0;
+  for (std::size_t i = 0; i < pa.size(); ++i) worst = std::max(worst, std::abs(int(pa[i]) - int(pb[i])));
+  return worst;
+}
+
+TEST(View, WindowShowsWhatRenderWritesOnEachPath) {
+  if (!have_xvfb())
+    GTEST_SKIP()
+        << "xvfb-run/Xvfb are not installed (Debian: xvfb xauth): the window test needs a virtual display";
+  const std::string dir = temp_dir("view");
+  const std::string scene = bunny_like_scene(dir);
+  const std::string env = "TRIVIEW_CACHE_DIR=" + dir + "/cache ";
+  for (const char* path : {"compute", "raster"}) {
+    const std::string shot = dir + "/shot_" + path + ".png", direct = dir + "/direct_" + path + ".png";
+    Process p =
+        run_command(env + xvfb("view " + scene + " --path " + path + " --frames 3 --screenshot " + shot));
+    ASSERT_EQ(p.exit_code, 0) << p.output;
+    EXPECT_TRUE(contains(p.output, "wrote " + shot)) << p.output;
+    p = run_triview("render " + scene + " -o " + direct + " --path " + path, env);
+    ASSERT_EQ(p.exit_code, 0) << p.output;
+    // sRGB encoded by the window's shader against the host's encoder: at most one step.
+    EXPECT_LE(max_difference(shot, direct), 1) << path;
+    EXPECT_GE(max_difference(shot, direct), 0) << path;
+  }
+  // Orbiting moves the camera: the last frame is another view.
+  const std::string turned = dir + "/turned.png";
+  const Process p = run_command(
+      env + xvfb("view " + scene + " --path geometry --frames 2 --orbit 40 --screenshot " + turned));
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_GT(max_difference(turned, dir + "/direct_compute.png"), 40);
+}
+
+TEST(View, NoDisplayExitsWithOneAndAMessage) {
+  const std::string dir = temp_dir("view-nodisplay");
+  const std::string scene = bunny_like_scene(dir);
+  const Process p = run_command("env -u DISPLAY -u WAYLAND_DISPLAY TRIVIEW_CACHE_DIR=" + dir + "/cache " +
+                                std::string(TRIVIEW_EXE) + " view " + scene + " --frames 1");
+  EXPECT_EQ(p.exit_code, 1) << p.output;
+  EXPECT_TRUE(contains(p.output, "no display")) << p.output;
+}
+
+TEST(View, ScreenshotNeedsFrames) {
+  const std::string dir = temp_dir("view-usage");
+  const Process p = run_triview("view " + bunny_like_scene(dir) + " --screenshot " + dir + "/x.png");
+  EXPECT_EQ(p.exit_code, 2) << p.output;
+  EXPECT_TRUE(contains(p.output, "--frames")) << p.output;
+}
+
+}  // namespace
+}  // namespace triview::test
