@@ -150,23 +150,43 @@ std::string create_egl(GlContext::Handles& out) {
     throw RuntimeError(
         "EGL: no eglGetPlatformDisplayEXT (no EGL vendor library installed? Debian: libegl-mesa0)");
   std::string reasons;
+  auto note = [&reasons](const std::string& what, const std::string& why) {
+    reasons += (reasons.empty() ? "" : "; ") + what + ": " + why;
+  };
+  // Hardware EGL devices first (a GPU whose vendor is not Mesa, such as NVIDIA's, is reached
+  // only this way), then Mesa's surfaceless platform (which itself takes a GPU render node
+  // when it has a driver for one, llvmpipe otherwise), then software devices.
+  std::vector<EGLDeviceEXT> hardware, software;
+  auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(egl->GetProcAddress("eglQueryDevicesEXT"));
+  auto query_device_string =
+      reinterpret_cast<PFNEGLQUERYDEVICESTRINGEXTPROC>(egl->GetProcAddress("eglQueryDeviceStringEXT"));
+  if (has_extension(client_extensions, "EGL_EXT_platform_device") && query_devices && query_device_string) {
+    EGLDeviceEXT devices[16];
+    EGLint count = 0;
+    if (query_devices(16, devices, &count))
+      for (EGLint d = 0; d < count; ++d)
+        (has_extension(query_device_string(devices[d], EGL_EXTENSIONS), "EGL_MESA_device_software")
+             ? software
+             : hardware)
+            .push_back(devices[d]);
+  }
+  for (std::size_t d = 0; d < hardware.size(); ++d) {
+    const std::string why =
+        try_egl_display(*egl, get_platform_display(EGL_PLATFORM_DEVICE_EXT, hardware[d], nullptr), out);
+    if (why.empty()) return "EGL device";
+    note("hardware device " + std::to_string(d), why);
+  }
   if (has_extension(client_extensions, "EGL_MESA_platform_surfaceless")) {
     const std::string why = try_egl_display(
         *egl, get_platform_display(EGL_PLATFORM_SURFACELESS_MESA, EGL_DEFAULT_DISPLAY, nullptr), out);
     if (why.empty()) return "EGL surfaceless";
-    reasons += "surfaceless platform: " + why;
+    note("surfaceless platform", why);
   }
-  auto query_devices = reinterpret_cast<PFNEGLQUERYDEVICESEXTPROC>(egl->GetProcAddress("eglQueryDevicesEXT"));
-  if (has_extension(client_extensions, "EGL_EXT_platform_device") && query_devices) {
-    EGLDeviceEXT devices[16];
-    EGLint count = 0;
-    if (query_devices(16, devices, &count))
-      for (EGLint d = 0; d < count; ++d) {
-        const std::string why =
-            try_egl_display(*egl, get_platform_display(EGL_PLATFORM_DEVICE_EXT, devices[d], nullptr), out);
-        if (why.empty()) return "EGL device " + std::to_string(d);
-        reasons += (reasons.empty() ? "" : "; ") + std::string("device ") + std::to_string(d) + ": " + why;
-      }
+  for (std::size_t d = 0; d < software.size(); ++d) {
+    const std::string why =
+        try_egl_display(*egl, get_platform_display(EGL_PLATFORM_DEVICE_EXT, software[d], nullptr), out);
+    if (why.empty()) return "EGL software device";
+    note("software device " + std::to_string(d), why);
   }
   if (reasons.empty())
     reasons = "no EGL vendor offers the surfaceless platform or devices (Debian: libegl-mesa0 for Mesa)";

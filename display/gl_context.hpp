@@ -1,7 +1,7 @@
 #pragma once
-// A headless OpenGL 4.5 core context: EGL first (Mesa's surfaceless platform, which takes a
-// GPU render node when there is one and llvmpipe otherwise, then EGL devices, where NVIDIA's
-// driver lives), OSMesa second. Both libraries are opened at run time, so a machine without
+// A headless OpenGL 4.5 core context: EGL first (hardware EGL devices, where a GPU driver such
+// as NVIDIA's lives; then Mesa's surfaceless platform, which takes a GPU render node when it
+// has a driver for one and llvmpipe otherwise; then software devices), OSMesa second. Both libraries are opened at run time, so a machine without
 // one still runs everything else, and the error says what is missing.
 #include <memory>
 #include <string>

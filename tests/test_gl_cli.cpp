@@ -56,6 +56,19 @@ TEST(GlCli, RasterPathOnEglAndOsmesaGivesTheSameImage) {
   }
 }
 
+TEST(GlCli, RasterPathGivesTheSameBytesAtAnyThreadCount) {
+  const std::string dir = temp_dir("gl-threads");
+  const std::string scene = tori_scene(dir);
+  for (const char* threads : {"1", "2"}) {
+    const Process p =
+        run_triview("render " + scene + " -o " + dir + "/t" + threads + ".exr --path raster",
+                    cache(dir) + " LP_NUM_THREADS=" + threads + " POCL_MAX_PTHREAD_COUNT=" + threads);
+    ASSERT_EQ(p.exit_code, 0) << p.output;
+  }
+  EXPECT_GT(read_file(dir + "/t1.exr").size(), 1000u);
+  EXPECT_EQ(read_file(dir + "/t1.exr"), read_file(dir + "/t2.exr"));
+}
+
 TEST(GlCli, NoGlExitsWithOneNamingWhatIsMissing) {
   const std::string dir = temp_dir("gl-none");
   const std::string scene = tori_scene(dir);
