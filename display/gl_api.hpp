@@ -28,7 +28,8 @@
   X(glNamedFramebufferTexture) X(glNamedFramebufferDrawBuffers) X(glNamedFramebufferReadBuffer) X(glCheckNamedFramebufferStatus) \
   X(glBindFramebuffer) X(glDeleteFramebuffers) X(glDrawArrays) X(glDrawArraysInstanced) \
   X(glBlitNamedFramebuffer) X(glDrawElementsInstanced) X(glVertexArrayVertexBuffer) X(glVertexArrayElementBuffer) \
-  X(glVertexArrayAttribFormat) X(glVertexArrayAttribBinding) X(glEnableVertexArrayAttrib)
+  X(glVertexArrayAttribFormat) X(glVertexArrayAttribBinding) X(glEnableVertexArrayAttrib) X(glVertexArrayBindingDivisor) \
+  X(glVertexArrayAttribIFormat) X(glDrawElementsInstancedBaseInstance)
 // clang-format on
 
 namespace triview::gl {

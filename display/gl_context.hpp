@@ -1,8 +1,9 @@
 #pragma once
 // A headless OpenGL 4.5 core context: EGL first (hardware EGL devices, where a GPU driver such
 // as NVIDIA's lives; then Mesa's surfaceless platform, which takes a GPU render node when it
-// has a driver for one and llvmpipe otherwise; then software devices), OSMesa second. Both libraries are opened at run time, so a machine without
-// one still runs everything else, and the error says what is missing.
+// has a driver for one and llvmpipe otherwise; then software devices), OSMesa second. Both libraries are
+// opened at run time, so a machine without one still runs everything else, and the error says what is
+// missing.
 #include <memory>
 #include <string>
 

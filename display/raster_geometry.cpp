@@ -92,6 +92,22 @@ RasterGeometry::RasterGeometry(const Scene& scene, const std::vector<Mesh>& mesh
   }
   const std::vector<TraceInstance> instances = scene_instances(scene);
   instances_ = make_buffer(instances.data(), instances.size() * sizeof(TraceInstance));
+  // The same records as per-instance attributes (binding 1, one step per instance).
+  gl::glVertexArrayVertexBuffer(vao, 1, instances_.get(), 0, sizeof(TraceInstance));
+  gl::glVertexArrayBindingDivisor(vao, 1, 1);
+  for (GLuint row = 0; row < 3; ++row) {
+    gl::glEnableVertexArrayAttrib(vao, 4 + row);
+    gl::glVertexArrayAttribFormat(vao, 4 + row, 4, GL_FLOAT, GL_FALSE,
+                                  GLuint(offsetof(TraceInstance, to_world) + 16 * row));
+    gl::glVertexArrayAttribBinding(vao, 4 + row, 1);
+    gl::glEnableVertexArrayAttrib(vao, 7 + row);
+    gl::glVertexArrayAttribFormat(vao, 7 + row, 3, GL_FLOAT, GL_FALSE,
+                                  GLuint(offsetof(TraceInstance, normal_to_world) + 12 * row));
+    gl::glVertexArrayAttribBinding(vao, 7 + row, 1);
+  }
+  gl::glEnableVertexArrayAttrib(vao, 10);
+  gl::glVertexArrayAttribIFormat(vao, 10, 1, GL_INT, GLuint(offsetof(TraceInstance, id)));
+  gl::glVertexArrayAttribBinding(vao, 10, 1);
   set_frame_uniforms(program_.get(), scene_);
   gl::check_errors("uploading meshes to GL");
 }
@@ -103,16 +119,14 @@ Framebuffer RasterGeometry::render(double* draw_ms) {
   gl::glDepthFunc(GL_LESS);
   gl::glDisable(GL_CULL_FACE);  // two-sided, as the impostors' attributes are
   gl::glUseProgram(program_.get());
-  gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, instances_.get());
   gl::glBindVertexArray(empty_.get());
-  const GLint first_instance = gl::glGetUniformLocation(program_.get(), "first_instance");
   for (const Batch& batch : batches_) {
-    gl::glProgramUniform1i(program_.get(), first_instance, first_instance_[batch.object]);
     gl::glBindTextureUnit(0, textures_[batch.texture >= 0 ? batch.texture : textures_.size() - 1].get());
-    gl::glDrawElementsInstanced(
+    // The base instance starts the per-instance attributes at the object's first instance.
+    gl::glDrawElementsInstancedBaseInstance(
         GL_TRIANGLES, batch.index_count, GL_UNSIGNED_INT,
         reinterpret_cast<const void*>(std::uintptr_t(batch.first_index) * sizeof(GLuint)),
-        GLsizei(scene_.objects[batch.object].instances.size()));
+        GLsizei(scene_.objects[batch.object].instances.size()), GLuint(first_instance_[batch.object]));
   }
   gl::glFinish();
   gl::check_errors("drawing meshes");

@@ -20,5 +20,5 @@ void main()
     out_color = shade(surface.xyz, normal, dir);
     out_depth = vec2(dot(world_position - camera_position, camera_forward), gl_FragCoord.z);
     out_normal = vec4(normal, 0.0f);
-    out_ids = ivec2(0, instance_int(instance, INSTANCE_ID));
+    out_ids = ivec2(0, instance);
 }

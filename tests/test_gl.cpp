@@ -271,6 +271,33 @@ TEST(RasterGeometry, SphereMatchesTheAnalyticSilhouetteAndDepth) {
   EXPECT_NEAR(fb.normal[100 * 201 + 100].z, 1.0f, 1e-2f);
 }
 
+TEST(RasterGeometry, InstancesOfTwoObjectsKeepTheirIds) {
+  gl_context();
+  const Subject& a = subject("builtin:sphere", 64);
+  const Subject& b = subject("builtin:torus", 64);
+  Scene scene = framed_scene(a.impostor, {0.2f, 0.4f, 1}, 160, 4);
+  scene.objects.resize(2);
+  scene.objects[0].instances = {glm::translate(glm::mat4(1), glm::vec3(-2.5f, 1.2f, 0)),
+                                glm::translate(glm::mat4(1), glm::vec3(2.5f, 1.2f, 0))};
+  scene.objects[1].name = "torus";
+  scene.objects[1].instances = {
+      glm::translate(glm::mat4(1), glm::vec3(-2.5f, -1.4f, 0)),
+      glm::scale(glm::translate(glm::mat4(1), glm::vec3(2.5f, -1.4f, 0)), glm::vec3(-1, 1, 1))};
+  ComputeRenderer compute(context(), scene, {a.impostor, b.impostor});
+  RasterGeometry geometry(scene, {a.mesh, b.mesh});
+  const Framebuffer c = compute.render(), g = geometry.render();
+  expect_finite(g);
+  std::size_t seen[4] = {0, 0, 0, 0};
+  for (std::size_t i = 0; i < g.instance_id.size(); ++i) {
+    if (g.instance_id[i] >= 0) ++seen[std::min(3, g.instance_id[i])];
+    if (c.instance_id[i] >= 0 && g.instance_id[i] >= 0) {
+      ASSERT_EQ(c.instance_id[i], g.instance_id[i]) << "pixel " << i;
+    }
+  }
+  for (int id = 0; id < 4; ++id) EXPECT_GT(seen[id], 200u) << "instance " << id;
+  EXPECT_GE(compare_frames(c, g).iou, 0.95);
+}
+
 TEST(RasterThreeView, CameraInsideTheBoxStillTraces) {
   const Subject& s = subject("builtin:tree", 128);
   Scene scene = framed_scene(s.impostor, {1, 0.2f, 0.3f}, 96);
