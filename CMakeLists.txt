@@ -111,6 +111,7 @@ add_library(triview_display STATIC
   display/gl_objects.cpp
   display/presenter.cpp
   display/gl_render_command.cpp
+  display/hud_text.cpp
   display/raster_frame.cpp
   display/raster_geometry.cpp
   display/raster_threeview.cpp

@@ -15,6 +15,7 @@
 #include <optional>
 
 #include "bake/procedural.hpp"
+#include "display/hud_text.hpp"
 #include "display/presenter.hpp"
 #include "display/raster_geometry.hpp"
 #include "display/raster_threeview.hpp"
@@ -171,6 +172,11 @@ int run_view(ClContext& cl, const ViewCommand& command) {
     }
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    if (command.hud) {
+      char hud[64];
+      std::snprintf(hud, sizeof hud, "%s %.1f ms", names[path], ms);
+      stamp_text(frame, hud, 4, 4, frame.width >= 400 ? 2 : 1);
+    }
     presenter.draw(frame, 0, true);
     char title[160];
     std::snprintf(title, sizeof title,

@@ -1,7 +1,7 @@
 #pragma once
 // `triview view`: a window for people (GLFW). Orbit the camera with the left mouse button,
 // zoom with the wheel; keys 1, 2, 3 switch between the compute path, the raster 3-view path
-// and the real geometry; the window title shows the path and its frame time.
+// and the real geometry; the top-left corner and the title show the path and its frame time.
 #include <filesystem>
 #include <string>
 
@@ -15,6 +15,7 @@ struct ViewCommand {
   int frames = 0;                    // 0: until the window closes; else close after this many
   float orbit_deg = 0;               // turn the camera about the target by this much each frame
   std::filesystem::path screenshot;  // the last frame's window contents, as an image
+  bool hud = true;                   // the path and its frame time in the top-left corner
 };
 
 // Exit 1 with a message when there is no display (or GLFW is missing from the build).

@@ -144,6 +144,8 @@ int run(int argc, char** argv) {
   view->add_option("--orbit", view_command.orbit_deg, "Turn the camera this many degrees each frame")
       ->capture_default_str();
   view->add_option("--screenshot", view_screenshot, "Write the last frame's window contents (with --frames)");
+  bool view_no_hud = false;
+  view->add_flag("--no-hud", view_no_hud, "No path and frame time in the top-left corner");
 
   CLI::App* info =
       app.add_subcommand("info", "Describe an impostor file: metadata, silhouette coverage, memory");
@@ -253,6 +255,7 @@ int run(int argc, char** argv) {
   if (*view) {
     view_command.scene = view_scene;
     view_command.screenshot = view_screenshot;
+    view_command.hud = !view_no_hud;
     if (!view_command.screenshot.empty() && view_command.frames == 0)
       throw InputError("--screenshot needs --frames N (the window's last frame is what it writes)");
     return run_view(cl, view_command);

@@ -24,6 +24,15 @@ std::string bunny_like_scene(const std::string& dir) {
   return path;
 }
 
+std::vector<unsigned char> pixels(const std::string& file, OIIO::ImageSpec& spec) {
+  OIIO::ImageBuf image(file);
+  if (!image.read(0, 0, true, OIIO::TypeDesc::UINT8)) return {};
+  spec = image.spec();
+  std::vector<unsigned char> p(spec.image_bytes());
+  image.get_pixels(OIIO::ROI::All(), OIIO::TypeDesc::UINT8, p.data());
+  return p;
+}
+
 // Largest difference of any 8-bit channel; -1 when the images differ in size or do not read.
 int max_difference(const std::string& a, const std::string& b) {
   OIIO::ImageBuf image_a(a), image_b(b);
@@ -48,8 +57,8 @@ TEST(View, WindowShowsWhatRenderWritesOnEachPath) {
   const std::string env = "TRIVIEW_CACHE_DIR=" + dir + "/cache ";
   for (const char* path : {"compute", "raster"}) {
     const std::string shot = dir + "/shot_" + path + ".png", direct = dir + "/direct_" + path + ".png";
-    Process p =
-        run_command(env + xvfb("view " + scene + " --path " + path + " --frames 3 --screenshot " + shot));
+    Process p = run_command(
+        env + xvfb("view " + scene + " --path " + path + " --frames 3 --no-hud --screenshot " + shot));
     ASSERT_EQ(p.exit_code, 0) << p.output;
     EXPECT_TRUE(contains(p.output, "wrote " + shot)) << p.output;
     p = run_triview("render " + scene + " -o " + direct + " --path " + path, env);
@@ -61,9 +70,40 @@ TEST(View, WindowShowsWhatRenderWritesOnEachPath) {
   // Orbiting moves the camera: the last frame is another view.
   const std::string turned = dir + "/turned.png";
   const Process p = run_command(
-      env + xvfb("view " + scene + " --path geometry --frames 2 --orbit 40 --screenshot " + turned));
+      env + xvfb("view " + scene + " --path geometry --frames 2 --orbit 40 --no-hud --screenshot " + turned));
   ASSERT_EQ(p.exit_code, 0) << p.output;
   EXPECT_GT(max_difference(turned, dir + "/direct_compute.png"), 40);
+}
+
+TEST(View, HeadsUpLineShowsThePathAndTimeInTheCornerOnly) {
+  if (!have_xvfb())
+    GTEST_SKIP()
+        << "xvfb-run/Xvfb are not installed (Debian: xvfb xauth): the window test needs a virtual display";
+  const std::string dir = temp_dir("view-hud");
+  const std::string scene = bunny_like_scene(dir);
+  const std::string env = "TRIVIEW_CACHE_DIR=" + dir + "/cache ";
+  Process p = run_command(env + xvfb("view " + scene + " --frames 2 --screenshot " + dir + "/hud.png"));
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  p = run_triview("render " + scene + " -o " + dir + "/direct.png", env);
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  OIIO::ImageSpec sa, sb;
+  const std::vector<unsigned char> hud = pixels(dir + "/hud.png", sa),
+                                   direct = pixels(dir + "/direct.png", sb);
+  ASSERT_EQ(hud.size(), direct.size());
+  ASSERT_EQ(sa.nchannels, 4);
+  // The line is 7 font pixels (plus a shadow) tall from row 4; below it, the frame as rendered.
+  std::size_t white = 0;
+  for (int y = 0; y < sa.height; ++y)
+    for (int x = 0; x < sa.width; ++x) {
+      const std::size_t i = 4 * (std::size_t(y) * sa.width + x);
+      if (y < 13) {
+        white += hud[i] == 255 && hud[i + 1] == 255 && hud[i + 2] == 255;
+        continue;
+      }
+      for (int k = 0; k < 4; ++k)
+        ASSERT_LE(std::abs(int(hud[i + k]) - int(direct[i + k])), 1) << x << ", " << y;
+    }
+  EXPECT_GT(white, 40u);
 }
 
 TEST(View, NoDisplayExitsWithOneAndAMessage) {
