@@ -5,7 +5,7 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "bake/bake.hpp"
-#include "bake/mesh_loader.hpp"
+#include "bake/procedural.hpp"
 #include "bench/bench_stats.hpp"
 #include "display/raster_geometry.hpp"
 #include "display/raster_threeview.hpp"
@@ -71,7 +71,7 @@ int run_raster_bench(ClContext& cl, const RasterBenchOptions& options, std::ostr
                 "vs geom", "IoU");
   out << line;
   for (const std::filesystem::path& file : meshes) {
-    const Mesh mesh = load_mesh(file);
+    const Mesh mesh = load_mesh_or_builtin(file.string());
     BakeParameters parameters;
     parameters.resolution = options.resolution;
     const Impostor impostor = bake_impostor(cl, mesh, parameters);

@@ -10,6 +10,7 @@
 #include <dlfcn.h>
 // clang-format on
 
+#include <cstdlib>
 #include <cstring>
 #include <vector>
 
@@ -194,9 +195,18 @@ std::string create_egl(GlContext::Handles& out) {
 }
 
 std::string create_osmesa(GlContext::Handles& out) {
-  void* library = open_library("libOSMesa.so.8");
-  if (!library) library = open_library("libOSMesa.so.6");
-  if (!library) throw RuntimeError("OSMesa: libOSMesa.so.8 not found (Debian: libosmesa6)");
+  // TRIVIEW_OSMESA_LIBRARY names another build of it (a Mesa of one's own, say).
+  const char* chosen = std::getenv("TRIVIEW_OSMESA_LIBRARY");
+  void* library = nullptr;
+  if (chosen && *chosen) {
+    library = open_library(chosen);
+    if (!library)
+      throw RuntimeError(std::string("OSMesa: ") + chosen + " not found (TRIVIEW_OSMESA_LIBRARY)");
+  } else {
+    library = open_library("libOSMesa.so.8");
+    if (!library) library = open_library("libOSMesa.so.6");
+    if (!library) throw RuntimeError("OSMesa: libOSMesa.so.8 not found (Debian: libosmesa6)");
+  }
   auto create = symbol<OSMesaCreateContextAttribsFn>(library, "OSMesaCreateContextAttribs");
   out.osmesa_make_current = symbol<OSMesaMakeCurrentFn>(library, "OSMesaMakeCurrent");
   out.osmesa_destroy = symbol<OSMesaDestroyContextFn>(library, "OSMesaDestroyContext");

@@ -81,6 +81,18 @@ TEST(GlCli, NoGlExitsWithOneNamingWhatIsMissing) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
 }
 
+TEST(GlCli, NeitherBackendNamesBoth) {
+  const std::string dir = temp_dir("gl-neither");
+  const std::string scene = tori_scene(dir);
+  const Process p = run_triview("compare " + scene + " -o " + dir + "/out",
+                                cache(dir) + " __EGL_VENDOR_LIBRARY_FILENAMES=/nonexistent.json" +
+                                    " TRIVIEW_OSMESA_LIBRARY=/nonexistent/libOSMesa.so.8");
+  EXPECT_EQ(p.exit_code, 1) << p.output;
+  EXPECT_TRUE(contains(p.output, "no OpenGL 4.5 core context: EGL: ")) << p.output;
+  EXPECT_TRUE(contains(p.output, "; OSMesa: /nonexistent/libOSMesa.so.8 not found")) << p.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+}
+
 TEST(GlCli, BadGlBackendAndPathExitWithTwo) {
   const std::string dir = temp_dir("gl-bad");
   const std::string scene = tori_scene(dir);
@@ -120,6 +132,22 @@ TEST(GlCli, CompareWithoutAMeshNamesTheObject) {
   EXPECT_TRUE(contains(p.output, "objects[1].mesh")) << p.output;
   EXPECT_TRUE(contains(p.output, "only_impostor")) << p.output;
   EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+}
+
+TEST(GlCli, BenchRasterPrintsRatiosAndWritesCsv) {
+  const std::string dir = temp_dir("gl-bench");
+  const Process p =
+      run_triview("bench raster --mesh builtin:torus --count 1 4 --res 32 --size 48 --repeat 1 --csv " + dir +
+                  "/raster.csv");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  for (const char* row : {"raster_geometry", "compute_threeview", "raster_threeview", "vs geom", "1.00x"})
+    EXPECT_TRUE(contains(p.output, row)) << row << " in " << p.output;
+  const std::string csv = read_file(dir + "/raster.csv");
+  EXPECT_EQ(
+      csv.rfind("case,impl,median_ms,min_ms,max_ms,repeats,ratio_vs_geometry,silhouette_iou_vs_geometry", 0),
+      0u)
+      << csv;
+  EXPECT_TRUE(contains(csv, "builtin:torus x4,raster_threeview")) << csv;
 }
 
 }  // namespace
