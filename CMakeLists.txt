@@ -54,6 +54,8 @@ add_library(triview_core STATIC
   bake/mesh_loader.cpp
   bake/mesh_normals.cpp
   bake/procedural.cpp
+  bake/true_impostor.cpp
+  bake/true_impostor_file.cpp
   host/atomic_file.cpp
   host/cl_context.cpp
   host/cl_devices.cpp
@@ -68,6 +70,7 @@ add_library(triview_core STATIC
   host/render_command.cpp
   host/scene.cpp
   host/scene_assets.cpp
+  host/trace_assets.cpp
   host/tile_binning.cpp
   ${PROJECT_BINARY_DIR}/generated/embedded_kernels.cpp)
 target_include_directories(triview_core PUBLIC

@@ -12,6 +12,8 @@ struct BakeCommand {
   std::string input;  // a mesh file, or builtin:NAME for a procedural mesh
   std::filesystem::path output;
   BakeParameters parameters;
+  bool true_impostor = false;  // the True Impostors baseline instead of a 3-view impostor
+  int layers = 16;             // its depth layers
 };
 
 int run_bake(ClContext& cl, const BakeCommand& command);

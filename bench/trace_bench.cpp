@@ -156,7 +156,7 @@ int run_trace_bench(ClContext& cl, const TraceBenchOptions& options, std::ostrea
       const Impostor impostor = bake_impostor(cl, mesh, parameters);
       for (TraceMode mode : {TraceMode::df, TraceMode::cdf, TraceMode::cylinder}) {
         scene.render.mode = mode;
-        ComputeRenderer renderer(cl, scene, {impostor});
+        ComputeRenderer renderer(cl, scene, pack_assets({impostor}));
         Framebuffer frame;
         std::vector<double> trace_ms;
         for (int f = 0; f <= options.repeats; ++f) {

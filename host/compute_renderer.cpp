@@ -32,45 +32,12 @@ void store_affine(const glm::mat4& m, tv_float out[12]) {
     for (int c = 0; c < 4; ++c) out[4 * r + c] = m[c][r];  // glm is column-major
 }
 
-// The texels of every view as the tracer reads them: near, far, dist outside the silhouette
-// or cyl_front inside it (never both, so one channel serves), cyl_back.
-void append_texels(const Impostor& imp, std::vector<glm::vec4>& texels, std::vector<glm::vec4>& attributes,
-                   TraceImpostor& out) {
-  for (int v = 0; v < 3; ++v) {
-    const ImpostorView& view = imp.views[v];
-    out.texel_offset[v] = tv_int(texels.size());
-    for (std::size_t t = 0; t < view.texels(); ++t) {
-      texels.emplace_back(view.near[t], view.far[t], view.covered(t) ? view.cyl_front[t] : view.dist[t],
-                          view.cyl_back[t]);
-      attributes.emplace_back(view.front.normal[t], 0.0f);
-      attributes.push_back(view.front.albedo[t]);
-      attributes.emplace_back(view.back.normal[t], 0.0f);
-      attributes.push_back(view.back.albedo[t]);
-    }
-  }
-}
-
 }  // namespace
 
-ComputeRenderer::ComputeRenderer(ClContext& cl, const Scene& scene, std::vector<Impostor> impostors)
-    : cl_(cl), scene_(scene), impostors_(std::move(impostors)), outputs_(scene.effects.outputs) {
-  if (impostors_.size() != scene_.objects.size())
+ComputeRenderer::ComputeRenderer(ClContext& cl, const Scene& scene, const TraceAssets& assets)
+    : cl_(cl), scene_(scene), outputs_(scene.effects.outputs) {
+  if (assets.impostors.size() != scene_.objects.size())
     throw RuntimeError("one impostor per scene object expected");
-  std::vector<TraceImpostor> trace_impostors;
-  std::vector<glm::vec4> texels, attributes;
-  for (const Impostor& imp : impostors_) {
-    TraceImpostor t{};
-    for (int k = 0; k < 3; ++k) {
-      t.box_min[k] = imp.box.min[k];
-      t.box_max[k] = imp.box.max[k];
-      t.cells[k] = tv_int(std::lround(imp.box.extent()[k] / imp.h));
-    }
-    t.h = imp.h;
-    t.bias = imp.parameters.epsilon * imp.h;
-    t.cylinder_radius = imp.parameters.radius * imp.h;
-    append_texels(imp, texels, attributes, t);
-    trace_impostors.push_back(t);
-  }
   std::vector<TraceInstance> instances;
   for (std::size_t o = 0; o < scene_.objects.size(); ++o)
     for (const glm::mat4& to_world : scene_.objects[o].instances) {
@@ -83,7 +50,7 @@ ComputeRenderer::ComputeRenderer(ClContext& cl, const Scene& scene, std::vector<
       instance.impostor = tv_int(o);
       instance.id = tv_int(instances.size());
       instances.push_back(instance);
-      const Bounds& box = impostors_[o].box;
+      const Bounds& box = assets.boxes[o];
       std::array<glm::vec3, 8> corners;
       for (int k = 0; k < 8; ++k)
         corners[k] =
@@ -94,7 +61,8 @@ ComputeRenderer::ComputeRenderer(ClContext& cl, const Scene& scene, std::vector<
   instance_count_ = instances.size();
 
   BuildOptions options;
-  options.define("SHADING", int(scene_.effects.shading))
+  options.define("TECHNIQUE", assets.technique)
+      .define("SHADING", int(scene_.effects.shading))
       .define("TEXTURE", scene_.effects.texture ? 1 : 0)
       .define("OUT_DEPTH", outputs_.depth ? 1 : 0)
       .define("OUT_NORMAL", outputs_.normal ? 1 : 0)
@@ -104,10 +72,10 @@ ComputeRenderer::ComputeRenderer(ClContext& cl, const Scene& scene, std::vector<
   trace_ = cl.kernel("threeview_trace.cl", "threeview_trace", options);
   try {
     const cl::Context& context = cl.context();
-    impostor_buffer_ = upload(context, trace_impostors);
+    impostor_buffer_ = upload(context, assets.impostors);
     instance_buffer_ = upload(context, instances);
-    texels_ = upload(context, texels);
-    attributes_ = upload(context, attributes);
+    texels_ = upload(context, assets.texels);
+    attributes_ = upload(context, assets.attributes);
   } catch (const cl::Error& error) {
     throw RuntimeError("uploading the scene: " + describe(error));
   }
@@ -155,6 +123,8 @@ Framebuffer ComputeRenderer::render(PassTimes* times) {
   frame.max_iterations = scene_.render.max_iterations;
   frame.min_step = scene_.render.min_step;
   frame.mode = tv_int(scene_.render.mode);
+  frame.linear_steps = scene_.render.linear_steps;
+  frame.binary_steps = scene_.render.binary_steps;
 
   // Each instance's screen rectangle and nearest possible distance.
   std::vector<ScreenRect> rects;

@@ -1,14 +1,14 @@
 #pragma once
-// The compute path: a scene's impostors traced by kernels/threeview_trace.cl into a
-// Framebuffer. Built once per scene (impostors uploaded, kernel variant compiled), then
-// render() as often as wanted.
+// The compute path: a scene's impostors (3-view or True Impostors) traced by
+// kernels/threeview_trace.cl into a Framebuffer. Built once per scene (impostors uploaded,
+// kernel variant compiled), then render() as often as wanted.
 #include <string>
 #include <vector>
 
-#include "bake/impostor.hpp"
 #include "host/cl_context.hpp"
 #include "host/framebuffer.hpp"
 #include "host/scene.hpp"
+#include "host/trace_assets.hpp"
 
 namespace triview {
 
@@ -20,8 +20,8 @@ struct PassTimes {
 
 class ComputeRenderer {
  public:
-  // `impostors[i]` draws scene.objects[i].
-  ComputeRenderer(ClContext& cl, const Scene& scene, std::vector<Impostor> impostors);
+  // `assets.impostors[i]` draws scene.objects[i].
+  ComputeRenderer(ClContext& cl, const Scene& scene, const TraceAssets& assets);
 
   Framebuffer render(PassTimes* times = nullptr);
   // The build options of the trace kernel this scene compiled: what it computes and writes.
@@ -30,7 +30,6 @@ class ComputeRenderer {
  private:
   ClContext& cl_;
   Scene scene_;
-  std::vector<Impostor> impostors_;
   Outputs outputs_;
   std::string variant_;
   cl::Kernel trace_;

@@ -40,14 +40,13 @@ DemoReport run_demo(ClContext& cl, int size, const std::filesystem::path& output
     throw InputError("--size " + std::to_string(size) + ": must be in [16, 8192]");
   const Scene scene = demo_scene(size);
   const auto start = std::chrono::steady_clock::now();
-  std::vector<Impostor> impostors;
-  for (const SceneObject& object : scene.objects) impostors.push_back(object_impostor(cl, object));
+  const TraceAssets assets = load_scene_assets(cl, scene);
   DemoReport report;
   report.size = size;
   report.device = cl.info().name;
   report.bake_ms =
       std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  ComputeRenderer renderer(cl, scene, std::move(impostors));
+  ComputeRenderer renderer(cl, scene, assets);
   PassTimes times;
   write_framebuffer(output, renderer.render(&times));
   report.trace_ms = times.trace_ms;

@@ -84,6 +84,10 @@ int run(int argc, char** argv) {
   bake->add_option("--epsilon", bake_command.parameters.epsilon, "Bias of the interval tests, in texels")
       ->capture_default_str();
   bake->add_flag("--cube", bake_command.parameters.cube, "Bake in the paper's cube instead of the tight box");
+  bake->add_flag("--true-impostor", bake_command.true_impostor,
+                 "Bake the True Impostors baseline instead: depth-peeled layers along z");
+  bake->add_option("--layers", bake_command.layers, "Depth layers of --true-impostor, a multiple of 4")
+      ->capture_default_str();
 
   CLI::App* render = app.add_subcommand("render", "Render a scene file on the compute path");
   RenderCommand render_command;
@@ -104,8 +108,8 @@ int run(int argc, char** argv) {
   render->add_option("--heat-map", render_heat_map,
                      "Also write the iteration heat map (the paper's figure 12)");
 
-  CLI::App* info =
-      app.add_subcommand("info", "Describe an impostor file: metadata, silhouette coverage, memory");
+  CLI::App* info = app.add_subcommand(
+      "info", "Describe an impostor file (3-view or True Impostors): metadata, coverage, memory");
   std::string info_file;
   info->add_option("file", info_file, "Impostor file (.exr)")->required();
 

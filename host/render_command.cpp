@@ -51,9 +51,7 @@ int run_render(ClContext& cl, const RenderCommand& command) {
     scene.effects.outputs.iterations = true;
     scene.effects.outputs.instance_id = true;
   }
-  std::vector<Impostor> impostors;
-  for (const SceneObject& object : scene.objects) impostors.push_back(object_impostor(cl, object));
-  ComputeRenderer renderer(cl, scene, std::move(impostors));
+  ComputeRenderer renderer(cl, scene, load_scene_assets(cl, scene));
 
   std::vector<PassTimes> times;
   Framebuffer frame;

@@ -233,11 +233,16 @@ SceneObject read_object(const Field& f, std::size_t index, const std::filesystem
   }
   if (f.has("bake")) {
     const Field b = f["bake"];
-    b.expect_object({"res", "radius", "epsilon", "cube"});
+    b.expect_object({"res", "radius", "epsilon", "cube", "layers"});
     if (b.has("res")) object.bake.resolution = b["res"].integer_in(1, 16384);
     if (b.has("radius")) object.bake.radius = float(b["radius"].number_in(0, 1024));
     if (b.has("epsilon")) object.bake.epsilon = float(b["epsilon"].number_in(0, 16));
     if (b.has("cube")) object.bake.cube = b["cube"].boolean();
+    if (b.has("layers")) {
+      object.layers = b["layers"].integer_in(4, 64);
+      if (object.layers % 4 != 0)
+        b["layers"].fail("must be a multiple of 4 (layers are packed four to a texel)");
+    }
   }
   const glm::mat4 model = f.has("transform") ? read_transform(f["transform"]).matrix() : glm::mat4(1.0f);
   if (f.has("instances")) {
@@ -250,9 +255,12 @@ SceneObject read_object(const Field& f, std::size_t index, const std::filesystem
 }
 
 RenderSettings read_render(const Field& f) {
-  f.expect_object({"technique", "mode", "max_iterations", "min_step", "background"});
+  f.expect_object(
+      {"technique", "mode", "max_iterations", "min_step", "linear_steps", "binary_steps", "background"});
   RenderSettings r;
-  if (f.has("technique")) f["technique"].choice({"threeview"});
+  if (f.has("technique")) r.technique = Technique(f["technique"].choice({"threeview", "true_impostor"}));
+  if (f.has("linear_steps")) r.linear_steps = f["linear_steps"].integer_in(1, 1 << 16);
+  if (f.has("binary_steps")) r.binary_steps = f["binary_steps"].integer_in(0, 64);
   if (f.has("mode")) r.mode = TraceMode(f["mode"].choice({"df", "cdf", "cylinder"}));
   if (f.has("max_iterations")) r.max_iterations = f["max_iterations"].integer_in(1, 1 << 20);
   if (f.has("min_step")) r.min_step = float(f["min_step"].number_in(0, 1024));

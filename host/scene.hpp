@@ -31,6 +31,8 @@ struct DirectionalLight {
 
 enum class Shading { none, lambert, phong };
 enum class TraceMode { df, cdf, cylinder };
+// What objects are drawn as: 3-view impostors, or the True Impostors baseline.
+enum class Technique { threeview, true_impostor };
 
 // The buffers a render writes (colour always exists; the rest only when asked for).
 struct Outputs {
@@ -60,11 +62,15 @@ struct SceneObject {
   std::filesystem::path impostor;    // empty: baked from `mesh`
   std::string mesh;                  // a file (resolved) or builtin:NAME; empty: none
   BakeParameters bake;               // for a mesh baked on the fly
+  int layers = 16;                   // True Impostors layers, for a mesh baked on the fly
   std::vector<glm::mat4> instances;  // object-to-world, transform included; at least one
 };
 
 struct RenderSettings {
+  Technique technique = Technique::threeview;
   TraceMode mode = TraceMode::cylinder;
+  int linear_steps = 10;  // True Impostors: evenly spaced samples per ray and instance
+  int binary_steps = 8;   // and the binary search after the first inside
   int max_iterations = 256;
   float min_step = 1.0f;  // texels
   glm::vec4 background{0, 0, 0, 0};

@@ -3,6 +3,7 @@
  * rasterizing passes; int atomics on order-preserving keys, so the result does not depend on
  * the order in which work-items run. */
 #include "bake_shared.h"
+#include "edge_function.h"
 
 inline int float_key(const float f)
 {
@@ -97,21 +98,6 @@ __kernel void bake_intervals(__global const float* positions, __global const uin
         }
 }
 
-/* Edge function of the directed edge p -> q at point x: twice the signed area of (p, q, x).
- * Evaluated with the edge's endpoints in a canonical order, so the two triangles sharing an
- * edge get the same value with opposite signs: a centre on a shared edge is then claimed by
- * at least one of them, never lost to rounding (a watertight test). */
-inline float edge_function(float pa, float pb, float qa, float qb, const float xa, const float xb)
-{
-    const bool swap = pa > qa || (pa == qa && pb > qb);
-    if (swap) {
-        const float ta = pa, tb = pb;
-        pa = qa, pb = qb, qa = ta, qb = tb;
-    }
-    const float e = (qa - pa) * (xb - pb) - (qb - pb) * (xa - pa);
-    return swap ? -e : e;
-}
-
 /* Surfaces seen at texel centres. pass 0: the nearest and farthest depth at each centre;
  * pass 1: the smallest triangle index reaching that depth (a deterministic tie-break). */
 __kernel void bake_centers(__global const float* positions, __global const uint* indices, const BakeView view,
@@ -128,13 +114,11 @@ __kernel void bake_centers(__global const float* positions, __global const uint*
         for (int i = i0; i <= i1; ++i) {
             const float pa = i + 0.5f, pb = j + 0.5f;
             /* w_k: the edge function of the edge opposite vertex k. Inside when all share a sign. */
-            const float w0 = edge_function(tri.a[1], tri.b[1], tri.a[2], tri.b[2], pa, pb);
-            const float w1 = edge_function(tri.a[2], tri.b[2], tri.a[0], tri.b[0], pa, pb);
-            const float w2 = edge_function(tri.a[0], tri.b[0], tri.a[1], tri.b[1], pa, pb);
+            const float w0 = tv_edge_function(tri.a[1], tri.b[1], tri.a[2], tri.b[2], pa, pb);
+            const float w1 = tv_edge_function(tri.a[2], tri.b[2], tri.a[0], tri.b[0], pa, pb);
+            const float w2 = tv_edge_function(tri.a[0], tri.b[0], tri.a[1], tri.b[1], pa, pb);
+            if (!tv_covers(w0, w1, w2)) continue;
             const float total = w0 + w1 + w2;
-            if (total == 0.0f) continue; /* edge-on: seen at no centre */
-            if (total > 0.0f ? (w0 < 0.0f || w1 < 0.0f || w2 < 0.0f) : (w0 > 0.0f || w1 > 0.0f || w2 > 0.0f))
-                continue;
             const int key = float_key((w0 * tri.d[0] + w1 * tri.d[1] + w2 * tri.d[2]) / total);
             const int texel = j * view.width + i;
             if (pass == 0) {

@@ -3,11 +3,15 @@
  * threeview_step.h, the surface and its attributes; then shading and the outputs.
  *
  * Build options select what a scene asks for, so nothing else is compiled in:
+ *   TECHNIQUE 0 3-view, 1 the True Impostors baseline (true_impostor_step.h instead);
  *   SHADING 0 none, 1 lambert, 2 phong;  TEXTURE 0/1;
  *   OUT_DEPTH, OUT_NORMAL, OUT_ITERATIONS, OUT_INSTANCE 0/1 (colour is always written). */
 #include "tv_prelude_cl.h"
 #include "trace_shared.h"
 
+#ifndef TECHNIQUE
+#define TECHNIQUE TRIVIEW_TECHNIQUE_THREEVIEW
+#endif
 #ifndef SHADING
 #define SHADING 1
 #endif
@@ -32,7 +36,11 @@
 #define TV_FETCH(view, i, j) \
     tv_texels[((view) == 0 ? tv_offsets.x : (view) == 1 ? tv_offsets.y : tv_offsets.z) + \
               (j) * ((view) == 0 ? tv_widths.x : (view) == 1 ? tv_widths.y : tv_widths.z) + (i)]
+#define TI_FETCH(index) tv_texels[tv_offsets.x + (index)]
 #include "threeview_step.h"
+#if TECHNIQUE == TRIVIEW_TECHNIQUE_TRUE_IMPOSTOR
+#include "true_impostor_step.h"
+#endif
 #include "shading.h"
 
 inline float3 load3(const float* v) { return (float3)(v[0], v[1], v[2]); }
@@ -103,8 +111,13 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
 
         const int3 offsets = (int3)(imp.texel_offset[0], imp.texel_offset[1], imp.texel_offset[2]);
         const int3 widths = (int3)(imp.cells[0], imp.cells[2], imp.cells[0]);
+#if TECHNIQUE == TRIVIEW_TECHNIQUE_TRUE_IMPOSTOR
+        const TiMarch m = ti_march(o, d, span, box, imp.layer_groups, frame.linear_steps, frame.binary_steps, texels,
+                                   offsets, widths);
+#else
         const TvMarch m = tv_march(o, d, span, box, frame.mode, frame.min_step, frame.max_iterations, texels,
                                    offsets, widths);
+#endif
         iterations += m.iterations;
         if (m.hit == 0) continue;
         const float t_world = m.t / scale;
@@ -112,6 +125,9 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
         best_t = t_world;
         best_instance = instance.id;
 
+#if TECHNIQUE == TRIVIEW_TECHNIQUE_TRUE_IMPOSTOR
+        const int attribute = 2 * (imp.layer_attributes + 4 * imp.layer_groups * m.texel + m.layer);
+#else
         const float3 p = o + m.t * d;
         const TvSurface surface = tv_select_surface(p, d, m.cell, texels, offsets, widths);
         const int i = surface.view == 1 ? m.cell.z : m.cell.x;
@@ -119,6 +135,7 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
         const int view_offset = surface.view == 0 ? offsets.x : surface.view == 1 ? offsets.y : offsets.z;
         const int view_width = surface.view == 0 ? widths.x : surface.view == 1 ? widths.y : widths.z;
         const int attribute = 4 * (view_offset + j * view_width + i) + 2 * surface.back;
+#endif
         const float3 n_object = attributes[attribute].xyz;
         best_normal = normalize(linear3(instance.normal_to_world, n_object));
         best_albedo = attributes[attribute + 1];

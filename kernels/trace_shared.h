@@ -12,6 +12,10 @@
 #define TRIVIEW_MODE_CDF 1
 #define TRIVIEW_MODE_CYLINDER 2
 
+/* What the tracer marches (render.technique). */
+#define TRIVIEW_TECHNIQUE_THREEVIEW 0
+#define TRIVIEW_TECHNIQUE_TRUE_IMPOSTOR 1
+
 /* The camera and everything per frame. */
 typedef struct {
     tv_float position[3];
@@ -34,10 +38,11 @@ typedef struct {
     tv_int max_iterations;
     tv_float min_step; /* texels: below this safe step the march goes cell by cell */
     tv_int mode;
-    tv_int pad;
+    tv_int linear_steps; /* True Impostors: evenly spaced samples, then binary ones */
+    tv_int binary_steps;
 } TraceFrame;
 
-/* One impostor as the tracer sees it. Texels of view v start at texel_offset[v] in the
+/* One impostor as the tracer sees it. 3-view: texels of view v start at texel_offset[v] in the
  * texel buffer (float4: near, far, dist outside the silhouette or cyl_front inside,
  * cyl_back), attributes at the same offsets (two float4 per side: normal, albedo). */
 typedef struct {
@@ -48,6 +53,11 @@ typedef struct {
     tv_float cylinder_radius; /* r h */
     tv_int cells[3];          /* texels along x, y, z */
     tv_int texel_offset[3];   /* views along z, x, y */
+    /* True Impostors: texel t's layer groups (four depths each) start at float4
+     * texel_offset[0] + t * layer_groups; layer l's attributes at pair
+     * layer_attributes + 4 t layer_groups + l. */
+    tv_int layer_groups;
+    tv_int layer_attributes;
     tv_int pad;
 } TraceImpostor;
 

@@ -47,7 +47,7 @@ Scene one_object_scene(glm::vec3 eye, glm::vec3 target, int width = 64, int heig
 }
 
 Framebuffer render(const Scene& scene, const Impostor& impostor) {
-  ComputeRenderer renderer(context(), scene, {impostor});
+  ComputeRenderer renderer(context(), scene, pack_assets({impostor}));
   return renderer.render();
 }
 
@@ -373,7 +373,7 @@ TEST(Trace, OnlyTheEffectsAskedFor) {
   scene.effects.shading = Shading::none;
   scene.effects.texture = false;
   scene.effects.outputs = Outputs{true, false, false, false, false};
-  ComputeRenderer renderer(context(), scene, {imp});
+  ComputeRenderer renderer(context(), scene, pack_assets({imp}));
   EXPECT_TRUE(contains(renderer.variant(), "-DSHADING=0")) << renderer.variant();
   EXPECT_TRUE(contains(renderer.variant(), "-DTEXTURE=0")) << renderer.variant();
   EXPECT_TRUE(contains(renderer.variant(), "-DOUT_DEPTH=0")) << renderer.variant();
