@@ -9,6 +9,7 @@
 
 #include "bake/bake.hpp"
 #include "bake/mesh_loader.hpp"
+#include "bake/true_impostor.hpp"
 #include "bench/bench_stats.hpp"
 #include "host/compute_renderer.hpp"
 #include "host/errors.hpp"
@@ -153,10 +154,10 @@ int run_trace_bench(ClContext& cl, const TraceBenchOptions& options, std::ostrea
       scene.objects.resize(1);
       scene.objects[0].name = model;
       scene.objects[0].instances.push_back(glm::mat4(1.0f));
-      const Impostor impostor = bake_impostor(cl, mesh, parameters);
-      for (TraceMode mode : {TraceMode::df, TraceMode::cdf, TraceMode::cylinder}) {
-        scene.render.mode = mode;
-        ComputeRenderer renderer(cl, scene, pack_assets({impostor}));
+      // One row: the trace kernel's median time, the iteration statistics and the agreement
+      // with the mesh's silhouette.
+      auto row = [&](const TraceAssets& assets, const std::string& technique, const std::string& label) {
+        ComputeRenderer renderer(cl, scene, assets);
         Framebuffer frame;
         std::vector<double> trace_ms;
         for (int f = 0; f <= options.repeats; ++f) {
@@ -181,13 +182,20 @@ int run_trace_bench(ClContext& cl, const TraceBenchOptions& options, std::ostrea
           std::snprintf(text, sizeof text, "%.2fx", ms / peer_ms);
           ratio = text;
         }
-        const char* mode_name = mode == TraceMode::df ? "df" : mode == TraceMode::cdf ? "cdf" : "cylinder";
         std::snprintf(line, sizeof line, "%-20s %5d %-9s %10.3f %8.2f %6d %6d %8s %9s\n", model.c_str(), res,
-                      mode_name, ms, s.average, s.p90, s.max, ratio.c_str(), iou.c_str());
+                      label.c_str(), ms, s.average, s.p90, s.max, ratio.c_str(), iou.c_str());
         out << line << std::flush;
-        csv.add_row({model + "_" + std::to_string(res), std::string("threeview_") + mode_name, format_ms(ms),
-                     std::to_string(s.average), std::to_string(s.p90), std::to_string(s.max),
-                     std::to_string(s.hits), iou});
+        csv.add_row({model + "_" + std::to_string(res), technique, format_ms(ms), std::to_string(s.average),
+                     std::to_string(s.p90), std::to_string(s.max), std::to_string(s.hits), iou});
+        return s;
+      };
+
+      const Impostor impostor = bake_impostor(cl, mesh, parameters);
+      for (TraceMode mode : {TraceMode::df, TraceMode::cdf, TraceMode::cylinder}) {
+        scene.render.mode = mode;
+        const char* mode_name = mode == TraceMode::df ? "df" : mode == TraceMode::cdf ? "cdf" : "cylinder";
+        const IterationStats s =
+            row(pack_assets({impostor}), std::string("threeview_") + mode_name, mode_name);
         const auto paper = kPaperCylinder.find(model);
         if (mode == TraceMode::cylinder && res == 256 && paper != kPaperCylinder.end()) {
           std::snprintf(line, sizeof line,
@@ -198,12 +206,23 @@ int run_trace_bench(ClContext& cl, const TraceBenchOptions& options, std::ostrea
           out << line;
         }
       }
+
+      // The baseline at the same texel size: True Impostors, 16 layers, 8 binary steps.
+      TrueImpostorParameters layered;
+      layered.resolution = res;
+      const TraceAssets layers =
+          pack_assets(std::vector<TrueImpostor>{bake_true_impostor(mesh, layered, cl.info())});
+      scene.render.technique = Technique::true_impostor;
+      for (int steps : options.linear_steps) {
+        scene.render.linear_steps = steps;
+        row(layers, "true_impostor_" + std::to_string(steps), "ti " + std::to_string(steps));
+      }
+      scene.render.technique = Technique::threeview;
     }
   }
   out << "ms: trace kernel, median of " << options.repeats
-      << " frames after a warm-up; vs_mesh: time over Embree's for the same rays (all cores); iou: hit "
-         "pixels "
-         "against the mesh's\n";
+      << " frames after a warm-up; vs_mesh: time over Embree's for the same rays (all cores); iou: hit pixels "
+         "against the mesh's; ti N: True Impostors (16 layers) with N linear and 8 binary steps\n";
   if (!options.csv.empty()) {
     csv.write(options.csv);
     out << "wrote " << options.csv.string() << "\n";

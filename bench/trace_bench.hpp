@@ -13,7 +13,8 @@ namespace triview::bench {
 struct TraceBenchOptions {
   std::vector<std::filesystem::path> meshes;  // empty: the shared bunny and F-16
   std::vector<int> resolutions = {128, 256, 512};
-  int size = 512;  // frame width and height
+  std::vector<int> linear_steps = {10, 50, 100, 250, 500};  // True Impostors rows
+  int size = 512;                                           // frame width and height
   int repeats = 5;
   std::filesystem::path csv;
 };

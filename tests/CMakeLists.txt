@@ -11,6 +11,8 @@ add_executable(triview_tests
   test_program_cache.cpp
   test_scene.cpp
   test_trace.cpp
+  test_true_impostor.cpp
+  trace_support.cpp
   test_main.cpp)
 target_link_libraries(triview_tests PRIVATE triview_core GTest::gtest)
 target_compile_definitions(triview_tests PRIVATE TRIVIEW_EXE="$<TARGET_FILE:triview>"

@@ -52,6 +52,9 @@ TEST(Scene, EveryField) {
     "render": {"technique": "threeview", "mode": "df", "max_iterations": 64, "min_step": 0.5,
                "background": [0.1, 0.2, 0.3, 1]}
   })");
+  EXPECT_EQ(scene.render.technique, Technique::threeview);
+  EXPECT_EQ(scene.render.linear_steps, 10);  // the paper's True Impostors defaults
+  EXPECT_EQ(scene.render.binary_steps, 8);
   EXPECT_EQ(scene.camera.height, 200);
   EXPECT_FLOAT_EQ(scene.camera.fov_y_deg, 30);
   EXPECT_FLOAT_EQ(scene.lights[0].direction.y, -1);  // normalized
@@ -118,6 +121,12 @@ TEST(Scene, BadFieldsAreNamed) {
        "objects[0].instances.random.count: must be in [1, 1048576], got 0"},
       {R"({"objects": [{"mesh": "x", "bake": {"res": 0}}]})",
        "objects[0].bake.res: must be in [1, 16384], got 0"},
+      {R"({"objects": [{"mesh": "x", "bake": {"layers": 6}}]})",
+       "objects[0].bake.layers: must be a multiple of 4"},
+      {R"({"render": {"technique": "true_impostor", "linear_steps": 0}, "objects": [{"mesh": "x"}]})",
+       "render.linear_steps: must be in [1, 65536], got 0"},
+      {R"({"render": {"binary_steps": -1}, "objects": [{"mesh": "x"}]})",
+       "render.binary_steps: must be in [0, 64], got -1"},
   };
   for (const auto& [json, expected] : cases) {
     const std::string error = error_of(json);

@@ -12,6 +12,7 @@
 #include "host/render_command.hpp"
 #include "host/scene.hpp"
 #include "tests/test_support.hpp"
+#include "tests/trace_support.hpp"
 
 namespace triview::test {
 namespace {
@@ -27,43 +28,9 @@ const Impostor& baked(const std::string& name, int res = 64) {
       .first->second;
 }
 
-Scene one_object_scene(glm::vec3 eye, glm::vec3 target, int width = 64, int height = 64, float fov = 45) {
-  Scene scene;
-  scene.camera.position = eye;
-  scene.camera.target = target;
-  scene.camera.up =
-      std::abs(glm::normalize(target - eye).y) > 0.99f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
-  scene.camera.width = width;
-  scene.camera.height = height;
-  scene.camera.fov_y_deg = fov;
-  scene.camera.near_plane = 1e-3f;
-  scene.camera.far_plane = 1e6f;
-  scene.lights.push_back(DirectionalLight{glm::normalize(glm::vec3(-1, -2, -1.5f)), glm::vec3(1)});
-  scene.effects.outputs = Outputs{true, true, true, true, true};
-  scene.objects.resize(1);
-  scene.objects[0].name = "object";
-  scene.objects[0].instances.push_back(glm::mat4(1.0f));
-  return scene;
-}
-
 Framebuffer render(const Scene& scene, const Impostor& impostor) {
   ComputeRenderer renderer(context(), scene, pack_assets({impostor}));
   return renderer.render();
-}
-
-void expect_finite_within_cap(const Framebuffer& fb, const Scene& scene) {
-  const std::size_t n = std::size_t(fb.width) * fb.height;
-  ASSERT_EQ(fb.color.size(), n);
-  std::size_t instances = 0;
-  for (const SceneObject& o : scene.objects) instances += o.instances.size();
-  for (std::size_t i = 0; i < n; ++i) {
-    for (int k = 0; k < 4; ++k) ASSERT_TRUE(std::isfinite(fb.color[i][k])) << "colour of pixel " << i;
-    ASSERT_TRUE(std::isfinite(fb.depth[i]) && std::isfinite(fb.gl_depth[i])) << "depth of pixel " << i;
-    ASSERT_TRUE(fb.gl_depth[i] >= 0 && fb.gl_depth[i] <= 1) << "gl depth of pixel " << i;
-    for (int k = 0; k < 3; ++k) ASSERT_TRUE(std::isfinite(fb.normal[i][k])) << "normal of pixel " << i;
-    ASSERT_GE(fb.iterations[i], 0);
-    ASSERT_LE(std::size_t(fb.iterations[i]), instances * std::size_t(scene.render.max_iterations));
-  }
 }
 
 // ---- the dense-march oracle --------------------------------------------------------------
@@ -81,26 +48,6 @@ bool carved(const Impostor& imp, const glm::dvec3& p) {
     if (!(view.near[t] - bias <= p[view.axis_d] && p[view.axis_d] <= view.far[t] + bias)) return false;
   }
   return true;
-}
-
-struct OracleRay {
-  glm::dvec3 origin, dir;  // object space, dir unit
-};
-
-OracleRay pixel_ray(const Scene& scene, int x, int y, const glm::dmat4& to_object) {
-  const Camera& c = scene.camera;
-  const glm::dvec3 forward = glm::normalize(glm::dvec3(c.target) - glm::dvec3(c.position));
-  const glm::dvec3 right = glm::normalize(glm::cross(forward, glm::dvec3(c.up)));
-  const glm::dvec3 up = glm::cross(right, forward);
-  const double tan_half = std::tan(glm::radians(double(c.fov_y_deg)) / 2),
-               aspect = double(c.width) / c.height;
-  const double u = (2.0 * (x + 0.5) / c.width - 1.0) * tan_half * aspect;
-  const double v = (1.0 - 2.0 * (y + 0.5) / c.height) * tan_half;
-  const glm::dvec3 world_dir = glm::normalize(forward + u * right + v * up);
-  OracleRay ray;
-  ray.origin = glm::dvec3(to_object * glm::dvec4(glm::dvec3(c.position), 1.0));
-  ray.dir = glm::normalize(glm::dvec3(to_object * glm::dvec4(world_dir, 0.0)));
-  return ray;
 }
 
 // First carved sample along the ray, steps of h/8; negative when none.
@@ -133,7 +80,6 @@ Agreement compare_with_oracle(const Scene& scene, const Impostor& imp, TraceMode
   const Framebuffer fb = render(s, imp);
   const glm::dmat4 to_world(s.objects[0].instances[0]);
   const glm::dmat4 to_object = glm::inverse(to_world);
-  const glm::dvec3 forward = glm::normalize(glm::dvec3(s.camera.target) - glm::dvec3(s.camera.position));
   Agreement a;
   for (int y = 0; y < fb.height; ++y)
     for (int x = 0; x < fb.width; ++x) {
@@ -150,17 +96,7 @@ Agreement compare_with_oracle(const Scene& scene, const Impostor& imp, TraceMode
         ++a.missed;
         continue;
       }
-      // World distance from the linear depth, then object units along the ray.
-      const Camera& c = s.camera;
-      const double tan_half = std::tan(glm::radians(double(c.fov_y_deg)) / 2),
-                   aspect = double(c.width) / c.height;
-      const glm::dvec3 right = glm::normalize(glm::cross(forward, glm::dvec3(c.up))),
-                       up = glm::cross(right, forward);
-      const glm::dvec3 world_dir =
-          glm::normalize(forward + ((2.0 * (x + 0.5) / c.width - 1.0) * tan_half * aspect) * right +
-                         ((1.0 - 2.0 * (y + 0.5) / c.height) * tan_half) * up);
-      const double t_world = fb.depth[i] / glm::dot(world_dir, forward);
-      const double t_object = t_world * glm::length(glm::dvec3(to_object * glm::dvec4(world_dir, 0.0)));
+      const double t_object = object_distance(s, x, y, fb.depth[i], to_object);
       // Later than the dense march by more than a texel would mean a step over the surface.
       // Earlier is right when the tracer found a sliver of the carved volume thinner than the
       // march's h/8 steps: the oracle checks that the point there is carved (within float
