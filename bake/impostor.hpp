@@ -48,7 +48,7 @@ struct ImpostorView {
 
 struct BakeParameters {
   int resolution = 256;   // texels along the box's longest side
-  float radius = 25.0f;   // cylinder radius r, in texels
+  float radius = 4.0f;    // cylinder radius r, in texels (the paper used 25; see README)
   float epsilon = 1e-3f;  // the paper's bias on interval tests, in units of h
   bool cube = false;      // the paper's cube instead of the tight box
 };

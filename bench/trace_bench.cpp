@@ -147,6 +147,7 @@ int run_trace_bench(ClContext& cl, const TraceBenchOptions& options, std::ostrea
     for (int res : options.resolutions) {
       BakeParameters parameters;
       parameters.resolution = res;
+      parameters.radius = options.radius;
       Scene scene;
       scene.file = file;
       scene.camera = camera;

@@ -148,6 +148,8 @@ int run(int argc, char** argv) {
   bench_trace->add_option("--res", trace_options.resolutions, "Impostor resolutions")
       ->capture_default_str()
       ->check(CLI::Range(1, 16384));
+  bench_trace->add_option("--radius", trace_options.radius, "Cylinder radius of the 3-view bakes, texels")
+      ->capture_default_str();
   bench_trace->add_option("--linear-steps", trace_options.linear_steps, "True Impostors linear step counts")
       ->capture_default_str();
   bench_trace->add_option("--size", trace_options.size, "Frame width and height")

@@ -78,6 +78,27 @@ TV_INLINE float tv_view_step(vec4 s, float depth, float dir_d, float lateral, in
     return min(through_base, through_wall);
 }
 
+/* Safe distance along the ray from t as one view's texel column sees it: the view's carved
+ * set in the column lies within the texel's interval, so the ray is safe until it leaves the
+ * column (a, b: the view-plane axes; lo_a, lo_b: the texel's corner) or reaches that interval
+ * along the depth axis d (the point is at `depth`). 0 once inside the interval; exact, so it
+ * never steps over anything. */
+TV_INLINE float tv_column_step(float oa, float ia, float ob, float ib, float od, float id, float depth, float t,
+                               float lo_a, float lo_b, vec4 s, TvBox box)
+{
+    /* i*: 1 / direction, 0 for a zero component (which never leaves or reaches anything). */
+    float ea = ia > 0.0f ? (lo_a + box.h - oa) * ia : (ia < 0.0f ? (lo_a - oa) * ia : TV_FAR);
+    float eb = ib > 0.0f ? (lo_b + box.h - ob) * ib : (ib < 0.0f ? (lo_b - ob) * ib : TV_FAR);
+    float leave = min(ea, eb);
+    if (s.x <= s.y) {
+        float lo = s.x - box.bias, hi = s.y + box.bias;
+        if (depth >= lo && depth <= hi) return 0.0f;
+        float reach = depth < lo ? (id > 0.0f ? (lo - od) * id : TV_FAR) : (id < 0.0f ? (hi - od) * id : TV_FAR);
+        leave = min(leave, reach);
+    }
+    return max(0.0f, leave - t);
+}
+
 /* The three texels of a cell, one per view. */
 TV_INLINE vec4 tv_fetch_view(int view, ivec3 c, TV_DATA_DECL)
 {
@@ -104,6 +125,8 @@ TV_INLINE TvMarch tv_march(vec3 o, vec3 d, vec2 span, TvBox box, int mode, float
     m.cell = TV_IVEC3(0, 0, 0);
     vec3 lateral = TV_VEC3(sqrt(max(0.0f, 1.0f - d.x * d.x)), sqrt(max(0.0f, 1.0f - d.y * d.y)),
                            sqrt(max(0.0f, 1.0f - d.z * d.z)));
+    vec3 inv = TV_VEC3(d.x != 0.0f ? 1.0f / d.x : 0.0f, d.y != 0.0f ? 1.0f / d.y : 0.0f,
+                       d.z != 0.0f ? 1.0f / d.z : 0.0f);
     float t = span.x;
     ivec3 cell = tv_cell_of(o + t * d, box);
     int cell_known = 0; /* 1 after a cell step: `cell` came from the grid walk, not from floor */
@@ -117,13 +140,18 @@ TV_INLINE TvMarch tv_march(vec3 o, vec3 d, vec2 span, TvBox box, int mode, float
         float step = max(tv_view_step(sz, p.z, d.z, lateral.z, mode, box),
                          max(tv_view_step(sx, p.x, d.x, lateral.x, mode, box),
                              tv_view_step(sy, p.y, d.y, lateral.y, mode, box)));
+        vec3 cell_lo = box.lo + box.h * TV_VEC3(TV_FLOAT(cell.x), TV_FLOAT(cell.y), TV_FLOAT(cell.z));
+        if (step < min_step * box.h) { /* short of a leap: the texel columns may still allow one */
+            step = max(step, tv_column_step(o.x, inv.x, o.y, inv.y, o.z, inv.z, p.z, t, cell_lo.x, cell_lo.y, sz, box));
+            step = max(step, tv_column_step(o.z, inv.z, o.y, inv.y, o.x, inv.x, p.x, t, cell_lo.z, cell_lo.y, sx, box));
+            step = max(step, tv_column_step(o.x, inv.x, o.z, inv.z, o.y, inv.y, p.y, t, cell_lo.x, cell_lo.z, sy, box));
+        }
         if (step >= min_step * box.h) {
             t += step;
             cell_known = 0;
             continue;
         }
         /* Cell by cell: the span of t inside this cell, then inside all three intervals. */
-        vec3 cell_lo = box.lo + box.h * TV_VEC3(TV_FLOAT(cell.x), TV_FLOAT(cell.y), TV_FLOAT(cell.z));
         vec2 in_cell = tv_box_range(o, d, cell_lo, cell_lo + TV_VEC3(box.h, box.h, box.h), TV_VEC2(t, span.y));
         vec2 carved = in_cell;
         carved = tv_slab(o.z, d.z, sz.x - box.bias, sz.y + box.bias, carved);
@@ -139,6 +167,11 @@ TV_INLINE TvMarch tv_march(vec3 o, vec3 d, vec2 span, TvBox box, int mode, float
          * an edge or a corner). */
         float t_out = in_cell.y;
         if (!(in_cell.x <= in_cell.y)) t_out = t; /* rounding put t just outside the cell */
+        if (t + step > t_out) { /* the safe step, short as it is, reaches past this cell */
+            t += step;
+            cell_known = 0;
+            continue;
+        }
         ivec3 next = cell;
         float ex = d.x > 0.0f ? (cell_lo.x + box.h - o.x) / d.x : (d.x < 0.0f ? (cell_lo.x - o.x) / d.x : TV_FAR);
         float ey = d.y > 0.0f ? (cell_lo.y + box.h - o.y) / d.y : (d.y < 0.0f ? (cell_lo.y - o.y) / d.y : TV_FAR);
