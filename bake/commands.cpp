@@ -19,6 +19,16 @@ double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
+// The lines `info` prints for both kinds of impostor.
+void print_source_and_box(const std::string& source, std::uint64_t triangles, const Bounds& box, bool cube,
+                          float h, int resolution) {
+  std::printf("  source      %s (%llu triangles)\n", source.c_str(),
+              static_cast<unsigned long long>(triangles));
+  std::printf("  box         (%g, %g, %g) to (%g, %g, %g)%s\n", box.min.x, box.min.y, box.min.z, box.max.x,
+              box.max.y, box.max.z, cube ? " (cube)" : "");
+  std::printf("  texel h     %g (resolution %d along the longest side)\n", h, resolution);
+}
+
 int run_true_impostor_bake(ClContext& cl, const BakeCommand& command) {
   TrueImpostorParameters parameters;
   parameters.resolution = command.parameters.resolution;
@@ -53,13 +63,8 @@ int run_true_impostor_info(const std::filesystem::path& file) {
     for (int k = 0; k < intervals; ++k) ++used[k];
   }
   std::printf("%s: True Impostors layers, format version %d\n", file.c_str(), impostor.version);
-  std::printf("  source      %s (%llu triangles)\n", impostor.source.c_str(),
-              static_cast<unsigned long long>(impostor.source_triangles));
-  std::printf("  box         (%g, %g, %g) to (%g, %g, %g)%s\n", impostor.box.min.x, impostor.box.min.y,
-              impostor.box.min.z, impostor.box.max.x, impostor.box.max.y, impostor.box.max.z,
-              impostor.parameters.cube ? " (cube)" : "");
-  std::printf("  texel h     %g (resolution %d along the longest side)\n", impostor.h,
-              impostor.parameters.resolution);
+  print_source_and_box(impostor.source, impostor.source_triangles, impostor.box, impostor.parameters.cube,
+                       impostor.h, impostor.parameters.resolution);
   std::printf("  layers      %d along z over %dx%d texels, silhouette %.1f%%\n", layers, impostor.width,
               impostor.height, 100.0 * covered / double(impostor.texels()));
   std::printf("  intervals   texels with at least k:");
@@ -103,13 +108,8 @@ int run_info(const std::filesystem::path& file) {
   if (is_true_impostor_file(file)) return run_true_impostor_info(file);
   const Impostor impostor = read_impostor(file);
   std::printf("%s: 3-view impostor, format version %d\n", file.c_str(), impostor.version);
-  std::printf("  source      %s (%llu triangles)\n", impostor.source.c_str(),
-              static_cast<unsigned long long>(impostor.source_triangles));
-  std::printf("  box         (%g, %g, %g) to (%g, %g, %g)%s\n", impostor.box.min.x, impostor.box.min.y,
-              impostor.box.min.z, impostor.box.max.x, impostor.box.max.y, impostor.box.max.z,
-              impostor.parameters.cube ? " (cube)" : "");
-  std::printf("  texel h     %g (resolution %d along the longest side)\n", impostor.h,
-              impostor.parameters.resolution);
+  print_source_and_box(impostor.source, impostor.source_triangles, impostor.box, impostor.parameters.cube,
+                       impostor.h, impostor.parameters.resolution);
   std::printf("  radius      %g texels, epsilon %g texels\n", impostor.parameters.radius,
               impostor.parameters.epsilon);
   for (int v = 0; v < 3; ++v) {

@@ -204,17 +204,7 @@ bool inside_layers(const TrueImpostor& imp, const glm::dvec3& p) {
 
 // First sample inside the layers along the ray, steps of h/16; negative when none.
 double march_layers(const TrueImpostor& imp, const OracleRay& ray) {
-  double t0 = 0, t1 = 1e30;
-  for (int a = 0; a < 3; ++a) {
-    if (ray.dir[a] == 0) {
-      if (ray.origin[a] < imp.box.min[a] || ray.origin[a] > imp.box.max[a]) return -1;
-      continue;
-    }
-    double lo = (imp.box.min[a] - ray.origin[a]) / ray.dir[a],
-           hi = (imp.box.max[a] - ray.origin[a]) / ray.dir[a];
-    if (lo > hi) std::swap(lo, hi);
-    t0 = std::max(t0, lo), t1 = std::min(t1, hi);
-  }
+  const auto [t0, t1] = box_span(imp.box, ray);
   for (double t = t0; t <= t1; t += imp.h / 16)
     if (inside_layers(imp, ray.origin + t * ray.dir)) return t;
   return -1;

@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace triview::test {
@@ -38,6 +39,20 @@ Scene one_object_scene(glm::vec3 eye, glm::vec3 target, int width, int height, f
   scene.objects[0].name = "object";
   scene.objects[0].instances.push_back(glm::mat4(1.0f));
   return scene;
+}
+
+std::pair<double, double> box_span(const Bounds& box, const OracleRay& ray) {
+  double t0 = 0, t1 = 1e30;
+  for (int a = 0; a < 3; ++a) {
+    if (ray.dir[a] == 0) {
+      if (ray.origin[a] < box.min[a] || ray.origin[a] > box.max[a]) return {1, 0};
+      continue;
+    }
+    double lo = (box.min[a] - ray.origin[a]) / ray.dir[a], hi = (box.max[a] - ray.origin[a]) / ray.dir[a];
+    if (lo > hi) std::swap(lo, hi);
+    t0 = std::max(t0, lo), t1 = std::min(t1, hi);
+  }
+  return {t0, t1};
 }
 
 OracleRay pixel_ray(const Scene& scene, int x, int y, const glm::dmat4& to_object) {

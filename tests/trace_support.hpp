@@ -2,7 +2,9 @@
 // Shared by the tracer tests: a one-object scene, the exact camera ray of a pixel in double,
 // and the check every traced frame must pass.
 #include <glm/glm.hpp>
+#include <utility>
 
+#include "bake/mesh.hpp"
 #include "host/framebuffer.hpp"
 #include "host/scene.hpp"
 
@@ -14,6 +16,9 @@ Scene one_object_scene(glm::vec3 eye, glm::vec3 target, int width = 64, int heig
 struct OracleRay {
   glm::dvec3 origin, dir;  // object space, dir unit
 };
+
+// The ray's parameters [t0, t1] (t0 >= 0) inside the box; t0 > t1 when it misses.
+std::pair<double, double> box_span(const Bounds& box, const OracleRay& ray);
 
 // The ray through pixel (x, y)'s centre, in the object space of `to_object`.
 OracleRay pixel_ray(const Scene& scene, int x, int y, const glm::dmat4& to_object);
