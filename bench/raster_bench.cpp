@@ -12,6 +12,7 @@
 #include "host/compute_renderer.hpp"
 #include "host/errors.hpp"
 #include "host/frame_compare.hpp"
+#include "host/trace_assets.hpp"
 
 namespace triview::bench {
 namespace {
@@ -75,14 +76,15 @@ int run_raster_bench(ClContext& cl, const RasterBenchOptions& options, std::ostr
     BakeParameters parameters;
     parameters.resolution = options.resolution;
     const Impostor impostor = bake_impostor(cl, mesh, parameters);
+    const TraceAssets assets = pack_assets({impostor});
     for (int count : options.counts) {
       const Scene scene = grid_scene(impostor.box, count, options.size);
       Framebuffer geometry_frame, compute_frame, raster_frame;
       RasterGeometry geometry(scene, {mesh});
       const Timing geometry_time = time_runs(options.repeats, [&] { geometry_frame = geometry.render(); });
-      ComputeRenderer compute(cl, scene, {impostor});
+      ComputeRenderer compute(cl, scene, assets);
       const Timing compute_time = time_runs(options.repeats, [&] { compute_frame = compute.render(); });
-      RasterThreeView raster(scene, {impostor});
+      RasterThreeView raster(scene, assets);
       const Timing raster_time = time_runs(options.repeats, [&] { raster_frame = raster.render(); });
       const struct {
         const char* impl;

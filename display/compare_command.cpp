@@ -81,18 +81,16 @@ int run_compare(ClContext& cl, const CompareCommand& command, std::ostream& out)
       throw InputError(command.scene.string() + ": objects[" + std::to_string(o) + "].mesh: object '" +
                        scene.objects[o].name +
                        "' has no mesh to compare against (compare needs the geometry)");
-  std::vector<Impostor> impostors;
+  require_threeview(scene);
+  const TraceAssets assets = load_scene_assets(cl, scene);
   std::vector<Mesh> meshes;
-  for (const SceneObject& object : scene.objects) {
-    impostors.push_back(object_impostor(cl, object));
-    meshes.push_back(load_mesh_or_builtin(object.mesh));
-  }
+  for (const SceneObject& object : scene.objects) meshes.push_back(load_mesh_or_builtin(object.mesh));
   GlContext context(command.backend);
 
   Framebuffer compute, raster, geometry;
-  ComputeRenderer compute_renderer(cl, scene, impostors);
+  ComputeRenderer compute_renderer(cl, scene, assets);
   const double compute_ms = timed(command.repeat, compute, [&] { return compute_renderer.render(); });
-  RasterThreeView raster_renderer(scene, impostors);
+  RasterThreeView raster_renderer(scene, assets);
   const double raster_ms = timed(command.repeat, raster, [&] { return raster_renderer.render(); });
   RasterGeometry geometry_renderer(scene, meshes);
   const double geometry_ms = timed(command.repeat, geometry, [&] { return geometry_renderer.render(); });

@@ -23,15 +23,15 @@ int run_render_gl(ClContext& cl, const RenderCommand& command, const GlRenderOpt
     scene.effects.outputs.iterations = true;
     scene.effects.outputs.instance_id = true;
   }
-  std::vector<Impostor> impostors;
-  for (const SceneObject& object : scene.objects) impostors.push_back(object_impostor(cl, object));
+  if (options.raster) require_threeview(scene);
+  const TraceAssets assets = load_scene_assets(cl, scene);
   GlContext context(options.backend);
 
   std::vector<double> times;
   Framebuffer frame;
   std::string variant;
   if (options.raster) {
-    RasterThreeView renderer(scene, impostors);
+    RasterThreeView renderer(scene, assets);
     for (int f = 0; f <= (command.stats ? command.repeat : 0); ++f) {
       double ms = 0;
       frame = renderer.render(&ms);
@@ -39,7 +39,7 @@ int run_render_gl(ClContext& cl, const RenderCommand& command, const GlRenderOpt
     }
     variant = "raster 3-view";
   } else {
-    ComputeRenderer renderer(cl, scene, std::move(impostors));
+    ComputeRenderer renderer(cl, scene, assets);
     frame = renderer.render();
     variant = renderer.variant();
   }

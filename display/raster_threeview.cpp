@@ -4,20 +4,38 @@
 
 #include "display/raster_frame.hpp"
 #include "host/errors.hpp"
-#include "host/trace_packing.hpp"
 
 namespace triview {
 
-RasterThreeView::RasterThreeView(const Scene& scene, const std::vector<Impostor>& impostors)
-    : scene_(scene),
+namespace {
+
+// The technique is checked before any GL work is done.
+const Scene& threeview_only(const Scene& scene, const TraceAssets& assets) {
+  require_threeview(scene);
+  if (assets.technique != TRIVIEW_TECHNIQUE_THREEVIEW)
+    throw InputError(scene.file.string() + ": the raster path draws threeview impostors only");
+  return scene;
+}
+
+}  // namespace
+
+void require_threeview(const Scene& scene) {
+  if (scene.render.technique != Technique::threeview)
+    throw InputError(scene.file.string() +
+                     ": render.technique: the raster path draws threeview impostors only, got true_impostor");
+}
+
+RasterThreeView::RasterThreeView(const Scene& scene, const TraceAssets& assets)
+    : scene_(threeview_only(scene, assets)),
       program_(
           make_program("raster_threeview.vert.glsl", "raster_threeview.frag.glsl", raster_defines(scene))),
       empty_(make_vertex_array()),
       target_(scene.camera.width, scene.camera.height) {
-  if (impostors.size() != scene.objects.size()) throw RuntimeError("one impostor per scene object expected");
-  std::vector<glm::vec4> texels, attributes;
-  std::vector<TraceImpostor> packed;
-  for (const Impostor& imp : impostors) packed.push_back(pack_impostor(imp, texels, attributes));
+  if (assets.impostors.size() != scene.objects.size())
+    throw RuntimeError("one impostor per scene object expected");
+  const std::vector<glm::vec4>& texels = assets.texels;
+  const std::vector<glm::vec4>& attributes = assets.attributes;
+  const std::vector<TraceImpostor>& packed = assets.impostors;
   const std::vector<TraceInstance> instances = scene_instances(scene);
   instance_count_ = int(instances.size());
   texels_ = make_buffer(texels.data(), texels.size() * sizeof(glm::vec4));

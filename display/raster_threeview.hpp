@@ -4,19 +4,23 @@
 // gl_FragDepth, into the Framebuffer the compute path fills.
 #include <vector>
 
-#include "bake/impostor.hpp"
 #include "display/frame_target.hpp"
 #include "display/gl_objects.hpp"
 #include "host/framebuffer.hpp"
 #include "host/scene.hpp"
+#include "host/trace_assets.hpp"
 
 namespace triview {
 
+// InputError naming render.technique unless the scene draws 3-view impostors: the raster
+// path has no True Impostors shader.
+void require_threeview(const Scene& scene);
+
 class RasterThreeView {
  public:
-  // `impostors[i]` draws scene.objects[i]. Needs a current GL context. InputError naming
-  // render.technique for a technique other than threeview.
-  RasterThreeView(const Scene& scene, const std::vector<Impostor>& impostors);
+  // `assets.impostors[i]` draws scene.objects[i]. Needs a current GL context. InputError
+  // naming render.technique for assets of another technique.
+  RasterThreeView(const Scene& scene, const TraceAssets& assets);
   // One frame; `draw_ms` (if given) gets the time from the first draw to the finished frame.
   Framebuffer render(double* draw_ms = nullptr);
   // Moves the camera; its image size must stay the same.

@@ -83,12 +83,11 @@ int run_view(ClContext& cl, const ViewCommand& command) {
   for (const SceneObject& object : scene.objects) have_meshes = have_meshes && !object.mesh.empty();
   if (command.path == "geometry" && !have_meshes)
     throw InputError(command.scene.string() + ": --path geometry needs a mesh on every object");
-  std::vector<Impostor> impostors;
+  require_threeview(scene);
+  const TraceAssets assets = load_scene_assets(cl, scene);
   std::vector<Mesh> meshes;
-  for (const SceneObject& object : scene.objects) {
-    impostors.push_back(object_impostor(cl, object));
-    if (have_meshes) meshes.push_back(load_mesh_or_builtin(object.mesh));
-  }
+  if (have_meshes)
+    for (const SceneObject& object : scene.objects) meshes.push_back(load_mesh_or_builtin(object.mesh));
 
   glfwSetErrorCallback(on_glfw_error);
   if (!glfwInit()) throw RuntimeError("view: no display to open a window on (" + glfw_error + ")");
@@ -106,7 +105,7 @@ int run_view(ClContext& cl, const ViewCommand& command) {
 
   Presenter presenter;
   std::optional<ComputeRenderer> compute;
-  RasterThreeView raster(scene, impostors);
+  RasterThreeView raster(scene, assets);
   std::optional<RasterGeometry> geometry;
   if (have_meshes) geometry.emplace(scene, meshes);
   const char* names[] = {"compute 3-view", "raster 3-view", "geometry"};
@@ -163,7 +162,7 @@ int run_view(ClContext& cl, const ViewCommand& command) {
     }
     const auto start = std::chrono::steady_clock::now();
     if (path == 0) {
-      if (!compute) compute.emplace(cl, scene, impostors);
+      if (!compute) compute.emplace(cl, scene, assets);
       frame = compute->render();
     } else if (path == 1) {
       frame = raster.render();

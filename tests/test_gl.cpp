@@ -18,6 +18,7 @@
 #include "display/raster_threeview.hpp"
 #include "host/compute_renderer.hpp"
 #include "host/frame_compare.hpp"
+#include "host/trace_assets.hpp"
 #include "tests/test_support.hpp"
 
 namespace triview::test {
@@ -97,8 +98,9 @@ struct Agreement {
 std::size_t expect_paths_agree(const Scene& scene, const std::vector<Impostor>& impostors, float texel,
                                const std::string& what) {
   gl_context();
-  ComputeRenderer compute(context(), scene, impostors);
-  RasterThreeView raster(scene, impostors);
+  const TraceAssets assets = pack_assets(impostors);
+  ComputeRenderer compute(context(), scene, assets);
+  RasterThreeView raster(scene, assets);
   const Framebuffer a = compute.render();
   const Framebuffer b = raster.render();
   expect_finite(a);
@@ -155,7 +157,7 @@ TEST(Present, RoundTripIsBitIdentical) {
   Scene scene = framed_scene(s.impostor, {1, 0.6f, 0.8f}, 96);
   scene.camera.width = 131;  // odd sizes: no row padding hides anything
   scene.camera.height = 77;
-  ComputeRenderer compute(context(), scene, {s.impostor});
+  ComputeRenderer compute(context(), scene, pack_assets({s.impostor}));
   Framebuffer direct = compute.render();
   direct.color[5] = glm::vec4(-3.5f, 1e30f, 1e-40f, 7);  // out of [0, 1], huge and denormal survive too
   Presenter presenter;
@@ -220,7 +222,7 @@ TEST(ModelAgreement, BunnyImpostorCoversItsGeometry) {
   const Subject& s = subject(file, 256);
   for (const glm::vec3& view : kViews) {
     const Scene scene = framed_scene(s.impostor, view, 256);
-    RasterThreeView impostor(scene, {s.impostor});
+    RasterThreeView impostor(scene, pack_assets({s.impostor}));
     RasterGeometry geometry(scene, {s.mesh});
     const Framebuffer a = impostor.render(), b = geometry.render();
     expect_finite(b);
@@ -283,7 +285,7 @@ TEST(RasterGeometry, InstancesOfTwoObjectsKeepTheirIds) {
   scene.objects[1].instances = {
       glm::translate(glm::mat4(1), glm::vec3(-2.5f, -1.4f, 0)),
       glm::scale(glm::translate(glm::mat4(1), glm::vec3(2.5f, -1.4f, 0)), glm::vec3(-1, 1, 1))};
-  ComputeRenderer compute(context(), scene, {a.impostor, b.impostor});
+  ComputeRenderer compute(context(), scene, pack_assets({a.impostor, b.impostor}));
   RasterGeometry geometry(scene, {a.mesh, b.mesh});
   const Framebuffer c = compute.render(), g = geometry.render();
   expect_finite(g);

@@ -134,6 +134,20 @@ TEST(GlCli, CompareWithoutAMeshNamesTheObject) {
   EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
 }
 
+TEST(GlCli, RasterPathRefusesTrueImpostorsNamingTheField) {
+  const std::string dir = temp_dir("gl-technique");
+  write_file(dir + "/scene.json", R"({"objects": [{"mesh": "builtin:torus", "bake": {"res": 32}}],
+    "render": {"technique": "true_impostor"}})");
+  for (const std::string& command : {"render " + dir + "/scene.json -o " + dir + "/out.png --path raster",
+                                     "compare " + dir + "/scene.json -o " + dir + "/out"}) {
+    const Process p = run_triview(command, cache(dir));
+    EXPECT_EQ(p.exit_code, 2) << command << ": " << p.output;
+    EXPECT_TRUE(contains(p.output, "render.technique")) << p.output;
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+}
+
 TEST(GlCli, BenchRasterPrintsRatiosAndWritesCsv) {
   const std::string dir = temp_dir("gl-bench");
   const Process p =
