@@ -2,6 +2,7 @@
 // writes, on each path; without a display it exits 1 with a message.
 #include <OpenImageIO/imagebuf.h>
 #include <gtest/gtest.h>
+#include <unistd.h>
 
 #include <filesystem>
 
@@ -12,8 +13,11 @@ namespace {
 
 bool have_xvfb() { return run_command("command -v xvfb-run && command -v Xvfb").exit_code == 0; }
 
+// Each test process searches for a free server number from its own start, so tests run in
+// parallel do not race for the same one.
 std::string xvfb(const std::string& arguments) {
-  return "xvfb-run -a -s '-screen 0 640x480x24' " + std::string(TRIVIEW_EXE) + " " + arguments;
+  return "xvfb-run -a -n " + std::to_string(100 + ::getpid() % 3000) + " -s '-screen 0 640x480x24' " +
+         std::string(TRIVIEW_EXE) + " " + arguments;
 }
 
 std::string bunny_like_scene(const std::string& dir) {
