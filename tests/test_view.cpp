@@ -119,6 +119,16 @@ TEST(View, NoDisplayExitsWithOneAndAMessage) {
   EXPECT_TRUE(contains(p.output, "no display")) << p.output;
 }
 
+TEST(View, GeometryWithoutMeshesIsAnInputError) {
+  const std::string dir = temp_dir("view-nomesh");
+  Process p = run_triview("bake builtin:torus --res 32 -o " + dir + "/torus.exr");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  write_file(dir + "/scene.json", R"({"objects": [{"impostor": "torus.exr"}]})");
+  p = run_triview("view " + dir + "/scene.json --path geometry --frames 1");
+  EXPECT_EQ(p.exit_code, 2) << p.output;
+  EXPECT_TRUE(contains(p.output, "--path geometry needs a mesh")) << p.output;
+}
+
 TEST(View, ScreenshotNeedsFrames) {
   const std::string dir = temp_dir("view-usage");
   const Process p = run_triview("view " + bunny_like_scene(dir) + " --screenshot " + dir + "/x.png");
