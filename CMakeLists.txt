@@ -41,7 +41,8 @@ find_package(embree 3 QUIET)
 
 include(cmake/EmbedKernels.cmake)
 file(GLOB TRIVIEW_KERNEL_FILES CONFIGURE_DEPENDS
-     ${PROJECT_SOURCE_DIR}/kernels/*.cl ${PROJECT_SOURCE_DIR}/kernels/*.h)
+     ${PROJECT_SOURCE_DIR}/kernels/*.cl ${PROJECT_SOURCE_DIR}/kernels/*.h
+     ${PROJECT_SOURCE_DIR}/kernels/*.glsl)
 triview_embed_kernels(${PROJECT_BINARY_DIR}/generated/embedded_kernels.cpp ${TRIVIEW_KERNEL_FILES})
 
 configure_file(host/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.hpp @ONLY)
@@ -63,6 +64,7 @@ add_library(triview_core STATIC
   host/compute_renderer.cpp
   host/demo.cpp
   host/edt.cpp
+  host/frame_compare.cpp
   host/framebuffer.cpp
   host/image_io.cpp
   host/kernel_source.cpp
@@ -81,7 +83,8 @@ target_link_libraries(triview_core PUBLIC OpenCL::OpenCL OpenCL::HeadersCpp Open
                                           Threads::Threads glm::glm TinyGLTF::TinyGLTF assimp::assimp
                                           nlohmann_json::nlohmann_json)
 
-add_library(triview_bench STATIC bench/bake_bench.cpp bench/bench_stats.cpp bench/edt_bench.cpp bench/trace_bench.cpp)
+add_library(triview_bench STATIC bench/bake_bench.cpp bench/bench_stats.cpp bench/edt_bench.cpp bench/raster_bench.cpp
+                               bench/trace_bench.cpp)
 target_link_libraries(triview_bench PUBLIC triview_core)
 if(OpenCV_FOUND)
   target_compile_definitions(triview_bench PRIVATE TRIVIEW_HAVE_OPENCV)
@@ -99,8 +102,34 @@ else()
   message(STATUS "Embree not found: `triview bench trace` will run without its peer")
 endif()
 
+# The GL display layer and raster path. EGL and OSMesa are opened at run time (only their
+# headers are needed here); GLFW, for `triview view`, is linked when found.
+find_package(glfw3 3.3 QUIET)
+add_library(triview_display STATIC
+  display/compare_command.cpp
+  display/frame_target.cpp
+  display/gl_api.cpp
+  display/gl_context.cpp
+  display/gl_objects.cpp
+  display/presenter.cpp
+  display/gl_render_command.cpp
+  display/hud_text.cpp
+  display/raster_frame.cpp
+  display/raster_geometry.cpp
+  display/raster_threeview.cpp
+  display/viewer.cpp)
+target_link_libraries(triview_display PUBLIC triview_core ${CMAKE_DL_LIBS})
+if(glfw3_FOUND)
+  target_compile_definitions(triview_display PRIVATE TRIVIEW_HAVE_GLFW)
+  target_link_libraries(triview_display PRIVATE glfw)
+  message(STATUS "GLFW ${glfw3_VERSION} found: `triview view` opens windows")
+else()
+  message(STATUS "GLFW not found: `triview view` will say so")
+endif()
+target_link_libraries(triview_bench PUBLIC triview_display)
+
 add_executable(triview host/main.cpp)
-target_link_libraries(triview PRIVATE triview_core triview_bench CLI11::CLI11)
+target_link_libraries(triview PRIVATE triview_core triview_display triview_bench CLI11::CLI11)
 
 if(TRIVIEW_BUILD_TESTS)
   enable_testing()

@@ -7,7 +7,11 @@
 #include "bake/commands.hpp"
 #include "bench/bake_bench.hpp"
 #include "bench/edt_bench.hpp"
+#include "bench/raster_bench.hpp"
 #include "bench/trace_bench.hpp"
+#include "display/compare_command.hpp"
+#include "display/gl_render_command.hpp"
+#include "display/viewer.hpp"
 #include "host/cl_context.hpp"
 #include "host/cl_devices.hpp"
 #include "host/cl_error.hpp"
@@ -107,6 +111,45 @@ int run(int argc, char** argv) {
                    "Print pass times, the kernel variant and iteration statistics");
   render->add_option("--heat-map", render_heat_map,
                      "Also write the iteration heat map (the paper's figure 12)");
+  std::string render_path = "compute", gl_backend = "auto";
+  GlRenderOptions gl_render;
+  render->add_option("--path", render_path, "compute (OpenCL) or raster (OpenGL)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"compute", "raster"}));
+  render->add_flag("--present", gl_render.present,
+                   "Route the frame through the GL display layer (texture, full-screen pass, read back)");
+  app.add_option("--gl", gl_backend,
+                 "GL context: auto (EGL, then OSMesa), egl or osmesa; default $TRIVIEW_GL")
+      ->envname("TRIVIEW_GL")
+      ->capture_default_str();
+
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Render a scene on the compute path, the raster path and as geometry; compare the images");
+  CompareCommand compare_command;
+  std::string compare_scene, compare_dir = compare_command.output_dir.string();
+  compare->add_option("scene", compare_scene, "Scene file (.json); every object needs a mesh")->required();
+  compare->add_option("-o,--output", compare_dir, "Directory for the images")->capture_default_str();
+  compare->add_option("--repeat", compare_command.repeat, "Timed frames per path, after one warm-up")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+
+  CLI::App* view = app.add_subcommand(
+      "view", "Open a window on a scene: orbit, switch compute / raster / geometry (keys 1 2 3), timings");
+  ViewCommand view_command;
+  std::string view_scene, view_screenshot;
+  view->add_option("scene", view_scene, "Scene file (.json)")->required();
+  view->add_option("--path", view_command.path, "The first frame's path: compute, raster or geometry")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"compute", "raster", "geometry"}));
+  view->add_option("--frames", view_command.frames,
+                   "Close after this many frames (0: when the window closes)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1000000));
+  view->add_option("--orbit", view_command.orbit_deg, "Turn the camera this many degrees each frame")
+      ->capture_default_str();
+  view->add_option("--screenshot", view_screenshot, "Write the last frame's window contents (with --frames)");
+  bool view_no_hud = false;
+  view->add_flag("--no-hud", view_no_hud, "No path and frame time in the top-left corner");
 
   CLI::App* info = app.add_subcommand(
       "info", "Describe an impostor file (3-view or True Impostors): metadata, coverage, memory");
@@ -160,6 +203,26 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1, 1000));
   bench_trace->add_option("--csv", trace_csv, "Also write the results as CSV to this file");
 
+  CLI::App* bench_raster = bench->add_subcommand(
+      "raster", "Geometry, compute 3-view and raster 3-view, one model and 100 in a frame, as ratios");
+  bench::RasterBenchOptions raster_options;
+  std::vector<std::string> raster_meshes;
+  std::string raster_csv;
+  bench_raster->add_option("--mesh", raster_meshes, "Meshes to draw (default the shared bunny and F-16)");
+  bench_raster->add_option("--count", raster_options.counts, "Instances per frame, on a square grid")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  bench_raster->add_option("--res", raster_options.resolution, "Impostor resolution")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_raster->add_option("--size", raster_options.size, "Frame width and height")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_raster->add_option("--repeat", raster_options.repeats, "Timed frames per case (after one warm-up)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  bench_raster->add_option("--csv", raster_csv, "Also write the results as CSV to this file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -192,7 +255,24 @@ int run(int argc, char** argv) {
     render_command.heat_map = render_heat_map;
     if (render_width) render_command.width = render_width;
     if (render_height) render_command.height = render_height;
+    gl_render.raster = render_path == "raster";
+    gl_render.backend = parse_gl_backend(gl_backend);
+    if (gl_render.raster || gl_render.present) return run_render_gl(cl, render_command, gl_render);
     return run_render(cl, render_command);
+  }
+  if (*view) {
+    view_command.scene = view_scene;
+    view_command.screenshot = view_screenshot;
+    view_command.hud = !view_no_hud;
+    if (!view_command.screenshot.empty() && view_command.frames == 0)
+      throw InputError("--screenshot needs --frames N (the window's last frame is what it writes)");
+    return run_view(cl, view_command);
+  }
+  if (*compare) {
+    compare_command.scene = compare_scene;
+    compare_command.output_dir = compare_dir;
+    compare_command.backend = parse_gl_backend(gl_backend);
+    return run_compare(cl, compare_command, std::cout);
   }
   if (*bake) {
     bake_command.output = bake_output;
@@ -207,6 +287,12 @@ int run(int argc, char** argv) {
     for (const std::string& mesh : trace_meshes) trace_options.meshes.emplace_back(mesh);
     trace_options.csv = trace_csv;
     return bench::run_trace_bench(cl, trace_options, std::cout);
+  }
+  if (*bench_raster) {
+    for (const std::string& mesh : raster_meshes) raster_options.meshes.emplace_back(mesh);
+    raster_options.csv = raster_csv;
+    raster_options.backend = parse_gl_backend(gl_backend);
+    return bench::run_raster_bench(cl, raster_options, std::cout);
   }
   if (*bench_edt) {
     edt_options.csv = edt_csv;
