@@ -48,17 +48,27 @@ configure_file(host/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.hpp @
 
 add_library(triview_core STATIC
   bake/bake.cpp
+  bake/billboard_atlas.cpp
+  bake/billboard_command.cpp
   bake/commands.cpp
+  bake/gltf_read.cpp
   bake/impostor_file.cpp
   bake/mesh.cpp
   bake/mesh_loader.cpp
   bake/mesh_normals.cpp
   bake/procedural.cpp
+  bake/skinned_model.cpp
+  bake/walker.cpp
   host/atomic_file.cpp
+  host/batch.cpp
   host/cl_context.cpp
   host/cl_devices.cpp
   host/cl_error.cpp
   host/compute_renderer.cpp
+  host/crowd_assets.cpp
+  host/crowd_render_command.cpp
+  host/crowd_renderer.cpp
+  host/crowd_scene.cpp
   host/demo.cpp
   host/edt.cpp
   host/framebuffer.cpp

@@ -13,6 +13,7 @@
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "bake/gltf_read.hpp"
 #include "host/errors.hpp"
 
 namespace triview {
@@ -25,113 +26,6 @@ std::string lowercase_extension(const std::filesystem::path& path) {
 }
 
 // ---- glTF ------------------------------------------------------------------------------
-
-// One accessor's elements as floats, N components each, honouring byte strides and
-// normalized integer types.
-template <int N>
-std::vector<glm::vec<N, float>> read_floats(const tinygltf::Model& model, int index,
-                                            const std::string& file) {
-  const tinygltf::Accessor& accessor = model.accessors.at(index);
-  std::vector<glm::vec<N, float>> out(accessor.count, glm::vec<N, float>(0.0f));
-  if (accessor.bufferView < 0) return out;  // all zeros, as the specification says
-  const tinygltf::BufferView& view = model.bufferViews.at(accessor.bufferView);
-  const tinygltf::Buffer& buffer = model.buffers.at(view.buffer);
-  const int components = tinygltf::GetNumComponentsInType(accessor.type);
-  const int component_size = tinygltf::GetComponentSizeInBytes(accessor.componentType);
-  if (components < 1 || component_size < 1)
-    throw InputError(file + ": accessor " + std::to_string(index) + " has an unknown type");
-  const std::size_t stride = view.byteStride ? view.byteStride : std::size_t(components) * component_size;
-  const std::size_t start = view.byteOffset + accessor.byteOffset;
-  if (accessor.count &&
-      start + stride * (accessor.count - 1) + std::size_t(components) * component_size > buffer.data.size())
-    throw InputError(file + ": accessor " + std::to_string(index) + " reaches past the end of its buffer");
-  for (std::size_t i = 0; i < accessor.count; ++i) {
-    const unsigned char* element = buffer.data.data() + start + i * stride;
-    for (int c = 0; c < std::min(N, components); ++c) {
-      const unsigned char* p = element + c * component_size;
-      float value = 0;
-      switch (accessor.componentType) {
-        case TINYGLTF_COMPONENT_TYPE_FLOAT:
-          std::memcpy(&value, p, 4);
-          break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
-          value = *p / 255.0f;
-          break;
-        case TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT: {
-          std::uint16_t v;
-          std::memcpy(&v, p, 2);
-          value = v / 65535.0f;
-          break;
-        }
-        case TINYGLTF_COMPONENT_TYPE_BYTE:
-          value = std::max(*reinterpret_cast<const std::int8_t*>(p) / 127.0f, -1.0f);
-          break;
-        case TINYGLTF_COMPONENT_TYPE_SHORT: {
-          std::int16_t v;
-          std::memcpy(&v, p, 2);
-          value = std::max(v / 32767.0f, -1.0f);
-          break;
-        }
-        default:
-          throw InputError(file + ": accessor " + std::to_string(index) +
-                           " has an unsupported component type");
-      }
-      out[i][c] = value;
-    }
-  }
-  return out;
-}
-
-std::vector<std::uint32_t> read_indices(const tinygltf::Model& model, int index, const std::string& file) {
-  const tinygltf::Accessor& accessor = model.accessors.at(index);
-  const tinygltf::BufferView& view = model.bufferViews.at(accessor.bufferView);
-  const tinygltf::Buffer& buffer = model.buffers.at(view.buffer);
-  const int size = tinygltf::GetComponentSizeInBytes(accessor.componentType);
-  const std::size_t stride = view.byteStride ? view.byteStride : size;
-  const std::size_t start = view.byteOffset + accessor.byteOffset;
-  if (accessor.count && start + stride * (accessor.count - 1) + size > buffer.data.size())
-    throw InputError(file + ": index accessor " + std::to_string(index) +
-                     " reaches past the end of its buffer");
-  std::vector<std::uint32_t> out(accessor.count);
-  for (std::size_t i = 0; i < accessor.count; ++i) {
-    const unsigned char* p = buffer.data.data() + start + i * stride;
-    if (size == 1)
-      out[i] = *p;
-    else if (size == 2)
-      out[i] = std::uint32_t(p[0]) | std::uint32_t(p[1]) << 8;
-    else
-      std::memcpy(&out[i], p, 4);
-  }
-  return out;
-}
-
-glm::mat4 node_matrix(const tinygltf::Node& node) {
-  if (node.matrix.size() == 16) {
-    glm::dmat4 m = glm::make_mat4(node.matrix.data());
-    return glm::mat4(m);
-  }
-  glm::dmat4 m(1.0);
-  if (node.translation.size() == 3) m = glm::translate(m, glm::make_vec3(node.translation.data()));
-  if (node.rotation.size() == 4)
-    m *= glm::mat4_cast(glm::dquat(node.rotation[3], node.rotation[0], node.rotation[1], node.rotation[2]));
-  if (node.scale.size() == 3) m = glm::scale(m, glm::make_vec3(node.scale.data()));
-  return glm::mat4(m);
-}
-
-Texture texture_from_image(const tinygltf::Image& image) {
-  Texture texture;
-  if (image.width <= 0 || image.height <= 0 || image.image.empty() || image.bits != 8) return texture;
-  texture.width = image.width;
-  texture.height = image.height;
-  texture.texels.resize(std::size_t(image.width) * image.height);
-  const int c = image.component;
-  for (std::size_t i = 0; i < texture.texels.size(); ++i) {
-    const unsigned char* p = image.image.data() + i * c;
-    texture.texels[i] =
-        glm::vec4(p[0], c > 1 ? p[1] : p[0], c > 2 ? p[2] : p[0], c > 3 ? p[3] : 255) / 255.0f;
-  }
-  return texture;
-}
 
 void append_gltf_node(const tinygltf::Model& model, int node_index, const glm::mat4& parent, Mesh& mesh,
                       const std::string& file, int depth) {

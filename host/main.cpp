@@ -4,6 +4,7 @@
 #include <cstdio>
 #include <iostream>
 
+#include "bake/billboard_command.hpp"
 #include "bake/commands.hpp"
 #include "bench/bake_bench.hpp"
 #include "bench/edt_bench.hpp"
@@ -84,6 +85,24 @@ int run(int argc, char** argv) {
   bake->add_option("--epsilon", bake_command.parameters.epsilon, "Bias of the interval tests, in texels")
       ->capture_default_str();
   bake->add_flag("--cube", bake_command.parameters.cube, "Bake in the paper's cube instead of the tight box");
+  BillboardBakeCommand billboard_command;
+  bool billboard = false;
+  bake->add_flag("--billboard", billboard,
+                 "Bake an animated billboard atlas (crowds) instead: the posed model from slices x stacks "
+                 "directions for each frame");
+  bake->add_option("--slices", billboard_command.parameters.slices, "--billboard: views around the vertical")
+      ->capture_default_str();
+  bake->add_option("--stacks", billboard_command.parameters.stacks, "--billboard: views of elevation")
+      ->capture_default_str();
+  bake->add_option("--frames", billboard_command.parameters.frames,
+                   "--billboard: frames over the animation cycle")
+      ->capture_default_str();
+  bake->add_option("--cell", billboard_command.parameters.cell, "--billboard: texels per view side")
+      ->capture_default_str();
+  bake->add_flag("--hemisphere", billboard_command.parameters.hemisphere,
+                 "--billboard: stacks over the upper hemisphere only");
+  bake->add_option("--height", billboard_command.height, "--billboard: the model is scaled to this height")
+      ->capture_default_str();
 
   CLI::App* render = app.add_subcommand("render", "Render a scene file on the compute path");
   RenderCommand render_command;
@@ -103,6 +122,14 @@ int run(int argc, char** argv) {
                    "Print pass times, the kernel variant and iteration statistics");
   render->add_option("--heat-map", render_heat_map,
                      "Also write the iteration heat map (the paper's figure 12)");
+  render->add_option("--frame", render_command.frame, "Scene time as a frame number (crowds move with it)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1 << 30));
+  render->add_option("--frames", render_command.frames,
+                     "Batch: render frames A-B (or A) to -o, a name with a %04d-style number");
+  render->add_option("--shard", render_command.shard,
+                     "Batch: render part i of n (0-based) of the frames, for job arrays");
+  render->add_flag("--overwrite", render_command.overwrite, "Batch: render frames that already exist");
 
   CLI::App* info =
       app.add_subcommand("info", "Describe an impostor file: metadata, silhouette coverage, memory");
@@ -185,6 +212,11 @@ int run(int argc, char** argv) {
     if (render_width) render_command.width = render_width;
     if (render_height) render_command.height = render_height;
     return run_render(cl, render_command);
+  }
+  if (*bake && billboard) {
+    billboard_command.input = bake_command.input;
+    billboard_command.output = bake_output;
+    return run_bake_billboard(billboard_command);
   }
   if (*bake) {
     bake_command.output = bake_output;

@@ -4,7 +4,9 @@
 #include <cstdio>
 #include <vector>
 
+#include "host/batch.hpp"
 #include "host/compute_renderer.hpp"
+#include "host/crowd_render_command.hpp"
 #include "host/errors.hpp"
 #include "host/framebuffer.hpp"
 #include "host/image_io.hpp"
@@ -43,6 +45,8 @@ IterationStats iteration_stats(const Framebuffer& frame) {
 }
 
 int run_render(ClContext& cl, const RenderCommand& command) {
+  // Flags first: a bad frame range or shard fails before the scene is read.
+  (void)batch_options(command);
   Scene scene = read_scene(command.scene);
   if (command.width) scene.camera.width = *command.width;
   if (command.height) scene.camera.height = *command.height;
@@ -51,9 +55,12 @@ int run_render(ClContext& cl, const RenderCommand& command) {
     scene.effects.outputs.iterations = true;
     scene.effects.outputs.instance_id = true;
   }
+  const std::optional<BatchOptions> batch = batch_options(command);
+  if (scene.crowd) return run_crowd_render(cl, scene, command, batch);
   std::vector<Impostor> impostors;
   for (const SceneObject& object : scene.objects) impostors.push_back(object_impostor(cl, object));
   ComputeRenderer renderer(cl, scene, std::move(impostors));
+  if (batch) return finish_batch(run_batch(*batch, [&](int) { return renderer.render(); }));
 
   std::vector<PassTimes> times;
   Framebuffer frame;

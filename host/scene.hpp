@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "bake/impostor.hpp"
+#include "host/crowd_scene.hpp"
 
 namespace triview {
 
@@ -76,6 +77,7 @@ struct Scene {
   std::vector<DirectionalLight> lights;
   Effects effects;
   std::vector<SceneObject> objects;
+  std::optional<CrowdSpec> crowd;  // a scene has objects or a crowd
   RenderSettings render;
 };
 

@@ -1,0 +1,471 @@
+#include "host/crowd_renderer.hpp"
+
+#include <algorithm>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+
+#include "host/cl_error.hpp"
+#include "host/errors.hpp"
+#include "host/units.hpp"
+
+namespace triview {
+namespace {
+
+using Clock = std::chrono::steady_clock;
+double ms_since(Clock::time_point start) {
+  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+}
+
+// Bytes per character of the per-character buffers: two states, the tier, the shared list,
+// and the block counts of the prefix sum.
+constexpr double kStateBytes = sizeof(CrowdCharacter);
+constexpr double kBytesPerCharacter = 2 * kStateBytes + 1 + 4 + 8.0 / CROWD_BLOCK;
+
+template <class T>
+cl::Buffer upload(const cl::Context& context, const std::vector<T>& data,
+                  cl_mem_flags flags = CL_MEM_READ_ONLY) {
+  if (data.empty()) return cl::Buffer(context, flags, 16);
+  return cl::Buffer(context, flags | CL_MEM_COPY_HOST_PTR, data.size() * sizeof(T),
+                    const_cast<T*>(data.data()));
+}
+
+cl::Buffer device_buffer(const cl::Context& context, std::size_t bytes) {
+  return cl::Buffer(context, CL_MEM_READ_WRITE, std::max<std::size_t>(bytes, 16));
+}
+
+std::uint32_t pack_rgba8(glm::vec4 c) {
+  std::uint32_t out = 0;
+  for (int k = 0; k < 4; ++k)
+    out |= std::uint32_t(std::lround(std::clamp(c[k], 0.0f, 1.0f) * 255)) << (8 * k);
+  return out;
+}
+
+float uniform01(std::uint32_t h) { return float(h >> 8) / float(1 << 24); }
+
+void run_1d(cl::CommandQueue& queue, cl::Kernel& kernel, std::size_t items, std::size_t group) {
+  if (items == 0) return;
+  queue.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(round_up(items, group)), cl::NDRange(group));
+}
+
+}  // namespace
+
+std::vector<CrowdCharacter> CrowdRenderer::initial_characters(const CrowdSpec& crowd) {
+  std::vector<CrowdCharacter> out(std::size_t(crowd.count));
+  const glm::vec2 lo = crowd.area_min, hi = crowd.area_max;
+  const float walk_lo = lo.x + 0.1f * (hi.x - lo.x), walk_hi = hi.x - 0.1f * (hi.x - lo.x);
+  for (std::size_t i = 0; i < out.size(); ++i) {
+    const auto id = std::uint32_t(i);
+    const std::uint32_t hx = crowd_variation(crowd.seed, id, CROWD_VARY_PLACE),
+                        hz = crowd_variation(crowd.seed, id, CROWD_VARY_PLACE + 16), hp = crowd_mix(hx ^ hz);
+    CrowdCharacter& c = out[i];
+    if (crowd.behavior == CrowdBehavior::walk) {
+      c.x = walk_lo + (walk_hi - walk_lo) * uniform01(hx);
+      c.pose = CROWD_POSE((hp & 0x10000u) ? 0x4000u : 0xc000u, hp);
+    } else {
+      c.x = lo.x + (hi.x - lo.x) * uniform01(hx);
+      c.pose = CROWD_POSE(hp >> 16, hp);
+    }
+    c.z = lo.y + (hi.y - lo.y) * uniform01(hz);
+  }
+  return out;
+}
+
+CrowdUpdateParams CrowdRenderer::update_params(const CrowdSpec& crowd, const BillboardAtlas& atlas) {
+  CrowdUpdateParams p{};
+  p.count = tv_int(crowd.count);
+  p.behavior = tv_int(crowd.behavior);
+  p.animate = crowd.animate && atlas.cycle_seconds > 0 ? 1 : 0;
+  p.seed = crowd.seed;
+  p.walk_step = crowd.speed / crowd.fps;
+  const float width = crowd.area_max.x - crowd.area_min.x;
+  p.region_min = crowd.area_min.x + 0.1f * width;
+  p.region_max = crowd.area_max.x - 0.1f * width;
+  p.phase_step = p.animate ? tv_uint(std::lround(65536.0 / (double(crowd.fps) * atlas.cycle_seconds))) : 0;
+  return p;
+}
+
+CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets assets, Options options)
+    : cl_(cl),
+      scene_(scene),
+      crowd_(*scene.crowd),
+      assets_(std::move(assets)),
+      count_(std::size_t(crowd_.count)) {
+  const DeviceInfo& info = cl.info();
+  // Refuse a crowd the device cannot hold before allocating any of it.
+  const double needed = kBytesPerCharacter * double(count_);
+  if (needed > double(info.global_memory) / 2 || kStateBytes * double(count_) > double(info.max_allocation))
+    throw InputError(scene_.file.string() + ": crowd.count: " + std::to_string(count_) + " characters need " +
+                     mebibytes(std::uint64_t(needed)) + " (" +
+                     std::to_string(kBytesPerCharacter).substr(0, 5) + " B each); device '" + info.name +
+                     "' has " + mebibytes(info.global_memory) + " (" + mebibytes(info.max_allocation) +
+                     " per buffer), of which a crowd may use half");
+
+  const BillboardAtlas& atlas = assets_.atlas;
+  update_params_ = update_params(crowd_, atlas);
+  // The character's bounding sphere, over every frame, about (0, center_y, 0).
+  float y_min = INFINITY, y_max = -INFINITY;
+  for (const Mesh& m : assets_.poses)
+    for (const glm::vec3& p : m.positions) y_min = std::min(y_min, p.y), y_max = std::max(y_max, p.y);
+  center_y_ = 0.5f * (y_min + y_max);
+  for (const Mesh& m : assets_.poses)
+    for (const glm::vec3& p : m.positions)
+      radius_ = std::max(radius_, glm::length(p - glm::vec3(0, center_y_, 0)));
+  radius_ = std::max(radius_, std::hypot(atlas.half_width, 0.5f * atlas.model_height));
+
+  const bool two_tiers = crowd_.tiers == 2;
+  const bool animated = assets_.animated && update_params_.animate;
+  atomics64_ =
+      info.int64_atomics && !options.force_depth_fallback && cl.device().getInfo<CL_DEVICE_ENDIAN_LITTLE>();
+  if (!crowd_.updates())
+    skipped_.push_back("update: static crowd (behavior stand, animate false)");
+  else if (!crowd_.moves())
+    skipped_.push_back("movement: behavior stand (the update pass only advances the animation)");
+  if (!animated) skipped_.push_back("animation sampling: not animated (one frame)");
+  if (!two_tiers) skipped_.push_back("LOD map and geometry: one tier (impostors only)");
+  if (!crowd_.color) skipped_.push_back("tint: colour off");
+  if (!crowd_.ground) skipped_.push_back("ground: off");
+  if (!atomics64_) skipped_.push_back("64-bit atomic depth test: two 32-bit depth passes instead");
+
+  const Outputs& out = scene_.effects.outputs;
+  BuildOptions raster;
+  raster.define("ANIMATED", animated ? 1 : 0)
+      .define("TINT", crowd_.color ? 1 : 0)
+      .define("SHADING", int(scene_.effects.shading))
+      .define("OUT_DEPTH", out.depth ? 1 : 0)
+      .define("OUT_NORMAL", out.normal ? 1 : 0)
+      .define("OUT_INSTANCE", out.instance_id ? 1 : 0);
+  BuildOptions lod;
+  lod.define("LOD_MAP", two_tiers ? 1 : 0);
+  update_ = cl.kernel("crowd_update.cl", "crowd_update");
+  lod_ = cl.kernel("crowd_lod.cl", "crowd_lod_map", lod);
+  detail_ = cl.kernel("crowd_lod.cl", "crowd_detail", lod);
+  counts_kernel_ = cl.kernel("crowd_compact.cl", "crowd_block_counts");
+  scan_ = cl.kernel("crowd_compact.cl", "crowd_scan_blocks");
+  expand_ = cl.kernel("crowd_compact.cl", "crowd_expand");
+  for (int pass : atomics64_ ? std::vector<int>{0} : std::vector<int>{1, 2}) {
+    BuildOptions o = raster;
+    o.define("DEPTH_PASS", pass);
+    billboards_.push_back(cl.kernel("crowd_raster.cl", "crowd_raster_billboards", o));
+    geometry_.push_back(cl.kernel("crowd_raster.cl", "crowd_raster_geometry", o));
+  }
+  BuildOptions resolve = raster;
+  resolve.define("DEPTH_PASS", atomics64_ ? 0 : 1);
+  resolve_ = cl.kernel("crowd_raster.cl", "crowd_resolve", resolve);
+  probe_ = cl.kernel("crowd_raster.cl", "crowd_view_probe", resolve);
+  variant_ = "lod " + lod.str() + " | raster " + resolve.str();
+
+  // Atlas texels as RGBA8 colour and a packed normal; the posed frames as float4.
+  std::vector<std::uint32_t> atlas_texels(2 * atlas.color.size());
+  for (std::size_t t = 0; t < atlas.color.size(); ++t) {
+    atlas_texels[2 * t] = pack_rgba8(atlas.color[t]);
+    atlas_texels[2 * t + 1] = pack_rgba8(glm::vec4(atlas.normal[t] * 0.5f + 0.5f, 1.0f));
+  }
+  std::vector<glm::vec4> positions, normals;
+  for (const Mesh& m : assets_.poses)
+    for (std::size_t v = 0; v < m.vertex_count(); ++v)
+      positions.emplace_back(m.positions[v], 1.0f), normals.emplace_back(m.normals[v], 0.0f);
+  const Mesh& bind = assets_.poses.front();
+  std::vector<std::uint32_t> colors(bind.vertex_count(), pack_rgba8(glm::vec4(1)));
+  for (std::size_t t = 0; t < bind.triangle_count(); ++t)
+    for (int k = 0; k < 3; ++k) {
+      glm::vec3 b(0);
+      b[k] = 1;
+      colors[bind.triangles[t][k]] = pack_rgba8(bind.albedo(t, b));
+    }
+  std::vector<glm::ivec4> triangles;
+  for (const glm::uvec3& t : bind.triangles) triangles.emplace_back(glm::ivec3(t), 0);
+  triangles_ = int(triangles.size());
+  vertices_ = int(bind.vertex_count());
+
+  try {
+    const cl::Context& context = cl.context();
+    const std::vector<CrowdCharacter> initial = initial_characters(crowd_);
+    state_[0] = upload(context, initial, CL_MEM_READ_WRITE);
+    state_[1] = device_buffer(context, initial.size() * sizeof(CrowdCharacter));
+    tier_ = device_buffer(context, count_);
+    list_ = device_buffer(context, count_ * 4);
+    const std::size_t blocks = (count_ + CROWD_BLOCK - 1) / CROWD_BLOCK;
+    block_counts_ = device_buffer(context, blocks * 8);
+    totals_ = device_buffer(context, 8);
+    lod_map_ = device_buffer(context, std::size_t(crowd_.lod_size) * crowd_.lod_size * 4);
+    stack_v_ = upload(context, atlas.stack_v);
+    atlas_ = upload(context, atlas_texels);
+    positions_ = upload(context, positions);
+    normals_ = upload(context, normals);
+    colors_ = upload(context, colors);
+    triangles_buffer_ = upload(context, triangles);
+  } catch (const cl::Error& error) {
+    throw RuntimeError("uploading the crowd: " + describe(error));
+  }
+}
+
+double CrowdRenderer::bytes_per_character() const { return kBytesPerCharacter; }
+
+CrowdFrame CrowdRenderer::frame_params() const {
+  const Camera& camera = scene_.camera;
+  CrowdFrame f{};
+  const glm::vec3 forward = glm::normalize(camera.target - camera.position);
+  const glm::vec3 right = glm::normalize(glm::cross(forward, camera.up));
+  const glm::vec3 up = glm::cross(right, forward);
+  for (int k = 0; k < 3; ++k) {
+    f.position[k] = camera.position[k];
+    f.forward[k] = forward[k];
+    f.right[k] = right[k];
+    f.up[k] = up[k];
+    f.ambient[k] = scene_.effects.ambient[k];
+    f.ground_color[k] = crowd_.ground_color[k];
+  }
+  f.tan_half_fov_y = std::tan(glm::radians(camera.fov_y_deg) / 2);
+  f.aspect = float(camera.width) / float(camera.height);
+  f.near_plane = camera.near_plane;
+  f.far_plane = camera.far_plane;
+  f.width = camera.width;
+  f.height = camera.height;
+  // Inward planes: near, far, and the four sides through the eye.
+  const float tx = f.tan_half_fov_y * f.aspect, ty = f.tan_half_fov_y;
+  auto set_plane = [&](int k, glm::vec3 n, glm::vec3 through) {
+    n = glm::normalize(n);
+    for (int c = 0; c < 3; ++c) f.planes[k][c] = n[c];
+    f.planes[k][3] = -glm::dot(n, through);
+  };
+  set_plane(0, forward, camera.position + camera.near_plane * forward);
+  set_plane(1, -forward, camera.position + camera.far_plane * forward);
+  set_plane(2, glm::cross(up, forward + tx * right), camera.position);  // right side
+  set_plane(3, glm::cross(forward - tx * right, up), camera.position);  // left side
+  set_plane(4, glm::cross(forward + ty * up, right), camera.position);  // top side
+  set_plane(5, glm::cross(right, forward - ty * up), camera.position);  // bottom side
+  for (int k = 0; k < 2; ++k) {
+    f.area_min[k] = crowd_.area_min[k] - radius_;
+    f.area_max[k] = crowd_.area_max[k] + radius_;
+  }
+  f.lod_size = crowd_.lod_size;
+  f.threshold = crowd_.threshold;
+  f.visibility = crowd_.visibility;
+  f.count = tv_int(count_);
+  f.center_y = center_y_;
+  f.radius = radius_;
+  const BillboardAtlas& atlas = assets_.atlas;
+  f.slices = atlas.parameters.slices;
+  f.stacks = atlas.parameters.stacks;
+  f.frames = atlas.parameters.frames;
+  f.cell = atlas.parameters.cell;
+  f.atlas_width = atlas.width();
+  f.half_width = atlas.half_width;
+  f.elevation_min = atlas.elevation_min();
+  f.elevation_step = atlas.elevation_step();
+  f.vertices = vertices_;
+  f.triangles = triangles_;
+  f.list_capacity = tv_int(std::max<std::size_t>(count_, 1));
+  f.tint = crowd_.color;
+  f.seed = crowd_.seed;
+  f.ground = crowd_.ground;
+  f.light_count = tv_int(scene_.lights.size());
+  for (std::size_t l = 0; l < scene_.lights.size(); ++l)
+    for (int k = 0; k < 3; ++k) {
+      f.light_direction[l][k] = scene_.lights[l].direction[k];
+      f.light_color[l][k] = scene_.lights[l].color[k];
+    }
+  for (int k = 0; k < 4; ++k) f.background[k] = scene_.render.background[k];
+  return f;
+}
+
+void CrowdRenderer::advance_to(int frame) {
+  if (frame < 0) throw InputError("frame numbers start at 0, got " + std::to_string(frame));
+  if (!crowd_.updates()) {
+    frame_ = frame;  // a static crowd is the same at every frame
+    return;
+  }
+  cl::CommandQueue& queue = cl_.queue();
+  try {
+    if (frame < frame_) {  // back to frame 0
+      const std::vector<CrowdCharacter> initial = initial_characters(crowd_);
+      if (!initial.empty())
+        queue.enqueueWriteBuffer(state_[0], CL_TRUE, 0, initial.size() * sizeof(CrowdCharacter),
+                                 initial.data());
+      current_ = 0;
+      frame_ = 0;
+    }
+    const std::size_t group = cl_.work_group_size_for(count_);
+    for (; frame_ < frame; ++frame_) {
+      set_args(update_, update_params_, state_[current_], state_[1 - current_]);
+      run_1d(queue, update_, count_, group);
+      current_ = 1 - current_;
+    }
+    queue.finish();
+  } catch (const cl::Error& error) {
+    throw RuntimeError("crowd update: " + describe(error));
+  }
+}
+
+CrowdCounts CrowdRenderer::select(const std::vector<float>* lod_map, CrowdPassTimes* times) {
+  CrowdCounts counts;
+  if (count_ == 0) return last_counts_ = counts;
+  const CrowdFrame f = frame_params();
+  cl::CommandQueue& queue = cl_.queue();
+  try {
+    auto start = Clock::now();
+    if (crowd_.tiers == 2) {
+      if (lod_map) {
+        queue.enqueueWriteBuffer(lod_map_, CL_TRUE, 0, lod_map->size() * 4, lod_map->data());
+      } else {
+        set_args(lod_, f, lod_map_);
+        queue.enqueueNDRangeKernel(lod_, cl::NullRange,
+                                   cl::NDRange(round_up(f.lod_size, 8), round_up(f.lod_size, 8)),
+                                   cl::NDRange(8, 8));
+      }
+      queue.finish();
+    }
+    if (times) times->lod_ms = ms_since(start);
+    start = Clock::now();
+    const std::size_t group = cl_.work_group_size_for(count_);
+    set_args(detail_, f, state_[current_], lod_map_, tier_);
+    run_1d(queue, detail_, count_, group);
+    queue.finish();
+    if (times) times->detail_ms = ms_since(start);
+    start = Clock::now();
+    const int blocks = int((count_ + CROWD_BLOCK - 1) / CROWD_BLOCK);
+    const std::size_t block_group = cl_.work_group_size_for(std::size_t(blocks));
+    set_args(counts_kernel_, tv_int(count_), tier_, block_counts_);
+    run_1d(queue, counts_kernel_, std::size_t(blocks), block_group);
+    set_args(scan_, tv_int(blocks), block_counts_, totals_);
+    queue.enqueueNDRangeKernel(scan_, cl::NullRange, cl::NDRange(1), cl::NDRange(1));
+    set_args(expand_, tv_int(count_), tv_int(count_), tier_, block_counts_, list_);
+    run_1d(queue, expand_, std::size_t(blocks), block_group);
+    std::uint32_t totals[2];
+    queue.enqueueReadBuffer(totals_, CL_TRUE, 0, 8, totals);
+    if (times) times->expand_ms = ms_since(start);
+    counts.impostors = totals[0];
+    counts.geometry = totals[1];
+  } catch (const cl::Error& error) {
+    throw RuntimeError("crowd detail selection: " + describe(error));
+  }
+  return last_counts_ = counts;
+}
+
+Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
+  const Camera& camera = scene_.camera;
+  const int width = camera.width, height = camera.height;
+  const std::size_t pixels = std::size_t(width) * height;
+  const Outputs& outputs = scene_.effects.outputs;
+  const std::uint64_t bytes_per_pixel =
+      8 + 16 + (outputs.depth ? 8 : 0) + (outputs.normal ? 16 : 0) + (outputs.instance_id ? 4 : 0);
+  if (pixels * bytes_per_pixel > cl_.info().max_allocation ||
+      2 * pixels * bytes_per_pixel > cl_.info().global_memory)
+    throw InputError(scene_.file.string() + ": camera " + std::to_string(width) + "x" +
+                     std::to_string(height) + ": the frame needs " + mebibytes(2 * pixels * bytes_per_pixel) +
+                     ", device '" + cl_.info().name + "' has " + mebibytes(cl_.info().global_memory));
+  auto start = Clock::now();
+  advance_to(frame);
+  if (times) times->update_ms = ms_since(start);
+  const CrowdCounts counts = select(nullptr, times);
+  CrowdFrame f = frame_params();
+  f.impostor_count = tv_int(counts.impostors);
+  f.geometry_count = tv_int(counts.geometry);
+  if (std::uint64_t(counts.geometry) * std::uint64_t(std::max(1, triangles_)) >= CROWD_GEOMETRY_BIT)
+    throw RuntimeError(std::to_string(counts.geometry) + " near characters of " + std::to_string(triangles_) +
+                       " triangles exceed the visibility buffer's ids; raise crowd.lod.threshold");
+
+  Framebuffer fb;
+  fb.width = width;
+  fb.height = height;
+  fb.outputs = outputs;
+  fb.outputs.iterations = false;  // nothing is marched
+  fb.color.resize(pixels);
+  try {
+    const cl::Context& context = cl_.context();
+    cl::CommandQueue& queue = cl_.queue();
+    cl::Buffer visibility = device_buffer(context, pixels * 8);
+    auto output = [&](bool wanted, std::size_t bytes) {
+      return device_buffer(context, wanted ? pixels * bytes : 16);
+    };
+    cl::Buffer color = output(true, 16), depth = output(outputs.depth, 8),
+               normal = output(outputs.normal, 16), instance = output(outputs.instance_id, 4);
+    start = Clock::now();
+    const std::uint32_t clear = CROWD_NO_HIT;
+    queue.enqueueFillBuffer(visibility, clear, 0, pixels * 8);
+    for (cl::Kernel& k : billboards_) {
+      set_args(k, f, state_[current_], list_, stack_v_, atlas_, visibility);
+      run_1d(queue, k, counts.impostors, cl_.work_group_size_for(counts.impostors));
+    }
+    queue.finish();
+    if (times) times->billboards_ms = ms_since(start);
+    start = Clock::now();
+    const std::size_t items = std::size_t(counts.geometry) * triangles_;
+    for (cl::Kernel& k : geometry_) {
+      set_args(k, f, state_[current_], list_, positions_, triangles_buffer_, visibility);
+      run_1d(queue, k, items, cl_.work_group_size_for(items));
+    }
+    queue.finish();
+    if (times) times->geometry_ms = ms_since(start);
+    start = Clock::now();
+    set_args(resolve_, f, state_[current_], list_, stack_v_, atlas_, positions_, normals_, colors_,
+             triangles_buffer_, visibility, color, depth, normal, instance);
+    queue.enqueueNDRangeKernel(resolve_, cl::NullRange, cl::NDRange(round_up(width, 8), round_up(height, 8)),
+                               cl::NDRange(8, 8));
+    queue.finish();
+    if (times) times->resolve_ms = ms_since(start);
+    start = Clock::now();
+    queue.enqueueReadBuffer(color, CL_FALSE, 0, pixels * 16, fb.color.data());
+    std::vector<glm::vec2> depth_pairs;
+    std::vector<glm::vec4> normals;
+    if (outputs.depth) {
+      depth_pairs.resize(pixels);
+      queue.enqueueReadBuffer(depth, CL_FALSE, 0, pixels * 8, depth_pairs.data());
+    }
+    if (outputs.normal) {
+      normals.resize(pixels);
+      queue.enqueueReadBuffer(normal, CL_FALSE, 0, pixels * 16, normals.data());
+    }
+    if (outputs.instance_id) {
+      fb.instance_id.resize(pixels);
+      queue.enqueueReadBuffer(instance, CL_FALSE, 0, pixels * 4, fb.instance_id.data());
+    }
+    queue.finish();
+    for (const glm::vec2& d : depth_pairs) fb.depth.push_back(d.x), fb.gl_depth.push_back(d.y);
+    for (const glm::vec4& n : normals) fb.normal.emplace_back(n);
+    if (times) times->read_ms = ms_since(start);
+  } catch (const cl::Error& error) {
+    throw RuntimeError("rendering the crowd of " + scene_.file.string() + ": " + describe(error));
+  }
+  return fb;
+}
+
+std::vector<CrowdCharacter> CrowdRenderer::characters() {
+  std::vector<CrowdCharacter> out(count_);
+  if (count_)
+    cl_.queue().enqueueReadBuffer(state_[current_], CL_TRUE, 0, count_ * sizeof(CrowdCharacter), out.data());
+  return out;
+}
+
+std::vector<float> CrowdRenderer::lod_map() {
+  std::vector<float> out(std::size_t(crowd_.lod_size) * crowd_.lod_size);
+  cl_.queue().enqueueReadBuffer(lod_map_, CL_TRUE, 0, out.size() * 4, out.data());
+  return out;
+}
+
+std::vector<std::uint8_t> CrowdRenderer::tiers() {
+  std::vector<std::uint8_t> out(count_);
+  if (count_) cl_.queue().enqueueReadBuffer(tier_, CL_TRUE, 0, count_, out.data());
+  return out;
+}
+
+std::vector<std::int32_t> CrowdRenderer::list() {
+  std::vector<std::int32_t> out(count_);
+  if (count_) cl_.queue().enqueueReadBuffer(list_, CL_TRUE, 0, count_ * 4, out.data());
+  return out;
+}
+
+std::vector<glm::ivec2> CrowdRenderer::probe_views(const std::vector<glm::vec3>& directions) {
+  std::vector<glm::vec4> in;
+  for (const glm::vec3& d : directions) in.emplace_back(d, 0.0f);
+  std::vector<glm::ivec2> out(directions.size());
+  if (directions.empty()) return out;
+  cl::Buffer input = upload(cl_.context(), in), output = device_buffer(cl_.context(), out.size() * 8);
+  set_args(probe_, frame_params(), input, output, tv_int(in.size()));
+  run_1d(cl_.queue(), probe_, in.size(), cl_.work_group_size_for(in.size()));
+  cl_.queue().enqueueReadBuffer(output, CL_TRUE, 0, out.size() * 8, out.data());
+  return out;
+}
+
+}  // namespace triview

@@ -1,0 +1,92 @@
+#pragma once
+// The crowd on the compute path: the six passes of the crowd paper as OpenCL kernels
+// (kernels/crowd_*.cl), drawn into the same Framebuffer as the 3-view tracer. Built once per
+// scene (characters placed, atlas and posed frames uploaded, kernel variants compiled); then
+// render(frame) for any frame, in any order: the state of frame f is always the initial
+// state advanced f times, so frames are the same however a sequence is split.
+#include <array>
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "crowd_shared.h"
+#include "host/cl_context.hpp"
+#include "host/crowd_assets.hpp"
+#include "host/framebuffer.hpp"
+#include "host/scene.hpp"
+
+namespace triview {
+
+struct CrowdPassTimes {
+  double update_ms = 0, lod_ms = 0, detail_ms = 0, expand_ms = 0, billboards_ms = 0, geometry_ms = 0,
+         resolve_ms = 0, read_ms = 0;
+};
+
+struct CrowdCounts {
+  std::uint32_t impostors = 0, geometry = 0;
+};
+
+class CrowdRenderer {
+ public:
+  struct Options {
+    bool force_depth_fallback = false;  // the 32-bit two-pass depth test even with 64-bit atomics
+  };
+  CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets assets, Options options);
+  CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets assets)
+      : CrowdRenderer(cl, scene, std::move(assets), Options{}) {}
+
+  Framebuffer render(int frame, CrowdPassTimes* times = nullptr);
+  void set_camera(const Camera& camera) { scene_.camera = camera; }
+
+  // The passes one at a time, for tests and the timed render.
+  void advance_to(int frame);  // update passes (or a reset) until the state is frame's
+  // LOD map (or `lod_map` when given, size lod_size^2), detail selection and compaction;
+  // returns the two totals, the only numbers read back.
+  CrowdCounts select(const std::vector<float>* lod_map = nullptr, CrowdPassTimes* times = nullptr);
+
+  // Read-backs for tests.
+  std::vector<CrowdCharacter> characters();
+  std::vector<float> lod_map();
+  std::vector<std::uint8_t> tiers();
+  std::vector<std::int32_t> list();  // the shared impostor / geometry list, capacity entries
+  std::vector<glm::ivec2> probe_views(const std::vector<glm::vec3>& model_directions);
+
+  // The characters of frame 0, placed from the crowd's seed.
+  static std::vector<CrowdCharacter> initial_characters(const CrowdSpec& crowd);
+  static CrowdUpdateParams update_params(const CrowdSpec& crowd, const BillboardAtlas& atlas);
+  CrowdFrame frame_params() const;
+
+  // Bytes of every per-character buffer, over the character count.
+  double bytes_per_character() const;
+  // What this scene skips, one line each ("update: static crowd").
+  const std::vector<std::string>& skipped() const { return skipped_; }
+  const std::string& variant() const { return variant_; }
+  bool uses_64bit_atomics() const { return atomics64_; }
+  const CrowdSpec& crowd() const { return crowd_; }
+  const CrowdAssets& assets() const { return assets_; }
+  int current_frame() const { return frame_; }
+
+ private:
+  ClContext& cl_;
+  Scene scene_;
+  CrowdSpec crowd_;
+  CrowdAssets assets_;
+  std::size_t count_ = 0;
+  bool atomics64_ = false;
+  std::string variant_;
+  std::vector<std::string> skipped_;
+  CrowdUpdateParams update_params_{};
+  float center_y_ = 0, radius_ = 0;
+  int triangles_ = 0, vertices_ = 0;
+
+  cl::Kernel update_, lod_, detail_, counts_kernel_, scan_, expand_, resolve_, probe_;
+  std::vector<cl::Kernel> billboards_, geometry_;  // one per depth pass
+  std::array<cl::Buffer, 2> state_;
+  int current_ = 0;  // which state_ holds frame_
+  int frame_ = 0;
+  cl::Buffer tier_, list_, block_counts_, totals_, lod_map_, stack_v_, atlas_, positions_, normals_, colors_,
+      triangles_buffer_;
+  CrowdCounts last_counts_;
+};
+
+}  // namespace triview

@@ -1,0 +1,122 @@
+#ifndef TRIVIEW_CROWD_BILLBOARD_H
+#define TRIVIEW_CROWD_BILLBOARD_H
+/* A character's billboard, as both its rasterization and the resolve pass see it: the atlas
+ * view chosen from its heading and the view direction, its animation frame, and the camera-
+ * facing quad Qx = up x (camera - P), Qy = up. Needs crowd_shared.h and OpenCL C. */
+
+#define CROWD_TWO_PI 6.28318530717958647692f
+
+inline float3 crowd_camera(const CrowdFrame* f) { return (float3)(f->position[0], f->position[1], f->position[2]); }
+inline float3 crowd_forward(const CrowdFrame* f) { return (float3)(f->forward[0], f->forward[1], f->forward[2]); }
+
+/* Heading h turns model +z towards world +x: world = (x c + z s, y, -x s + z c). */
+inline float2 crowd_heading_cs(tv_uint pose)
+{
+    const float angle = (float)CROWD_HEADING(pose) * (CROWD_TWO_PI / 65536.0f);
+    return (float2)(cos(angle), sin(angle));
+}
+inline float3 crowd_to_world(float2 cs, float3 m) { return (float3)(m.x * cs.x + m.z * cs.y, m.y, -m.x * cs.y + m.z * cs.x); }
+inline float3 crowd_to_model(float2 cs, float3 w) { return (float3)(w.x * cs.x - w.z * cs.y, w.y, w.x * cs.y + w.z * cs.x); }
+
+inline float3 crowd_view_direction(const CrowdFrame* f, int slice, int stack)
+{
+    const float a = CROWD_TWO_PI * (float)slice / (float)f->slices;
+    const float e = f->elevation_min + ((float)stack + 0.5f) * f->elevation_step;
+    return (float3)(cos(e) * sin(a), sin(e), cos(e) * cos(a));
+}
+
+/* The atlas view nearest (largest dot product) to the model-space direction `c` towards the
+ * camera. For any stack the nearest slice is the nearest azimuth; along that slice the dot
+ * product is a sinusoid of elevation peaking at atan2(c.y, |c.xz| cos(da)), so the best stack
+ * is one of the two around that peak. */
+inline int2 crowd_select_view(const CrowdFrame* f, float3 c)
+{
+    const float slice_angle = CROWD_TWO_PI / (float)f->slices;
+    const float a = atan2(c.x, c.z);
+    int slice = (int)floor(a / slice_angle + 0.5f);
+    const float da = a - (float)slice * slice_angle;
+    slice = ((slice % f->slices) + f->slices) % f->slices;
+    const float peak = atan2(c.y, sqrt(c.x * c.x + c.z * c.z) * cos(da));
+    const int j0 = clamp((int)floor((peak - f->elevation_min) / f->elevation_step - 0.5f), 0, f->stacks - 1);
+    const int j1 = min(j0 + 1, f->stacks - 1);
+    const int stack = dot(c, crowd_view_direction(f, slice, j1)) > dot(c, crowd_view_direction(f, slice, j0)) ? j1 : j0;
+    return (int2)(slice, stack);
+}
+
+inline int crowd_frame_of(const CrowdFrame* f, tv_uint pose)
+{
+#if ANIMATED
+    return (int)((CROWD_PHASE(pose) * (tv_uint)f->frames) >> 16);
+#else
+    return 0;
+#endif
+}
+
+typedef struct {
+    float3 base;   /* on the ground, below the character's centre */
+    float3 qx;     /* unit, horizontal */
+    float3 normal; /* unit, horizontal, towards the camera */
+    float v0, v1;  /* heights of the quad's bottom and top (the stack's rows) */
+    int cell_x, cell_y; /* the cell's first texel in the atlas */
+} CrowdBillboard;
+
+inline CrowdBillboard crowd_billboard(const CrowdFrame* f, __global const float2* stack_v, CrowdCharacter ch)
+{
+    CrowdBillboard b;
+    b.base = (float3)(ch.x, 0.0f, ch.z);
+    const float3 to_camera = crowd_camera(f) - (float3)(ch.x, f->center_y, ch.z);
+    const float2 cs = crowd_heading_cs(ch.pose);
+    const float3 c = normalize(crowd_to_model(cs, to_camera));
+    const int2 view = crowd_select_view(f, c);
+    const float2 flat = (float2)(to_camera.x, to_camera.z);
+    if (dot(flat, flat) > 1e-12f) {
+        const float2 n = normalize(flat);
+        b.normal = (float3)(n.x, 0.0f, n.y);
+        b.qx = (float3)(n.y, 0.0f, -n.x); /* up x n */
+    } else { /* straight above: face along the heading */
+        b.normal = crowd_to_world(cs, (float3)(0.0f, 0.0f, 1.0f));
+        b.qx = crowd_to_world(cs, (float3)(1.0f, 0.0f, 0.0f));
+    }
+    const float2 v = stack_v[view.y];
+    b.v0 = v.x;
+    b.v1 = v.y;
+    b.cell_x = view.x * f->cell;
+    b.cell_y = (crowd_frame_of(f, ch.pose) * f->stacks + view.y) * f->cell;
+    return b;
+}
+
+/* Where the ray (o, d) crosses the billboard's plane, as an atlas texel; -1 when outside the
+ * quad or parallel. *t is the ray parameter. */
+inline int crowd_billboard_texel(const CrowdFrame* f, const CrowdBillboard* b, float3 o, float3 d, float* t)
+{
+    const float dn = dot(d, b->normal);
+    if (fabs(dn) < 1e-12f) return -1;
+    *t = dot(b->base - o, b->normal) / dn;
+    const float3 x = o + *t * d - b->base;
+    const float u = (dot(x, b->qx) + f->half_width) / (2.0f * f->half_width);
+    const float v = (b->v1 - x.y) / (b->v1 - b->v0);
+    if (!(u >= 0.0f && u < 1.0f && v >= 0.0f && v < 1.0f)) return -1;
+    const int tx = min((int)(u * f->cell), f->cell - 1), ty = min((int)(v * f->cell), f->cell - 1);
+    return (b->cell_y + ty) * f->atlas_width + b->cell_x + tx;
+}
+
+/* The camera ray through pixel (x, y)'s centre; y grows downwards. */
+inline float3 crowd_pixel_ray(const CrowdFrame* f, int x, int y)
+{
+    const float u = (2.0f * (x + 0.5f) / f->width - 1.0f) * f->tan_half_fov_y * f->aspect;
+    const float v = (1.0f - 2.0f * (y + 0.5f) / f->height) * f->tan_half_fov_y;
+    return normalize(crowd_forward(f) + u * (float3)(f->right[0], f->right[1], f->right[2]) +
+                     v * (float3)(f->up[0], f->up[1], f->up[2]));
+}
+
+/* A world point on the screen: pixel coordinates and z along the camera axis. */
+inline float3 crowd_project(const CrowdFrame* f, float3 p)
+{
+    const float3 rel = p - crowd_camera(f);
+    const float z = dot(rel, crowd_forward(f));
+    const float sx = dot(rel, (float3)(f->right[0], f->right[1], f->right[2])) / (z * f->tan_half_fov_y * f->aspect);
+    const float sy = dot(rel, (float3)(f->up[0], f->up[1], f->up[2])) / (z * f->tan_half_fov_y);
+    return (float3)((sx + 1.0f) * 0.5f * f->width, (1.0f - sy) * 0.5f * f->height, z);
+}
+
+#endif

@@ -1,0 +1,138 @@
+#ifndef TRIVIEW_CROWD_SHARED_H
+#define TRIVIEW_CROWD_SHARED_H
+/* Shared by the crowd passes (kernels/crowd_*.cl) and host/crowd_renderer.cpp: valid OpenCL C
+ * 1.2 and C++. Only 4-byte scalars and arrays of them, so the layout is the same on both sides. */
+#include "trace_shared.h" /* tv_int, tv_float, TRIVIEW_MAX_LIGHTS */
+
+#ifdef __OPENCL_VERSION__
+typedef uint tv_uint;
+#else
+typedef std::uint32_t tv_uint;
+#endif
+
+#define CROWD_BEHAVIOR_STATIC 0
+#define CROWD_BEHAVIOR_SPIN 1
+#define CROWD_BEHAVIOR_WALK 2
+
+/* What detail selection decides per character (one byte each). */
+#define CROWD_TIER_CULLED 0
+#define CROWD_TIER_IMPOSTOR 1
+#define CROWD_TIER_GEOMETRY 2
+
+/* Characters per block of the prefix sum (the work-group size of detail and expansion). */
+#define CROWD_BLOCK 256
+
+/* Visibility buffer: per pixel a (depth, id) pair, smallest wins; a geometry id carries this
+ * bit over (geometry list index * triangles + triangle). */
+#define CROWD_GEOMETRY_BIT 0x80000000u
+#define CROWD_NO_HIT 0xffffffffu
+
+/* Pose word: heading in the high 16 bits (units of 2 pi / 65536, turning +z towards +x), the
+ * animation phase in the low 16 (units of one cycle / 65536). */
+#define CROWD_HEADING(pose) ((pose) >> 16)
+#define CROWD_PHASE(pose) ((pose)&0xffffu)
+#define CROWD_POSE(heading, phase) ((((tv_uint)(heading)&0xffffu) << 16) | ((tv_uint)(phase)&0xffffu))
+
+/* One character: 12 bytes. Everything else about it (speed, spin rate, colour) follows from
+ * its id and the crowd's seed through crowd_variation, so it costs no memory. */
+typedef struct {
+    tv_float x;
+    tv_float z;
+    tv_uint pose;
+} CrowdCharacter;
+
+/* The update pass's inputs, fixed for a crowd. */
+typedef struct {
+    tv_int count;
+    tv_int behavior;
+    tv_int animate;
+    tv_uint seed;
+    tv_float walk_step;   /* distance per frame at speed factor 1 */
+    tv_float region_min;  /* walk: x at or below which a character turns towards +x */
+    tv_float region_max;  /* and at or above which it turns towards -x */
+    tv_uint phase_step;   /* phase units per frame at rate factor 1 */
+} CrowdUpdateParams;
+
+/* Everything the LOD map, detail selection and rasterization need per frame. */
+typedef struct {
+    tv_float position[3];
+    tv_float forward[3]; /* unit camera axes */
+    tv_float right[3];
+    tv_float up[3];
+    tv_float tan_half_fov_y;
+    tv_float aspect;
+    tv_float near_plane;
+    tv_float far_plane;
+    tv_int width;
+    tv_int height;
+    /* The frustum's six planes (a, b, c, d), normals inwards: inside when a x + b y + c z + d >= 0. */
+    tv_float planes[6][4];
+    /* LOD map: lod_size x lod_size texels over [area_min, area_max] on the plane y = center_y. */
+    tv_float area_min[2];
+    tv_float area_max[2];
+    tv_int lod_size;
+    tv_float threshold;  /* geometry above this weight */
+    tv_float visibility; /* culled at or below this weight */
+    tv_int count;
+    /* The character: model height range, its bounding sphere about (0, center_y, 0). */
+    tv_float center_y;
+    tv_float radius;
+    /* The atlas: slices around +y, stacks of elevation, frames of the cycle. */
+    tv_int slices;
+    tv_int stacks;
+    tv_int frames;
+    tv_int cell;
+    tv_int atlas_width; /* texels */
+    tv_float half_width;
+    tv_float elevation_min; /* radians: stack j is centred at elevation_min + (j + 0.5) elevation_step */
+    tv_float elevation_step;
+    /* Geometry: posed frames of one mesh. */
+    tv_int vertices;  /* per frame */
+    tv_int triangles;
+    tv_int impostor_count;
+    tv_int geometry_count;
+    tv_int list_capacity; /* the geometry list fills the shared list from this end down */
+    tv_int tint;          /* per-character colour on */
+    tv_uint seed;
+    tv_int ground;
+    tv_float ground_color[3];
+    tv_int light_count;
+    tv_float light_direction[TRIVIEW_MAX_LIGHTS][3];
+    tv_float light_color[TRIVIEW_MAX_LIGHTS][3];
+    tv_float ambient[3];
+    tv_float background[4];
+} CrowdFrame;
+
+/* ---- per-character variation: a hash of (seed, id, what), the same on host and device ---- */
+static inline tv_uint crowd_mix(tv_uint x)
+{
+    x ^= x >> 16;
+    x *= 0x85ebca6bu;
+    x ^= x >> 13;
+    x *= 0xc2b2ae35u;
+    x ^= x >> 16;
+    return x;
+}
+static inline tv_uint crowd_variation(tv_uint seed, tv_uint id, tv_uint what)
+{
+    return crowd_mix(crowd_mix(id + 0x9e3779b9u * (what + 1u)) ^ seed);
+}
+#define CROWD_VARY_SPIN 0u
+#define CROWD_VARY_RATE 1u
+#define CROWD_VARY_SPEED 2u
+#define CROWD_VARY_COLOR 3u
+#define CROWD_VARY_PLACE 4u
+
+/* Spin: heading units per frame, +-(96 .. 351). Rate and speed: factors in 1/256, 192 .. 319. */
+static inline tv_int crowd_spin_step(tv_uint seed, tv_uint id)
+{
+    const tv_uint h = crowd_variation(seed, id, CROWD_VARY_SPIN);
+    const tv_int magnitude = 96 + (tv_int)(h & 255u);
+    return (h & 256u) ? -magnitude : magnitude;
+}
+static inline tv_uint crowd_factor256(tv_uint seed, tv_uint id, tv_uint what)
+{
+    return 192u + (crowd_variation(seed, id, what) & 127u);
+}
+
+#endif
