@@ -381,23 +381,24 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     };
     cl::Buffer color = output(true, 16), depth = output(outputs.depth, 8),
                normal = output(outputs.normal, 16), instance = output(outputs.instance_id, 4);
-    start = Clock::now();
     const std::uint32_t clear = CROWD_NO_HIT;
     queue.enqueueFillBuffer(visibility, clear, 0, pixels * 8);
-    for (cl::Kernel& k : billboards_) {
-      set_args(k, f, state_[current_], list_, stack_v_, atlas_, visibility);
-      run_1d(queue, k, counts.impostors, cl_.work_group_size_for(counts.impostors));
-    }
-    queue.finish();
-    if (times) times->billboards_ms = ms_since(start);
-    start = Clock::now();
+    // Every rasterizer's depth pass before any id pass (the fallback's two passes).
     const std::size_t items = std::size_t(counts.geometry) * triangles_;
-    for (cl::Kernel& k : geometry_) {
-      set_args(k, f, state_[current_], list_, positions_, triangles_buffer_, visibility);
-      run_1d(queue, k, items, cl_.work_group_size_for(items));
+    double billboards_ms = 0, geometry_ms = 0;
+    for (std::size_t pass = 0; pass < billboards_.size(); ++pass) {
+      start = Clock::now();
+      set_args(billboards_[pass], f, state_[current_], list_, stack_v_, atlas_, visibility);
+      run_1d(queue, billboards_[pass], counts.impostors, cl_.work_group_size_for(counts.impostors));
+      queue.finish();
+      billboards_ms += ms_since(start);
+      start = Clock::now();
+      set_args(geometry_[pass], f, state_[current_], list_, positions_, triangles_buffer_, visibility);
+      run_1d(queue, geometry_[pass], items, cl_.work_group_size_for(items));
+      queue.finish();
+      geometry_ms += ms_since(start);
     }
-    queue.finish();
-    if (times) times->geometry_ms = ms_since(start);
+    if (times) times->billboards_ms = billboards_ms, times->geometry_ms = geometry_ms;
     start = Clock::now();
     set_args(resolve_, f, state_[current_], list_, stack_v_, atlas_, positions_, normals_, colors_,
              triangles_buffer_, visibility, color, depth, normal, instance);

@@ -9,6 +9,7 @@
  *
  * LOD_MAP 0 (a one-tier crowd) skips the map: each character's bounding sphere is tested
  * against the frustum directly, visible characters are impostors. */
+#pragma OPENCL FP_CONTRACT OFF /* texel lookup as the host computes it */
 #include "crowd_shared.h"
 
 #ifndef LOD_MAP

@@ -5,6 +5,9 @@ add_executable(triview_tests
   test_bake.cpp
   test_bake_cli.cpp
   test_cli.cpp
+  test_crowd.cpp
+  test_crowd_cli.cpp
+  test_batch.cpp
   test_edt.cpp
   test_edt_threads.cpp
   test_kernel_source.cpp

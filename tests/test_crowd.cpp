@@ -1,0 +1,746 @@
+// The crowd passes against CPU references: the LOD map against the frustum clipped from the
+// projection matrix, detail thresholds, compaction, billboard view selection against brute
+// force, the update pass over many frames, the depth test, tiers against each other, the
+// skinning and the atlas against analytic geometry; N = 0, 1 and 2^20.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+#include <glm/gtc/matrix_transform.hpp>
+#include <random>
+
+#include "bake/billboard_atlas.hpp"
+#include "bake/procedural.hpp"
+#include "bake/skinned_model.hpp"
+#include "host/crowd_renderer.hpp"
+#include "host/errors.hpp"
+#include "host/scene.hpp"
+#include "tests/test_support.hpp"
+
+namespace triview::test {
+namespace {
+
+// A small atlas keeps each test's bake short.
+const char* kSmallAtlas = R"("atlas": {"slices": 8, "stacks": 4, "frames": 4, "cell": 16})";
+
+Scene crowd_scene(
+    const std::string& crowd,
+    const std::string& camera =
+        R"({"position": [0, 8, 40], "target": [0, 0, 0], "width": 160, "height": 120, "far": 200})") {
+  return parse_scene(R"({"camera": )" + camera + R"(, "crowd": {)" + crowd + "}}", "crowd.json");
+}
+
+CrowdRenderer make_renderer(const Scene& scene, CrowdRenderer::Options options = {}) {
+  return CrowdRenderer(context(), scene, load_crowd_assets(*scene.crowd, "crowd.json"), options);
+}
+
+void expect_finite(const Framebuffer& fb) {
+  for (const glm::vec4& c : fb.color)
+    ASSERT_TRUE(std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b) && std::isfinite(c.a));
+  for (float d : fb.depth) ASSERT_TRUE(std::isfinite(d));
+  for (float d : fb.gl_depth) ASSERT_TRUE(std::isfinite(d));
+  for (const glm::vec3& n : fb.normal)
+    ASSERT_TRUE(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z));
+}
+
+// ---- LOD map -------------------------------------------------------------------------------
+
+using Polygon = std::vector<glm::vec2>;  // (x, z), convex
+
+// Keeps the part of `poly` where a x + c z + k >= 0 (Sutherland-Hodgman, one plane).
+Polygon clip(const Polygon& poly, float a, float c, float k) {
+  Polygon out;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const glm::vec2 p = poly[i], q = poly[(i + 1) % poly.size()];
+    const float dp = a * p.x + c * p.y + k, dq = a * q.x + c * q.y + k;
+    if (dp >= 0) out.push_back(p);
+    if ((dp >= 0) != (dq >= 0)) out.push_back(p + (q - p) * (dp / (dp - dq)));
+  }
+  return out;
+}
+
+// Signed distance from p into the convex polygon (positive inside); -inf for an empty one.
+float inside_distance(const Polygon& poly, glm::vec2 p) {
+  if (poly.size() < 3) return -INFINITY;
+  float area = 0;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const glm::vec2 a = poly[i], b = poly[(i + 1) % poly.size()];
+    area += a.x * b.y - b.x * a.y;
+  }
+  float d = INFINITY;
+  for (std::size_t i = 0; i < poly.size(); ++i) {
+    const glm::vec2 a = poly[i], b = poly[(i + 1) % poly.size()], e = b - a;
+    if (glm::length(e) < 1e-9f) continue;
+    const float cross = e.x * (p.y - a.y) - e.y * (p.x - a.x);
+    d = std::min(d, (area > 0 ? cross : -cross) / glm::length(e));
+  }
+  return d;
+}
+
+// The frustum's planes from the GL projection and view matrices (Gribb and Hartmann), an
+// independent derivation from the renderer's own, cut with y = center_y and widened by r.
+Polygon frustum_polygon(const Camera& camera, const CrowdFrame& f) {
+  const glm::mat4 m = glm::perspective(glm::radians(camera.fov_y_deg), float(camera.width) / camera.height,
+                                       camera.near_plane, camera.far_plane) *
+                      glm::lookAt(camera.position, camera.target, camera.up);
+  const glm::vec4 row[4] = {
+      glm::vec4(m[0][0], m[1][0], m[2][0], m[3][0]), glm::vec4(m[0][1], m[1][1], m[2][1], m[3][1]),
+      glm::vec4(m[0][2], m[1][2], m[2][2], m[3][2]), glm::vec4(m[0][3], m[1][3], m[2][3], m[3][3])};
+  Polygon poly = {{f.area_min[0], f.area_min[1]},
+                  {f.area_max[0], f.area_min[1]},
+                  {f.area_max[0], f.area_max[1]},
+                  {f.area_min[0], f.area_max[1]}};
+  for (int k = 0; k < 6; ++k) {
+    const glm::vec4 p = k % 2 ? row[3] - row[k / 2] : row[3] + row[k / 2];
+    const float len = glm::length(glm::vec3(p));
+    poly = clip(poly, p.x / len, p.z / len, (p.y * f.center_y + p.w) / len + f.radius);
+  }
+  return poly;
+}
+
+void check_lod_map(const std::string& camera_json) {
+  const Scene scene =
+      crowd_scene(std::string(R"("count": 64, "lod": {"map_size": 96}, )") + kSmallAtlas, camera_json);
+  CrowdRenderer renderer = make_renderer(scene);
+  renderer.select();
+  const std::vector<float> map = renderer.lod_map();
+  const CrowdFrame f = renderer.frame_params();
+  const Polygon poly = frustum_polygon(scene.camera, f);
+  const glm::vec3 forward = glm::normalize(scene.camera.target - scene.camera.position);
+  const float texel = (f.area_max[0] - f.area_min[0]) / f.lod_size;
+  int inside = 0, outside = 0;
+  for (int j = 0; j < f.lod_size; ++j)
+    for (int i = 0; i < f.lod_size; ++i) {
+      const glm::vec2 p(f.area_min[0] + (i + 0.5f) * (f.area_max[0] - f.area_min[0]) / f.lod_size,
+                        f.area_min[1] + (j + 0.5f) * (f.area_max[1] - f.area_min[1]) / f.lod_size);
+      const float w = map[std::size_t(j) * f.lod_size + i];
+      ASSERT_TRUE(std::isfinite(w));
+      const float d = inside_distance(poly, p);
+      if (std::abs(d) < 1e-3f * texel) continue;  // on the polygon's edge: either answer
+      if (d > 0) {
+        const float z = glm::dot(glm::vec3(p.x, f.center_y, p.y) - scene.camera.position, forward);
+        const float expected = std::clamp((f.far_plane - z) / f.far_plane, 0.0f, 1.0f);  // equation 1
+        EXPECT_NEAR(w, expected, 2e-5f) << "texel " << i << "," << j;
+        ++inside;
+      } else {
+        EXPECT_EQ(w, 0.0f) << "texel " << i << "," << j << " lies outside the frustum polygon";
+        ++outside;
+      }
+    }
+  EXPECT_GT(inside, 100);
+  EXPECT_GT(outside, 100);
+}
+
+TEST(CrowdLodMap, MatchesClippedFrustumAndEquationOne) {
+  check_lod_map(R"({"position": [0, 8, 40], "target": [0, 0, 0], "width": 160, "height": 120, "far": 120})");
+}
+TEST(CrowdLodMap, ObliqueCameraLookingAcross) {
+  check_lod_map(
+      R"({"position": [-45, 3, 10], "target": [20, 0, -30], "fov_y": 70, "width": 200, "height": 90, "far": 80})");
+}
+TEST(CrowdLodMap, LookingStraightDown) {
+  check_lod_map(R"({"position": [5, 60, 0], "target": [5, 0, 0.001], "up": [0, 0, -1], "far": 300})");
+}
+
+// ---- detail selection and compaction --------------------------------------------------------
+
+TEST(CrowdDetail, ThresholdsAtAndAroundTheirValues) {
+  for (float visibility : {0.0f, 0.2f}) {
+    const Scene scene = crowd_scene(std::string(R"("count": 3000, "lod": {"map_size": 4, "visibility": )") +
+                                    std::to_string(visibility) + "}, " + kSmallAtlas);
+    CrowdRenderer renderer = make_renderer(scene);
+    const float t = 0.95f;
+    ASSERT_EQ(scene.crowd->threshold, t);
+    const std::vector<float> map = {t,
+                                    std::nextafter(t, 0.0f),
+                                    std::nextafter(t, 1.0f),
+                                    1.0f,
+                                    0.0f,
+                                    visibility,
+                                    std::nextafter(visibility, 1.0f),
+                                    0.5f,
+                                    0.949f,
+                                    0.951f,
+                                    1e-7f,
+                                    t,
+                                    visibility,
+                                    0.99f,
+                                    0.3f,
+                                    0.0f};
+    const CrowdCounts counts = renderer.select(&map);
+    const std::vector<std::uint8_t> tiers = renderer.tiers();
+    const std::vector<CrowdCharacter> characters = renderer.characters();
+    const CrowdFrame f = renderer.frame_params();
+    std::uint32_t impostors = 0, geometry = 0;
+    for (std::size_t i = 0; i < characters.size(); ++i) {
+      auto texel = [&](float v, int axis) {
+        return std::clamp(int(std::floor((v - f.area_min[axis]) / (f.area_max[axis] - f.area_min[axis]) * 4)),
+                          0, 3);
+      };
+      const float w = map[std::size_t(texel(characters[i].z, 1)) * 4 + texel(characters[i].x, 0)];
+      const int expected = w > t            ? CROWD_TIER_GEOMETRY
+                           : w > visibility ? CROWD_TIER_IMPOSTOR
+                                            : CROWD_TIER_CULLED;
+      ASSERT_EQ(int(tiers[i]), expected) << "character " << i << " at weight " << w;
+      impostors += expected == CROWD_TIER_IMPOSTOR;
+      geometry += expected == CROWD_TIER_GEOMETRY;
+    }
+    EXPECT_EQ(counts.impostors, impostors);
+    EXPECT_EQ(counts.geometry, geometry);
+    EXPECT_GT(impostors, 0u);
+    EXPECT_GT(geometry, 0u);
+  }
+}
+
+TEST(CrowdCompaction, ListsHoldEachTierInOrderAndCountsMatch) {
+  for (long long count : {1ll, 255ll, 256ll, 257ll, 5000ll}) {
+    const Scene scene = crowd_scene(
+        "\"count\": " + std::to_string(count) + ", " + kSmallAtlas,
+        R"({"position": [0, 2, 30], "target": [0, 0, 0], "width": 160, "height": 120, "far": 60})");
+    CrowdRenderer renderer = make_renderer(scene);
+    const CrowdCounts counts = renderer.select();
+    const std::vector<std::uint8_t> tiers = renderer.tiers();
+    const std::vector<std::int32_t> list = renderer.list();
+    std::vector<std::int32_t> impostors, geometry;
+    for (std::size_t i = 0; i < tiers.size(); ++i) {
+      ASSERT_LE(tiers[i], 2);
+      if (tiers[i] == CROWD_TIER_IMPOSTOR) impostors.push_back(std::int32_t(i));
+      if (tiers[i] == CROWD_TIER_GEOMETRY) geometry.push_back(std::int32_t(i));
+    }
+    ASSERT_EQ(counts.impostors, impostors.size()) << count;
+    ASSERT_EQ(counts.geometry, geometry.size()) << count;
+    for (std::size_t k = 0; k < impostors.size(); ++k) ASSERT_EQ(list[k], impostors[k]);
+    for (std::size_t k = 0; k < geometry.size(); ++k) ASSERT_EQ(list[list.size() - 1 - k], geometry[k]);
+  }
+}
+
+TEST(CrowdCompaction, OneTierHasNoGeometryAndCullsByFrustum) {
+  const Scene scene = crowd_scene(std::string(R"("count": 4000, "lod": {"tiers": 1}, )") + kSmallAtlas);
+  CrowdRenderer renderer = make_renderer(scene);
+  const CrowdCounts counts = renderer.select();
+  EXPECT_EQ(counts.geometry, 0u);
+  // The same crowd with two tiers: its visible characters are the union of both tiers,
+  // within the LOD map's texel rounding.
+  const Scene two = crowd_scene(std::string(R"("count": 4000, "lod": {"map_size": 2048}, )") + kSmallAtlas);
+  CrowdRenderer renderer2 = make_renderer(two);
+  const CrowdCounts c2 = renderer2.select();
+  EXPECT_NEAR(double(counts.impostors), double(c2.impostors + c2.geometry), 0.01 * counts.impostors + 3);
+  bool skipped = false;
+  for (const std::string& s : renderer.skipped()) skipped |= contains(s, "LOD map and geometry");
+  EXPECT_TRUE(skipped);
+}
+
+// ---- billboard view selection ----------------------------------------------------------------
+
+void check_view_selection(bool hemisphere, int slices, int stacks) {
+  const Scene scene = crowd_scene("\"count\": 1, \"atlas\": {\"slices\": " + std::to_string(slices) +
+                                  ", \"stacks\": " + std::to_string(stacks) + ", \"frames\": 1, \"cell\": 4" +
+                                  (hemisphere ? ", \"hemisphere\": true}" : "}"));
+  CrowdRenderer renderer = make_renderer(scene);
+  const BillboardAtlas& atlas = renderer.assets().atlas;
+  std::mt19937 random(7);
+  std::normal_distribution<float> normal;
+  std::vector<glm::vec3> directions;
+  for (int k = 0; k < 20000; ++k)
+    directions.push_back(glm::normalize(glm::vec3(normal(random), normal(random), normal(random))));
+  // Hard cases: the poles, the horizon, exactly on slice and stack centres and boundaries.
+  for (int i = 0; i < slices; ++i)
+    for (int j = 0; j < stacks; ++j) {
+      directions.push_back(atlas.view_direction(i, j));
+      const float a = glm::two_pi<float>() * (i + 0.5f) / slices;
+      const float e = atlas.elevation_min() + j * atlas.elevation_step();
+      directions.push_back(glm::vec3(std::cos(e) * std::sin(a), std::sin(e), std::cos(e) * std::cos(a)));
+    }
+  directions.push_back({0, 1, 0});
+  directions.push_back({0, -1, 0});
+  directions.push_back({1, 0, 0});
+  const std::vector<glm::ivec2> views = renderer.probe_views(directions);
+  int exact = 0;
+  for (std::size_t k = 0; k < directions.size(); ++k) {
+    float best = -2;
+    glm::ivec2 best_view(-1);
+    for (int i = 0; i < slices; ++i)
+      for (int j = 0; j < stacks; ++j) {
+        const float d = glm::dot(directions[k], atlas.view_direction(i, j));
+        if (d > best) best = d, best_view = {i, j};
+      }
+    const glm::ivec2 v = views[k];
+    ASSERT_TRUE(v.x >= 0 && v.x < slices && v.y >= 0 && v.y < stacks) << k;
+    const float chosen = glm::dot(directions[k], atlas.view_direction(v.x, v.y));
+    ASSERT_GE(chosen, best - 2e-5f) << "direction " << k << ": chose " << v.x << "," << v.y << ", best "
+                                    << best_view.x << "," << best_view.y;
+    exact += v == best_view;
+  }
+  EXPECT_GT(exact, int(0.99 * directions.size()));
+}
+
+TEST(CrowdBillboard, ViewSelectionMatchesBruteForceSphere) { check_view_selection(false, 16, 8); }
+TEST(CrowdBillboard, ViewSelectionMatchesBruteForceHemisphere) { check_view_selection(true, 16, 8); }
+TEST(CrowdBillboard, ViewSelectionOddCounts) { check_view_selection(false, 5, 3); }
+TEST(CrowdBillboard, ViewSelectionOneView) { check_view_selection(true, 1, 1); }
+
+// ---- update pass ---------------------------------------------------------------------------------
+
+// The behaviours written out again, frame by frame, from the README's description.
+void reference_step(const CrowdUpdateParams& p, std::vector<CrowdCharacter>& crowd) {
+  for (std::size_t i = 0; i < crowd.size(); ++i) {
+    CrowdCharacter& c = crowd[i];
+    const auto id = std::uint32_t(i);
+    std::uint32_t heading = c.pose >> 16, phase = c.pose & 0xffff;
+    if (p.behavior == CROWD_BEHAVIOR_SPIN)
+      heading = std::uint32_t(int(heading) + crowd_spin_step(p.seed, id));
+    if (p.behavior == CROWD_BEHAVIOR_WALK) {
+      const float step = p.walk_step * float(crowd_factor256(p.seed, id, CROWD_VARY_SPEED)) / 256.0f;
+      const bool east = heading == 0x4000;
+      c.x = east ? c.x + step : c.x - step;
+      if (east && c.x >= p.region_max) heading = 0xc000;
+      if (!east && c.x <= p.region_min) heading = 0x4000;
+    }
+    if (p.animate)
+      phase += (p.phase_step *
+                crowd_factor256(p.seed, id,
+                                p.behavior == CROWD_BEHAVIOR_WALK ? CROWD_VARY_SPEED : CROWD_VARY_RATE)) >>
+               8;
+    c.pose = ((heading & 0xffff) << 16) | (phase & 0xffff);
+  }
+}
+
+void check_update(const std::string& behavior) {
+  const Scene scene =
+      crowd_scene(R"("count": 3001, "seed": 99, "speed": 3, "area": {"min": [-6, -6], "max": [6, 6]},
+                                  "behavior": ")" +
+                  behavior + "\", " + kSmallAtlas);
+  CrowdRenderer renderer = make_renderer(scene);
+  std::vector<CrowdCharacter> expected = CrowdRenderer::initial_characters(*scene.crowd);
+  const CrowdUpdateParams p = CrowdRenderer::update_params(*scene.crowd, renderer.assets().atlas);
+  ASSERT_GT(p.phase_step, 0u);
+  int turns = 0;
+  for (int frame = 1; frame <= 400; ++frame) {
+    const std::vector<CrowdCharacter> before = expected;
+    reference_step(p, expected);
+    for (std::size_t i = 0; i < expected.size(); ++i)
+      turns += (before[i].pose >> 16) != (expected[i].pose >> 16);
+    if (frame % 57 != 0 && frame != 400) continue;
+    renderer.advance_to(frame);
+    const std::vector<CrowdCharacter> got = renderer.characters();
+    ASSERT_EQ(got.size(), expected.size());
+    for (std::size_t i = 0; i < got.size(); ++i) {
+      ASSERT_EQ(got[i].x, expected[i].x) << behavior << " frame " << frame << " character " << i;
+      ASSERT_EQ(got[i].z, expected[i].z) << behavior << " frame " << frame << " character " << i;
+      ASSERT_EQ(got[i].pose, expected[i].pose) << behavior << " frame " << frame << " character " << i;
+      ASSERT_TRUE(std::isfinite(got[i].x) && std::isfinite(got[i].z));
+    }
+  }
+  EXPECT_GT(turns, 1000) << "the behaviour should turn characters many times over 400 frames";
+  // Back in time: the state is rebuilt from frame 0.
+  renderer.advance_to(3);
+  std::vector<CrowdCharacter> three = CrowdRenderer::initial_characters(*scene.crowd);
+  for (int k = 0; k < 3; ++k) reference_step(p, three);
+  const std::vector<CrowdCharacter> got = renderer.characters();
+  for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i].pose, three[i].pose);
+}
+
+TEST(CrowdUpdate, SpinMatchesReferenceOverManyFrames) { check_update("spin"); }
+TEST(CrowdUpdate, WalkMatchesReferenceOverManyFrames) { check_update("walk"); }
+
+TEST(CrowdUpdate, WalkersStayBetweenTheirRegions) {
+  const Scene scene =
+      crowd_scene(std::string(R"("count": 500, "speed": 5, "behavior": "walk", )") + kSmallAtlas);
+  CrowdRenderer renderer = make_renderer(scene);
+  const CrowdUpdateParams p = CrowdRenderer::update_params(*scene.crowd, renderer.assets().atlas);
+  renderer.advance_to(900);
+  const float slack = 2 * p.walk_step;  // a walker turns on the step that reaches a region
+  for (const CrowdCharacter& c : renderer.characters()) {
+    EXPECT_GE(c.x, p.region_min - slack);
+    EXPECT_LE(c.x, p.region_max + slack);
+  }
+}
+
+TEST(CrowdUpdate, StaticCrowdRunsNoUpdate) {
+  const Scene scene =
+      crowd_scene(std::string(R"("count": 100, "behavior": "stand", "animate": false, )") + kSmallAtlas);
+  CrowdRenderer renderer = make_renderer(scene);
+  renderer.advance_to(50);
+  const std::vector<CrowdCharacter> got = renderer.characters(),
+                                    initial = CrowdRenderer::initial_characters(*scene.crowd);
+  for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i].pose, initial[i].pose);
+  EXPECT_EQ(renderer.assets().atlas.parameters.frames, 1);
+  EXPECT_TRUE(contains(renderer.skipped().front(), "update: static crowd"));
+}
+
+// ---- rendering ----------------------------------------------------------------------------------------
+
+const char* kCloseCamera =
+    R"({"position": [0, 2.5, 14], "target": [0, 1, 0], "width": 200, "height": 150, "far": 100})";
+
+TEST(CrowdRender, SameImageEveryRunAndWithTheFallbackDepthTest) {
+  const Scene scene = parse_scene(std::string(R"({"camera": )") + kCloseCamera +
+                                      R"(, "effects": {"outputs": ["instance_id", "depth"]},
+    "crowd": {"count": 3000, "area": {"min": [-15, -40], "max": [15, 12]}, )" +
+                                      kSmallAtlas + "}}",
+                                  "crowd.json");
+  CrowdRenderer a = make_renderer(scene);
+  CrowdRenderer::Options fallback;
+  fallback.force_depth_fallback = true;
+  CrowdRenderer b = make_renderer(scene, fallback);
+  if (!a.uses_64bit_atomics()) GTEST_SKIP() << "the device has no 64-bit atomics: only the fallback runs";
+  ASSERT_FALSE(b.uses_64bit_atomics());
+  const Framebuffer fa = a.render(5), fa2 = a.render(5), fb = b.render(5);
+  const CrowdCounts counts = a.select();
+  EXPECT_GT(counts.geometry, 10u);
+  EXPECT_GT(counts.impostors, 100u);
+  expect_finite(fa);
+  ASSERT_EQ(fa.color.size(), fb.color.size());
+  for (std::size_t i = 0; i < fa.color.size(); ++i) {
+    ASSERT_EQ(fa.color[i], fa2.color[i]) << "pixel " << i;
+    ASSERT_EQ(fa.color[i], fb.color[i]) << "pixel " << i;
+    ASSERT_EQ(fa.instance_id[i], fb.instance_id[i]) << "pixel " << i;
+  }
+}
+
+// One character drawn as geometry and as a billboard. Seen from far along one of the atlas's
+// view directions, the billboard is the mesh's projection along that view, so the two
+// silhouettes agree up to edge texels: this checks the atlas projection, the view selection
+// and the quad against the mesh. From an arbitrary direction they differ by up to half a
+// view step of rotation, which `tolerance` allows.
+double silhouette_mismatch(const std::string& model, int slice, int stack, float off_view_deg = 0) {
+  const std::string crowd =
+      R"("count": 1, "area": {"min": [-0.001, -0.001], "max": [0.001, 0.001]}, "behavior": "stand",
+    "animate": false, "color": false, "ground": false, "model": ")" +
+      model + R"(", "atlas": {"cell": 128})";
+  const std::string head = R"({"effects": {"outputs": ["instance_id"]}, "crowd": {)" + crowd;
+  const Scene near_scene = parse_scene(head + R"(, "lod": {"threshold": 0}}})", "one.json");
+  const Scene far_scene = parse_scene(head + R"(, "lod": {"tiers": 1}}})", "one.json");
+  CrowdRenderer geometry = make_renderer(near_scene), billboard = make_renderer(far_scene);
+  const CrowdCharacter c = geometry.characters()[0];
+  const float heading = float(c.pose >> 16) * glm::two_pi<float>() / 65536.0f;
+  glm::vec3 m = billboard.assets().atlas.view_direction(slice, stack);
+  const float turn = glm::radians(off_view_deg);  // about the vertical, away from the view
+  m = glm::vec3(m.x * std::cos(turn) + m.z * std::sin(turn), m.y,
+                -m.x * std::sin(turn) + m.z * std::cos(turn));
+  const glm::vec3 world(m.x * std::cos(heading) + m.z * std::sin(heading), m.y,
+                        -m.x * std::sin(heading) + m.z * std::cos(heading));
+  Camera camera;
+  camera.target = glm::vec3(c.x, geometry.frame_params().center_y, c.z);
+  camera.position = camera.target + 60.0f * world;
+  camera.up = std::abs(world.y) > 0.99f ? glm::vec3(0, 0, 1) : glm::vec3(0, 1, 0);
+  camera.fov_y_deg = 2.2f;
+  camera.width = camera.height = 160;
+  camera.near_plane = 1;
+  camera.far_plane = 200;
+  geometry.set_camera(camera);
+  billboard.set_camera(camera);
+  const Framebuffer g = geometry.render(0), b = billboard.render(0);
+  EXPECT_EQ(geometry.select().geometry, 1u);
+  EXPECT_EQ(billboard.select().impostors, 1u);
+  std::size_t both = 0, either = 0;
+  for (std::size_t i = 0; i < g.instance_id.size(); ++i) {
+    EXPECT_TRUE(g.instance_id[i] == -1 || g.instance_id[i] == 0);
+    both += g.instance_id[i] == 0 && b.instance_id[i] == 0;
+    either += g.instance_id[i] == 0 || b.instance_id[i] == 0;
+  }
+  EXPECT_GT(either, 400u);
+  const double mismatch = 1.0 - double(both) / double(either);
+  std::printf("silhouette of %s from view %d,%d (+%g degrees): %zu pixels, mismatch %.4f\n", model.c_str(),
+              slice, stack, off_view_deg, either, mismatch);
+  return mismatch;
+}
+
+TEST(CrowdRender, BillboardSilhouetteMatchesGeometryAlongAtlasViews) {
+  for (auto [slice, stack] : {std::pair{0, 4}, {3, 5}, {10, 2}, {7, 7}})
+    EXPECT_LT(silhouette_mismatch("builtin:walker", slice, stack), 0.05) << slice << "," << stack;
+}
+TEST(CrowdRender, BillboardSilhouetteBetweenViews) {
+  EXPECT_LT(silhouette_mismatch("builtin:walker", 2, 4, 5.0f), 0.2);
+}
+TEST(CrowdRender, BillboardSilhouetteMatchesGeometryCesiumMan) {
+  const std::string model = std::string(TRIVIEW_SHARED_MODELS) + "/CesiumMan.gltf";
+  if (!std::filesystem::exists(model)) GTEST_SKIP() << model << " is not there";
+  EXPECT_LT(silhouette_mismatch(model, 5, 4), 0.05);
+}
+
+TEST(CrowdRender, EmptyCrowdRendersTheGround) {
+  const Scene scene =
+      parse_scene(R"({"camera": {"position": [0, 3, 10], "target": [0, 0, 0], "width": 64, "height": 48},
+    "effects": {"outputs": ["depth", "instance_id"]}, "render": {"background": [0, 0, 1, 1]},
+    "crowd": {"count": 0, "color": false, "ground": [0.5, 0.5, 0.5]}})",
+                  "empty.json");
+  CrowdRenderer renderer = make_renderer(scene);
+  const Framebuffer fb = renderer.render(3);
+  expect_finite(fb);
+  EXPECT_EQ(renderer.select().impostors, 0u);
+  int ground = 0;
+  for (int y = 0; y < fb.height; ++y)
+    for (int x = 0; x < fb.width; ++x) {
+      const std::size_t i = std::size_t(y) * fb.width + x;
+      ASSERT_EQ(fb.instance_id[i], -1);
+      // The horizon of a camera 3 up looking 0.29 rad down lies above the image centre.
+      if (y > fb.height / 2) {
+        ASSERT_NE(fb.color[i], glm::vec4(0, 0, 1, 1)) << "ground expected at " << x << "," << y;
+        ++ground;
+      }
+    }
+  EXPECT_GT(ground, 0);
+}
+
+TEST(CrowdRender, OneCharacterLandsWhereItStands) {
+  const Scene scene = parse_scene(
+      R"({"camera": {"position": [0, 1, 12], "target": [0, 1, 0], "width": 120, "height": 120, "fov_y": 30},
+    "effects": {"outputs": ["instance_id", "depth"]},
+    "crowd": {"count": 1, "area": {"min": [2.999, -0.001], "max": [3.001, 0.001]}, "behavior": "stand", "atlas": {"frames": 2}}})",
+      "one.json");
+  CrowdRenderer renderer = make_renderer(scene);
+  const Framebuffer fb = renderer.render(0);
+  expect_finite(fb);
+  // x = 3 at distance 12 with a 30 degree field: screen x = (3 / 12 / tan 15 + 1) / 2 * 120.
+  const float expected_x = (3.0f / 12.0f / std::tan(glm::radians(15.0f)) + 1) * 0.5f * 120;
+  double sum_x = 0, min_depth = INFINITY;
+  int hits = 0;
+  for (int y = 0; y < fb.height; ++y)
+    for (int x = 0; x < fb.width; ++x)
+      if (fb.instance_id[std::size_t(y) * fb.width + x] == 0) {
+        sum_x += x + 0.5;
+        ++hits;
+        min_depth = std::min<double>(min_depth, fb.depth[std::size_t(y) * fb.width + x]);
+      }
+  ASSERT_GT(hits, 50);
+  EXPECT_NEAR(sum_x / hits, expected_x, 3.0);
+  EXPECT_NEAR(min_depth, 12.0, 0.5);
+}
+
+TEST(CrowdRender, MillionCharacters) {
+  const Scene scene =
+      parse_scene(std::string(R"({"camera": {"position": [0, 30, 420], "target": [0, 0, 0], "width": 256,
+    "height": 160, "far": 1200}, "effects": {"outputs": ["instance_id", "depth", "normal"]},
+    "crowd": {"count": 1048576, "area": {"min": [-400, -400], "max": [400, 400]}, )") +
+                      kSmallAtlas + "}}",
+                  "million.json");
+  CrowdRenderer renderer = make_renderer(scene);
+  const Framebuffer fb = renderer.render(1);
+  expect_finite(fb);
+  const CrowdCounts counts = renderer.select();
+  EXPECT_GT(counts.impostors, 100000u);
+  EXPECT_LE(counts.impostors + counts.geometry, 1048576u);
+  std::size_t covered = 0;
+  for (std::int32_t id : fb.instance_id) covered += id >= 0 && id < 1048576;
+  EXPECT_GT(covered, fb.instance_id.size() / 10);
+  EXPECT_LE(renderer.bytes_per_character(), 32.0);
+}
+
+// ---- skinning and the atlas ------------------------------------------------------------------
+
+TEST(CrowdSkinning, CesiumManRestPoseIsItsBindPose) {
+  const std::string model = std::string(TRIVIEW_SHARED_MODELS) + "/CesiumMan.gltf";
+  if (!std::filesystem::exists(model)) GTEST_SKIP() << model << " is not there";
+  SkinnedModel m = load_skinned_model(model);
+  ASSERT_TRUE(m.skinned());
+  ASSERT_TRUE(m.animated());
+  EXPECT_EQ(m.joint_nodes.size(), 19u);
+  const Mesh moving = m.pose(0.37f * m.duration), wrapped = m.pose(0.37f * m.duration + 2 * m.duration);
+  const Mesh start = m.pose(0);
+  double moved = 0;
+  for (std::size_t v = 0; v < moving.vertex_count(); ++v) {
+    ASSERT_NEAR(glm::distance(moving.positions[v], wrapped.positions[v]), 0.0f, 1e-4f);
+    moved = std::max<double>(moved, glm::distance(moving.positions[v], start.positions[v]));
+  }
+  EXPECT_GT(moved, 0.05) << "the animation should move some vertex";
+  // Without the animation every joint sits at its rest transform, and the inverse bind
+  // matrices (independent data in the file) undo it: the bind pose comes back.
+  // CesiumMan's inverse bind matrices leave out its root node (the z-up to y-up rotation
+  // above both the mesh and the skeleton), so the rest pose is the bind mesh under that node.
+  m.channels.clear();
+  m.duration = 0;
+  const Mesh rest = m.pose(0);
+  const SkinnedModel::Node& root = m.nodes[0];
+  ASSERT_EQ(root.parent, -1);
+  const glm::mat4 root_matrix = glm::translate(glm::mat4(1), root.translation) *
+                                glm::mat4_cast(root.rotation) * glm::scale(glm::mat4(1), root.scale);
+  for (std::size_t v = 0; v < rest.vertex_count(); ++v)
+    ASSERT_NEAR(glm::distance(rest.positions[v], glm::vec3(root_matrix * glm::vec4(m.mesh.positions[v], 1))),
+                0.0f, 2e-3f)
+        << "vertex " << v;
+}
+
+TEST(CrowdSkinning, WalkerLimbsKeepTheirLengthsAndTheCycleLoops) {
+  const SkinnedModel m = walker_model();
+  ASSERT_TRUE(m.animated());
+  const Mesh a = m.pose(0.25f), b = m.pose(1.25f), c = m.pose(0.75f);
+  double differs = 0;
+  for (std::size_t v = 0; v < a.vertex_count(); ++v) {
+    ASSERT_NEAR(glm::distance(a.positions[v], b.positions[v]), 0.0f, 1e-5f);
+    differs = std::max<double>(differs, glm::distance(a.positions[v], c.positions[v]));
+    ASSERT_NEAR(glm::length(a.normals[v]), 1.0f, 1e-4f);
+  }
+  EXPECT_GT(differs, 0.2) << "legs should swing between a quarter and three quarters of the cycle";
+  // A vertex bound to one bone alone keeps its distance to every other such vertex of that bone.
+  std::vector<std::size_t> rigid;
+  for (std::size_t v = 0; v < m.weights.size(); ++v)
+    if (m.weights[v].x == 1.0f && m.joints[v].x == 4) rigid.push_back(v);  // the left shin
+  ASSERT_GT(rigid.size(), 10u);
+  for (std::size_t k = 1; k < rigid.size(); ++k)
+    EXPECT_NEAR(glm::distance(a.positions[rigid[0]], a.positions[rigid[k]]),
+                glm::distance(m.mesh.positions[rigid[0]], m.mesh.positions[rigid[k]]), 1e-4f);
+}
+
+// The atlas of a sphere: each cell must be the sphere's projection along the cell's view
+// onto the vertical plane, computed here by casting the view's ray at every texel centre.
+TEST(CrowdAtlas, SphereCellsMatchRayCasts) {
+  AtlasParameters p;
+  p.slices = 6;
+  p.stacks = 5;
+  p.frames = 1;
+  p.cell = 40;
+  const SkinnedModel sphere = load_skinned_model("builtin:sphere");
+  const std::vector<Mesh> poses = pose_cycle(sphere, 1, 2.0f);  // radius 1, centred at y = 1
+  const BillboardAtlas atlas = bake_billboard_atlas(poses, p, 0, "builtin:sphere");
+  ASSERT_EQ(atlas.width(), 240);
+  ASSERT_EQ(atlas.height(), 200);
+  int checked = 0;
+  for (int stack = 0; stack < p.stacks; ++stack)
+    for (int slice = 0; slice < p.slices; ++slice) {
+      const glm::vec3 d = atlas.view_direction(slice, stack);
+      const float a = glm::two_pi<float>() * slice / p.slices;
+      const glm::vec3 r(std::cos(a), 0, -std::sin(a));
+      const glm::vec2 v = atlas.stack_v[stack];
+      for (int y = 0; y < p.cell; ++y)
+        for (int x = 0; x < p.cell; ++x) {
+          const float u = -atlas.half_width + (x + 0.5f) / p.cell * 2 * atlas.half_width;
+          const float height = v.y - (y + 0.5f) / p.cell * (v.y - v.x);
+          const glm::vec3 on_plane = u * r + glm::vec3(0, height, 0);
+          // Distance from the sphere's centre to the line through on_plane along d.
+          const glm::vec3 to_centre = glm::vec3(0, 1, 0) - on_plane;
+          const float miss = glm::length(to_centre - glm::dot(to_centre, d) * d);
+          const float texel = std::max(2 * atlas.half_width, v.y - v.x) / p.cell;
+          if (std::abs(miss - 1.0f) < 1.5f * texel) continue;  // the rim: polygonal sphere, sampling
+          const glm::vec4 c =
+              atlas.color[std::size_t(stack * p.cell + y) * atlas.width() + slice * p.cell + x];
+          ASSERT_EQ(c.a > 0.5f, miss < 1.0f)
+              << "cell " << slice << "," << stack << " texel " << x << "," << y;
+          ++checked;
+          if (miss < 0.9f) {  // inside: the stored normal faces the viewer
+            const glm::vec3 n =
+                atlas.normal[std::size_t(stack * p.cell + y) * atlas.width() + slice * p.cell + x];
+            EXPECT_GT(glm::dot(n, d), 0.3f);
+          }
+        }
+    }
+  EXPECT_GT(checked, 20000);
+}
+
+TEST(CrowdAtlas, FileRoundTripsAndRejectsBadMetadata) {
+  const std::string dir = temp_dir("atlas");
+  AtlasParameters p;
+  p.slices = 4;
+  p.stacks = 2;
+  p.frames = 3;
+  p.cell = 8;
+  const SkinnedModel walker = walker_model();
+  const BillboardAtlas atlas =
+      bake_billboard_atlas(pose_cycle(walker, 3, 1.8f), p, walker.duration, "builtin:walker");
+  write_billboard_atlas(dir + "/a.exr", atlas);
+  const BillboardAtlas back = read_billboard_atlas(dir + "/a.exr");
+  EXPECT_EQ(back.parameters.slices, 4);
+  EXPECT_EQ(back.parameters.frames, 3);
+  EXPECT_EQ(back.half_width, atlas.half_width);
+  EXPECT_EQ(back.cycle_seconds, 1.0f);
+  ASSERT_EQ(back.stack_v.size(), 2u);
+  EXPECT_EQ(back.stack_v[1], atlas.stack_v[1]);
+  ASSERT_EQ(back.color.size(), atlas.color.size());
+  for (std::size_t t = 0; t < back.color.size(); ++t) {
+    ASSERT_EQ(back.color[t], atlas.color[t]);
+    ASSERT_EQ(back.normal[t], atlas.normal[t]);
+  }
+  // The same bake twice: the same bytes.
+  write_billboard_atlas(dir + "/b.exr", bake_billboard_atlas(pose_cycle(walker, 3, 1.8f), p, walker.duration,
+                                                             "builtin:walker"));
+  EXPECT_EQ(read_file(dir + "/a.exr"), read_file(dir + "/b.exr"));
+  // A 3-view impostor file or any other EXR is not an atlas.
+  Framebuffer fb;
+  fb.width = fb.height = 4;
+  fb.color.assign(16, glm::vec4(1));
+  write_framebuffer(dir + "/plain.exr", fb);
+  try {
+    read_billboard_atlas(dir + "/plain.exr");
+    FAIL() << "a plain EXR was accepted";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "not a triview billboard atlas")) << e.what();
+  }
+}
+
+// ---- scene fields -----------------------------------------------------------------------------------
+
+TEST(CrowdScene, FieldsAndDefaults) {
+  const Scene s = parse_scene(
+      R"({"crowd": {"count": 7, "area": {"min": [-1, -2], "max": [3, 4]}, "seed": 5, "color": false,
+    "behavior": "walk", "model": "m.gltf", "speed": 2, "fps": 24, "height": 1.5,
+    "lod": {"tiers": 1, "threshold": 0.9, "visibility": 0.1, "map_size": 64}, "ground": false,
+    "atlas": {"slices": 4, "stacks": 2, "frames": 3, "cell": 8, "hemisphere": true}}})",
+      "/scenes/c.json");
+  ASSERT_TRUE(s.crowd);
+  EXPECT_TRUE(s.objects.empty());
+  EXPECT_EQ(s.crowd->count, 7);
+  EXPECT_EQ(s.crowd->area_max, glm::vec2(3, 4));
+  EXPECT_EQ(s.crowd->behavior, CrowdBehavior::walk);
+  EXPECT_EQ(s.crowd->model, "/scenes/m.gltf");
+  EXPECT_FALSE(s.crowd->color);
+  EXPECT_EQ(s.crowd->tiers, 1);
+  EXPECT_EQ(s.crowd->lod_size, 64);
+  EXPECT_TRUE(s.crowd->atlas.hemisphere);
+  const Scene d = parse_scene(R"({"crowd": {}})", "d.json");
+  EXPECT_EQ(d.crowd->model, "builtin:walker");
+  EXPECT_EQ(d.crowd->threshold, 0.95f);
+  EXPECT_EQ(d.crowd->atlas.slices, 16);
+  EXPECT_EQ(d.crowd->atlas.stacks, 8);
+}
+
+TEST(CrowdScene, BadFieldsAreNamed) {
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {R"({"crowd": {"count": -1}})", "crowd.count: must be in [0, 2147483647], got -1"},
+      {R"({"crowd": {"behavior": "run"}})", "crowd.behavior: must be one of stand | spin | walk, got 'run'"},
+      {R"({"crowd": {"area": {"min": [1, 0], "max": [0, 1]}}})", "crowd.area: min must be less than max"},
+      {R"({"crowd": {"lod": {"tiers": 3}}})", "crowd.lod.tiers: must be in [1, 2], got 3"},
+      {R"({"crowd": {"lod": {"threshold": 0.1, "visibility": 0.5}}})",
+       "crowd.lod: visibility must not exceed threshold"},
+      {R"({"crowd": {"atlas": {"file": "a.exr", "slices": 4}}})",
+       "crowd.atlas.slices: comes from the atlas file"},
+      {R"({"crowd": {"colour": true}})", "crowd.colour: unknown field"},
+      {R"({"crowd": {}, "objects": [{"mesh": "builtin:sphere"}]})",
+       "objects: a scene has objects or a crowd, not both"},
+  };
+  for (const auto& [json, message] : cases) {
+    try {
+      parse_scene(json, "bad.json");
+      ADD_FAILURE() << "accepted: " << json;
+    } catch (const InputError& e) {
+      EXPECT_TRUE(contains(e.what(), "bad.json: " + message)) << e.what();
+    }
+  }
+}
+
+TEST(CrowdScene, WalkNeedsAnAnimatedModelUnlessStatic) {
+  const Scene walk = parse_scene(R"({"crowd": {"behavior": "walk", "model": "builtin:sphere"}})", "w.json");
+  try {
+    load_crowd_assets(*walk.crowd, "w.json");
+    FAIL() << "a static model walked";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "w.json: crowd.model: builtin:sphere has no animation")) << e.what();
+  }
+  const Scene still = parse_scene(
+      R"({"crowd": {"behavior": "walk", "animate": false, "model": "builtin:sphere", "atlas": {"cell": 4}}})",
+      "w.json");
+  EXPECT_EQ(load_crowd_assets(*still.crowd, "w.json").atlas.parameters.frames, 1);
+}
+
+TEST(CrowdScene, CountBeyondMemoryIsRefusedWithTheAmount) {
+  const Scene scene = crowd_scene(std::string(R"("count": 2147483647, )") + kSmallAtlas);
+  try {
+    make_renderer(scene);
+    if (context().info().global_memory / 2 < std::uint64_t(29.1 * 2147483647.0)) FAIL() << "not refused";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "crowd.count: 2147483647 characters need")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "MiB")) << e.what();
+  }
+}
+
+}  // namespace
+}  // namespace triview::test
