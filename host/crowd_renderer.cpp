@@ -41,6 +41,8 @@ std::uint32_t pack_rgba8(glm::vec4 c) {
   return out;
 }
 
+float tx_of(const CrowdFrame& f) { return f.tan_half_fov_y * f.aspect; }
+
 float uniform01(std::uint32_t h) { return float(h >> 8) / float(1 << 24); }
 
 void run_1d(cl::CommandQueue& queue, cl::Kernel& kernel, std::size_t items, std::size_t group) {
@@ -146,12 +148,12 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
   for (int pass : atomics64_ ? std::vector<int>{0} : std::vector<int>{1, 2}) {
     BuildOptions o = raster;
     o.define("DEPTH_PASS", pass);
-    billboards_.push_back(cl.kernel("crowd_raster.cl", "crowd_raster_billboards", o));
-    geometry_.push_back(cl.kernel("crowd_raster.cl", "crowd_raster_geometry", o));
+    billboards_.push_back(cl.kernel("crowd_raster.cl", "crowd_billboards", o));
+    geometry_.push_back(cl.kernel("crowd_raster.cl", "crowd_geometry", o));
   }
   BuildOptions resolve = raster;
   resolve.define("DEPTH_PASS", atomics64_ ? 0 : 1);
-  resolve_ = cl.kernel("crowd_raster.cl", "crowd_resolve", resolve);
+  resolve_ = cl.kernel("crowd_raster.cl", "crowd_background", resolve);
   probe_ = cl.kernel("crowd_raster.cl", "crowd_view_probe", resolve);
   variant_ = "lod " + lod.str() + " | raster " + resolve.str();
 
@@ -222,6 +224,10 @@ CrowdFrame CrowdRenderer::frame_params() const {
   f.far_plane = camera.far_plane;
   f.width = camera.width;
   f.height = camera.height;
+  const glm::vec3 ray0 =
+      forward + tx_of(f) * (1.0f / f.width - 1) * right + f.tan_half_fov_y * (1 - 1.0f / f.height) * up;
+  const glm::vec3 ray_dx = (2 * tx_of(f) / f.width) * right, ray_dy = -(2 * f.tan_half_fov_y / f.height) * up;
+  for (int k = 0; k < 3; ++k) f.ray0[k] = ray0[k], f.ray_dx[k] = ray_dx[k], f.ray_dy[k] = ray_dy[k];
   // Inward planes: near, far, and the four sides through the eye.
   const float tx = f.tan_half_fov_y * f.aspect, ty = f.tan_half_fov_y;
   auto set_plane = [&](int k, glm::vec3 n, glm::vec3 through) {
@@ -305,11 +311,12 @@ CrowdCounts CrowdRenderer::select(const std::vector<float>* lod_map, CrowdPassTi
   cl::CommandQueue& queue = cl_.queue();
   try {
     auto start = Clock::now();
+    cl::Buffer frame_buffer = upload(cl_.context(), std::vector<CrowdFrame>{f});
     if (crowd_.tiers == 2) {
       if (lod_map) {
         queue.enqueueWriteBuffer(lod_map_, CL_TRUE, 0, lod_map->size() * 4, lod_map->data());
       } else {
-        set_args(lod_, f, lod_map_);
+        set_args(lod_, frame_buffer, lod_map_);
         queue.enqueueNDRangeKernel(lod_, cl::NullRange,
                                    cl::NDRange(round_up(f.lod_size, 8), round_up(f.lod_size, 8)),
                                    cl::NDRange(8, 8));
@@ -319,7 +326,7 @@ CrowdCounts CrowdRenderer::select(const std::vector<float>* lod_map, CrowdPassTi
     if (times) times->lod_ms = ms_since(start);
     start = Clock::now();
     const std::size_t group = cl_.work_group_size_for(count_);
-    set_args(detail_, f, state_[current_], lod_map_, tier_);
+    set_args(detail_, frame_buffer, state_[current_], lod_map_, tier_);
     run_1d(queue, detail_, count_, group);
     queue.finish();
     if (times) times->detail_ms = ms_since(start);
@@ -375,37 +382,51 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
   try {
     const cl::Context& context = cl_.context();
     cl::CommandQueue& queue = cl_.queue();
-    cl::Buffer visibility = device_buffer(context, pixels * 8);
-    auto output = [&](bool wanted, std::size_t bytes) {
-      return device_buffer(context, wanted ? pixels * bytes : 16);
-    };
-    cl::Buffer color = output(true, 16), depth = output(outputs.depth, 8),
-               normal = output(outputs.normal, 16), instance = output(outputs.instance_id, 4);
+    if (pixels != frame_pixels_) {  // per-frame buffers, kept while the size stays
+      visibility_ = device_buffer(context, pixels * 8);
+      color_ = device_buffer(context, pixels * 16);
+      depth_ = device_buffer(context, outputs.depth ? pixels * 8 : 16);
+      normal_ = device_buffer(context, outputs.normal ? pixels * 16 : 16);
+      instance_ = device_buffer(context, outputs.instance_id ? pixels * 4 : 16);
+      frame_pixels_ = pixels;
+    }
+    cl::Buffer &visibility = visibility_, &color = color_, &depth = depth_, &normal = normal_,
+               &instance = instance_;
+    cl::Buffer frame_buffer = upload(context, std::vector<CrowdFrame>{f});
     const std::uint32_t clear = CROWD_NO_HIT;
     queue.enqueueFillBuffer(visibility, clear, 0, pixels * 8);
-    // Every rasterizer's depth pass before any id pass (the fallback's two passes).
+    // Every rasterizer's depth pass before any id pass (the fallback's two passes), then the
+    // background, then each fragment source shades the pixels it won.
     const std::size_t items = std::size_t(counts.geometry) * triangles_;
+    const std::size_t billboard_group = cl_.work_group_size_for(counts.impostors),
+                      geometry_group = cl_.work_group_size_for(items);
     double billboards_ms = 0, geometry_ms = 0;
-    for (std::size_t pass = 0; pass < billboards_.size(); ++pass) {
+    for (std::size_t pass = 0; pass <= billboards_.size(); ++pass) {
+      const bool shade = pass == billboards_.size();
+      cl::Kernel& billboards = billboards_[shade ? 0 : pass];
+      cl::Kernel& geometry = geometry_[shade ? 0 : pass];
+      if (shade) {
+        start = Clock::now();
+        set_args(resolve_, frame_buffer, color, depth, normal, instance);
+        queue.enqueueNDRangeKernel(resolve_, cl::NullRange,
+                                   cl::NDRange(round_up(width, 8), round_up(height, 8)), cl::NDRange(8, 8));
+        queue.finish();
+        if (times) times->resolve_ms = ms_since(start);
+      }
       start = Clock::now();
-      set_args(billboards_[pass], f, state_[current_], list_, stack_v_, atlas_, visibility);
-      run_1d(queue, billboards_[pass], counts.impostors, cl_.work_group_size_for(counts.impostors));
+      set_args(billboards, frame_buffer, state_[current_], list_, stack_v_, atlas_, visibility, tv_int(shade),
+               color, depth, normal, instance);
+      run_1d(queue, billboards, counts.impostors, billboard_group);
       queue.finish();
       billboards_ms += ms_since(start);
       start = Clock::now();
-      set_args(geometry_[pass], f, state_[current_], list_, positions_, triangles_buffer_, visibility);
-      run_1d(queue, geometry_[pass], items, cl_.work_group_size_for(items));
+      set_args(geometry, frame_buffer, state_[current_], list_, positions_, normals_, colors_,
+               triangles_buffer_, visibility, tv_int(shade), color, depth, normal, instance);
+      run_1d(queue, geometry, items, geometry_group);
       queue.finish();
       geometry_ms += ms_since(start);
     }
     if (times) times->billboards_ms = billboards_ms, times->geometry_ms = geometry_ms;
-    start = Clock::now();
-    set_args(resolve_, f, state_[current_], list_, stack_v_, atlas_, positions_, normals_, colors_,
-             triangles_buffer_, visibility, color, depth, normal, instance);
-    queue.enqueueNDRangeKernel(resolve_, cl::NullRange, cl::NDRange(round_up(width, 8), round_up(height, 8)),
-                               cl::NDRange(8, 8));
-    queue.finish();
-    if (times) times->resolve_ms = ms_since(start);
     start = Clock::now();
     queue.enqueueReadBuffer(color, CL_FALSE, 0, pixels * 16, fb.color.data());
     std::vector<glm::vec2> depth_pairs;
@@ -463,7 +484,9 @@ std::vector<glm::ivec2> CrowdRenderer::probe_views(const std::vector<glm::vec3>&
   std::vector<glm::ivec2> out(directions.size());
   if (directions.empty()) return out;
   cl::Buffer input = upload(cl_.context(), in), output = device_buffer(cl_.context(), out.size() * 8);
-  set_args(probe_, frame_params(), input, output, tv_int(in.size()));
+  const cl::Buffer frame =
+      upload(cl_.context(), std::vector<CrowdFrame>{frame_params()});  // alive until read
+  set_args(probe_, frame, input, output, tv_int(in.size()));
   run_1d(cl_.queue(), probe_, in.size(), cl_.work_group_size_for(in.size()));
   cl_.queue().enqueueReadBuffer(output, CL_TRUE, 0, out.size() * 8, out.data());
   return out;

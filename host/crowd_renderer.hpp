@@ -87,6 +87,8 @@ class CrowdRenderer {
   cl::Buffer tier_, list_, block_counts_, totals_, lod_map_, stack_v_, atlas_, positions_, normals_, colors_,
       triangles_buffer_;
   CrowdCounts last_counts_;
+  std::size_t frame_pixels_ = 0;
+  cl::Buffer visibility_, color_, depth_, normal_, instance_;
 };
 
 }  // namespace triview

@@ -7,6 +7,7 @@
 #include "bake/billboard_command.hpp"
 #include "bake/commands.hpp"
 #include "bench/bake_bench.hpp"
+#include "bench/crowd_bench.hpp"
 #include "bench/edt_bench.hpp"
 #include "bench/trace_bench.hpp"
 #include "host/cl_context.hpp"
@@ -179,6 +180,26 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1, 1000));
   bench_trace->add_option("--csv", trace_csv, "Also write the results as CSV to this file");
 
+  CLI::App* bench_crowd =
+      bench->add_subcommand("crowd", "N characters at 1280x1024 along a camera path: min / median / max fps");
+  bench::CrowdBenchOptions crowd_options;
+  std::string crowd_csv;
+  bench_crowd->add_option("--counts", crowd_options.counts, "Crowd sizes")
+      ->capture_default_str()
+      ->check(CLI::Range(0ll, 1ll << 31));
+  bench_crowd->add_option("--width", crowd_options.width, "Frame width")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_crowd->add_option("--height", crowd_options.height, "Frame height")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_crowd->add_option("--frames", crowd_options.frames, "Timed frames along the path (after one warm-up)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  bench_crowd->add_option("--model", crowd_options.model, "Character model (a glTF file or builtin:walker)")
+      ->capture_default_str();
+  bench_crowd->add_option("--csv", crowd_csv, "Also write the results as CSV to this file");
+
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {
@@ -231,6 +252,10 @@ int run(int argc, char** argv) {
     for (const std::string& mesh : trace_meshes) trace_options.meshes.emplace_back(mesh);
     trace_options.csv = trace_csv;
     return bench::run_trace_bench(cl, trace_options, std::cout);
+  }
+  if (*bench_crowd) {
+    crowd_options.csv = crowd_csv;
+    return bench::run_crowd_bench(cl, crowd_options, std::cout);
   }
   if (*bench_edt) {
     edt_options.csv = edt_csv;

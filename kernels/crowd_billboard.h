@@ -6,8 +6,8 @@
 
 #define CROWD_TWO_PI 6.28318530717958647692f
 
-inline float3 crowd_camera(const CrowdFrame* f) { return (float3)(f->position[0], f->position[1], f->position[2]); }
-inline float3 crowd_forward(const CrowdFrame* f) { return (float3)(f->forward[0], f->forward[1], f->forward[2]); }
+inline float3 crowd_camera(__constant CrowdFrame* f) { return (float3)(f->position[0], f->position[1], f->position[2]); }
+inline float3 crowd_forward(__constant CrowdFrame* f) { return (float3)(f->forward[0], f->forward[1], f->forward[2]); }
 
 /* Heading h turns model +z towards world +x: world = (x c + z s, y, -x s + z c). */
 inline float2 crowd_heading_cs(tv_uint pose)
@@ -18,7 +18,7 @@ inline float2 crowd_heading_cs(tv_uint pose)
 inline float3 crowd_to_world(float2 cs, float3 m) { return (float3)(m.x * cs.x + m.z * cs.y, m.y, -m.x * cs.y + m.z * cs.x); }
 inline float3 crowd_to_model(float2 cs, float3 w) { return (float3)(w.x * cs.x - w.z * cs.y, w.y, w.x * cs.y + w.z * cs.x); }
 
-inline float3 crowd_view_direction(const CrowdFrame* f, int slice, int stack)
+inline float3 crowd_view_direction(__constant CrowdFrame* f, int slice, int stack)
 {
     const float a = CROWD_TWO_PI * (float)slice / (float)f->slices;
     const float e = f->elevation_min + ((float)stack + 0.5f) * f->elevation_step;
@@ -26,10 +26,10 @@ inline float3 crowd_view_direction(const CrowdFrame* f, int slice, int stack)
 }
 
 /* The atlas view nearest (largest dot product) to the model-space direction `c` towards the
- * camera. For any stack the nearest slice is the nearest azimuth; along that slice the dot
- * product is a sinusoid of elevation peaking at atan2(c.y, |c.xz| cos(da)), so the best stack
- * is one of the two around that peak. */
-inline int2 crowd_select_view(const CrowdFrame* f, float3 c)
+ * camera (any length). For any stack the nearest slice is the nearest azimuth; along that
+ * slice the dot product is R cos(e - peak) with peak = atan2(c.y, |c.xz| cos(da)), so the best
+ * stack is the one whose centre is nearest the peak. */
+inline int2 crowd_select_view(__constant CrowdFrame* f, float3 c)
 {
     const float slice_angle = CROWD_TWO_PI / (float)f->slices;
     const float a = atan2(c.x, c.z);
@@ -37,13 +37,11 @@ inline int2 crowd_select_view(const CrowdFrame* f, float3 c)
     const float da = a - (float)slice * slice_angle;
     slice = ((slice % f->slices) + f->slices) % f->slices;
     const float peak = atan2(c.y, sqrt(c.x * c.x + c.z * c.z) * cos(da));
-    const int j0 = clamp((int)floor((peak - f->elevation_min) / f->elevation_step - 0.5f), 0, f->stacks - 1);
-    const int j1 = min(j0 + 1, f->stacks - 1);
-    const int stack = dot(c, crowd_view_direction(f, slice, j1)) > dot(c, crowd_view_direction(f, slice, j0)) ? j1 : j0;
+    const int stack = clamp((int)floor((peak - f->elevation_min) / f->elevation_step), 0, f->stacks - 1);
     return (int2)(slice, stack);
 }
 
-inline int crowd_frame_of(const CrowdFrame* f, tv_uint pose)
+inline int crowd_frame_of(__constant CrowdFrame* f, tv_uint pose)
 {
 #if ANIMATED
     return (int)((CROWD_PHASE(pose) * (tv_uint)f->frames) >> 16);
@@ -60,14 +58,13 @@ typedef struct {
     int cell_x, cell_y; /* the cell's first texel in the atlas */
 } CrowdBillboard;
 
-inline CrowdBillboard crowd_billboard(const CrowdFrame* f, __global const float2* stack_v, CrowdCharacter ch)
+inline CrowdBillboard crowd_billboard(__constant CrowdFrame* f, __global const float2* stack_v, CrowdCharacter ch)
 {
     CrowdBillboard b;
     b.base = (float3)(ch.x, 0.0f, ch.z);
     const float3 to_camera = crowd_camera(f) - (float3)(ch.x, f->center_y, ch.z);
     const float2 cs = crowd_heading_cs(ch.pose);
-    const float3 c = normalize(crowd_to_model(cs, to_camera));
-    const int2 view = crowd_select_view(f, c);
+    const int2 view = crowd_select_view(f, crowd_to_model(cs, to_camera));
     const float2 flat = (float2)(to_camera.x, to_camera.z);
     if (dot(flat, flat) > 1e-12f) {
         const float2 n = normalize(flat);
@@ -87,7 +84,7 @@ inline CrowdBillboard crowd_billboard(const CrowdFrame* f, __global const float2
 
 /* Where the ray (o, d) crosses the billboard's plane, as an atlas texel; -1 when outside the
  * quad or parallel. *t is the ray parameter. */
-inline int crowd_billboard_texel(const CrowdFrame* f, const CrowdBillboard* b, float3 o, float3 d, float* t)
+inline int crowd_billboard_texel(__constant CrowdFrame* f, const CrowdBillboard* b, float3 o, float3 d, float* t)
 {
     const float dn = dot(d, b->normal);
     if (fabs(dn) < 1e-12f) return -1;
@@ -100,17 +97,16 @@ inline int crowd_billboard_texel(const CrowdFrame* f, const CrowdBillboard* b, f
     return (b->cell_y + ty) * f->atlas_width + b->cell_x + tx;
 }
 
-/* The camera ray through pixel (x, y)'s centre; y grows downwards. */
-inline float3 crowd_pixel_ray(const CrowdFrame* f, int x, int y)
+/* The camera ray through pixel (x, y)'s centre (y grows downwards), scaled to one unit along
+ * the camera axis, so a ray parameter is the distance along that axis (z). Linear in x, y. */
+inline float3 crowd_pixel_ray(__constant CrowdFrame* f, int x, int y)
 {
-    const float u = (2.0f * (x + 0.5f) / f->width - 1.0f) * f->tan_half_fov_y * f->aspect;
-    const float v = (1.0f - 2.0f * (y + 0.5f) / f->height) * f->tan_half_fov_y;
-    return normalize(crowd_forward(f) + u * (float3)(f->right[0], f->right[1], f->right[2]) +
-                     v * (float3)(f->up[0], f->up[1], f->up[2]));
+    return (float3)(f->ray0[0], f->ray0[1], f->ray0[2]) + (float)x * (float3)(f->ray_dx[0], f->ray_dx[1], f->ray_dx[2]) +
+           (float)y * (float3)(f->ray_dy[0], f->ray_dy[1], f->ray_dy[2]);
 }
 
 /* A world point on the screen: pixel coordinates and z along the camera axis. */
-inline float3 crowd_project(const CrowdFrame* f, float3 p)
+inline float3 crowd_project(__constant CrowdFrame* f, float3 p)
 {
     const float3 rel = p - crowd_camera(f);
     const float z = dot(rel, crowd_forward(f));

@@ -16,20 +16,20 @@
 #define LOD_MAP 1
 #endif
 
-inline float plane_distance(const CrowdFrame* f, int k, float3 p)
+inline float plane_distance(__constant CrowdFrame* f, int k, float3 p)
 {
     return f->planes[k][0] * p.x + f->planes[k][1] * p.y + f->planes[k][2] * p.z + f->planes[k][3];
 }
 
 /* Whether a sphere of radius r about p touches the frustum (conservative at the corners). */
-inline int sphere_in_frustum(const CrowdFrame* f, float3 p, float r)
+inline int sphere_in_frustum(__constant CrowdFrame* f, float3 p, float r)
 {
     for (int k = 0; k < 6; ++k)
         if (plane_distance(f, k, p) < -r) return 0;
     return 1;
 }
 
-inline float lod_weight(const CrowdFrame* f, float3 p)
+inline float lod_weight(__constant CrowdFrame* f, float3 p)
 {
     if (!sphere_in_frustum(f, p, f->radius)) return 0.0f;
     const float3 cam = (float3)(f->position[0], f->position[1], f->position[2]);
@@ -38,13 +38,13 @@ inline float lod_weight(const CrowdFrame* f, float3 p)
     return clamp((f->far_plane - z) / f->far_plane, 0.0f, 1.0f);
 }
 
-__kernel void crowd_lod_map(const CrowdFrame f, __global float* map)
+__kernel void crowd_lod_map(__constant CrowdFrame* f, __global float* map)
 {
     const int i = get_global_id(0), j = get_global_id(1);
-    if (i >= f.lod_size || j >= f.lod_size) return;
-    const float x = f.area_min[0] + (i + 0.5f) * (f.area_max[0] - f.area_min[0]) / f.lod_size;
-    const float z = f.area_min[1] + (j + 0.5f) * (f.area_max[1] - f.area_min[1]) / f.lod_size;
-    map[j * f.lod_size + i] = lod_weight(&f, (float3)(x, f.center_y, z));
+    if (i >= f->lod_size || j >= f->lod_size) return;
+    const float x = f->area_min[0] + (i + 0.5f) * (f->area_max[0] - f->area_min[0]) / f->lod_size;
+    const float z = f->area_min[1] + (j + 0.5f) * (f->area_max[1] - f->area_min[1]) / f->lod_size;
+    map[j * f->lod_size + i] = lod_weight(f, (float3)(x, f->center_y, z));
 }
 
 inline int lod_texel(float v, float lo, float hi, int size)
@@ -52,19 +52,19 @@ inline int lod_texel(float v, float lo, float hi, int size)
     return clamp((int)floor((v - lo) / (hi - lo) * size), 0, size - 1);
 }
 
-__kernel void crowd_detail(const CrowdFrame f, __global const CrowdCharacter* characters,
+__kernel void crowd_detail(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
                            __global const float* map, __global uchar* tier)
 {
     const int i = get_global_id(0);
-    if (i >= f.count) return;
+    if (i >= f->count) return;
     const CrowdCharacter c = characters[i];
 #if LOD_MAP
-    const int tx = lod_texel(c.x, f.area_min[0], f.area_max[0], f.lod_size);
-    const int tz = lod_texel(c.z, f.area_min[1], f.area_max[1], f.lod_size);
-    const float w = map[tz * f.lod_size + tx];
-    tier[i] = w > f.threshold ? CROWD_TIER_GEOMETRY : w > f.visibility ? CROWD_TIER_IMPOSTOR : CROWD_TIER_CULLED;
+    const int tx = lod_texel(c.x, f->area_min[0], f->area_max[0], f->lod_size);
+    const int tz = lod_texel(c.z, f->area_min[1], f->area_max[1], f->lod_size);
+    const float w = map[tz * f->lod_size + tx];
+    tier[i] = w > f->threshold ? CROWD_TIER_GEOMETRY : w > f->visibility ? CROWD_TIER_IMPOSTOR : CROWD_TIER_CULLED;
 #else
-    tier[i] = sphere_in_frustum(&f, (float3)(c.x, f.center_y, c.z), f.radius) ? CROWD_TIER_IMPOSTOR
+    tier[i] = sphere_in_frustum(f, (float3)(c.x, f->center_y, c.z), f->radius) ? CROWD_TIER_IMPOSTOR
                                                                                 : CROWD_TIER_CULLED;
 #endif
 }

@@ -1,5 +1,7 @@
-/* Crowd passes 5 and 6 and the resolve: billboards and near geometry rasterized into a
- * visibility buffer, then shaded per pixel.
+/* Crowd passes 5 and 6: billboards and near geometry rasterized into a visibility buffer,
+ * then shaded. The background pass writes every pixel as ground or sky; then each billboard
+ * and each near triangle walks its pixels again and shades those it won, so the per-character
+ * work (view selection, frame, quad) is done once per character, not once per pixel.
  *
  * Visibility: per pixel a (depth, id) pair, the smallest winning, so the image never depends
  * on the order work-items run in. With 64-bit atomics (DEPTH_PASS 0) it is one atom_min of
@@ -59,80 +61,64 @@ inline int2 pixel_span(float lo, float hi, int size)
     return (int2)(max(0, (int)ceil(lo - 0.5f)), min(size - 1, (int)floor(hi - 0.5f)));
 }
 
-__kernel void crowd_raster_billboards(const CrowdFrame f, __global const CrowdCharacter* characters,
-                                      __global const int* list, __global const float2* stack_v,
-                                      __global const uint2* atlas, __global uint* visibility)
+/* The billboard's screen rectangle (x0, x1, y0, y1); empty when it reaches behind the near
+ * plane (too close to draw). */
+inline int4 billboard_rect(__constant CrowdFrame* f, const CrowdBillboard* b)
 {
-    const int k = get_global_id(0);
-    if (k >= f.impostor_count) return;
-    const int id = list[k];
-    const CrowdBillboard b = crowd_billboard(&f, stack_v, characters[id]);
     float2 lo = (float2)(INFINITY), hi = (float2)(-INFINITY);
     for (int corner = 0; corner < 4; ++corner) {
-        const float3 p = b.base + ((corner & 1) ? f.half_width : -f.half_width) * b.qx +
-                         (float3)(0.0f, (corner & 2) ? b.v1 : b.v0, 0.0f);
-        const float3 s = crowd_project(&f, p);
-        if (s.z <= f.near_plane) return; /* reaching behind the near plane: too close to draw */
+        const float3 p = b->base + ((corner & 1) ? f->half_width : -f->half_width) * b->qx +
+                         (float3)(0.0f, (corner & 2) ? b->v1 : b->v0, 0.0f);
+        const float3 s = crowd_project(f, p);
+        if (s.z <= f->near_plane) return (int4)(0, -1, 0, -1);
         lo = min(lo, s.xy);
         hi = max(hi, s.xy);
     }
-    const int2 xs = pixel_span(lo.x, hi.x, f.width), ys = pixel_span(lo.y, hi.y, f.height);
-    const float3 o = crowd_camera(&f), forward = crowd_forward(&f);
-    for (int y = ys.x; y <= ys.y; ++y)
-        for (int x = xs.x; x <= xs.y; ++x) {
-            const float3 d = crowd_pixel_ray(&f, x, y);
-            float t;
-            const int texel = crowd_billboard_texel(&f, &b, o, d, &t);
-            if (texel < 0 || (atlas[texel].x >> 24) < 128u) continue; /* alpha test at 0.5 */
-            const float z = t * dot(d, forward);
-            if (z < f.near_plane || z > f.far_plane) continue;
-            visibility_write(visibility, y * f.width + x, z, (uint)id);
-        }
+    const int2 xs = pixel_span(lo.x, hi.x, f->width), ys = pixel_span(lo.y, hi.y, f->height);
+    return (int4)(xs, ys);
 }
 
-inline float3 load_vertex(__global const float4* v, int i) { return v[i].xyz; }
-
-/* One work-item per (near character, triangle): the paper's per-frame display lists, instanced. */
-__kernel void crowd_raster_geometry(const CrowdFrame f, __global const CrowdCharacter* characters,
-                                    __global const int* list, __global const float4* positions,
-                                    __global const int4* triangles, __global uint* visibility)
+/* The ground's depth at a pixel's ray, infinite when it does not see the ground. */
+inline float ground_depth(__constant CrowdFrame* f, float3 o, float3 d)
 {
-    const int item = get_global_id(0);
-    if (item >= f.geometry_count * f.triangles) return;
-    const int g = item / f.triangles, tri = item % f.triangles;
-    const CrowdCharacter ch = characters[list[f.list_capacity - 1 - g]];
-    const float2 cs = crowd_heading_cs(ch.pose);
-    const int base = crowd_frame_of(&f, ch.pose) * f.vertices;
-    const int4 t = triangles[tri];
-    const float3 at = (float3)(ch.x, 0.0f, ch.z);
-    const float3 p0 = at + crowd_to_world(cs, load_vertex(positions, base + t.x));
-    const float3 p1 = at + crowd_to_world(cs, load_vertex(positions, base + t.y));
-    const float3 p2 = at + crowd_to_world(cs, load_vertex(positions, base + t.z));
-    const float3 s0 = crowd_project(&f, p0), s1 = crowd_project(&f, p1), s2 = crowd_project(&f, p2);
-    if (s0.z <= f.near_plane || s1.z <= f.near_plane || s2.z <= f.near_plane) return;
-    const int2 xs = pixel_span(min(s0.x, min(s1.x, s2.x)), max(s0.x, max(s1.x, s2.x)), f.width);
-    const int2 ys = pixel_span(min(s0.y, min(s1.y, s2.y)), max(s0.y, max(s1.y, s2.y)), f.height);
-    const float3 o = crowd_camera(&f), forward = crowd_forward(&f);
-    const float3 e1 = p1 - p0, e2 = p2 - p0;
-    const uint id = CROWD_GEOMETRY_BIT | (uint)item;
-    for (int y = ys.x; y <= ys.y; ++y)
-        for (int x = xs.x; x <= xs.y; ++x) {
-            const float3 d = crowd_pixel_ray(&f, x, y);
-            /* Moller-Trumbore, both sides. */
-            const float3 pv = cross(d, e2);
-            const float det = dot(e1, pv);
-            if (fabs(det) < 1e-20f) continue;
-            const float inv = 1.0f / det;
-            const float3 tv = o - p0;
-            const float u = dot(tv, pv) * inv;
-            if (u < 0.0f || u > 1.0f) continue;
-            const float3 qv = cross(tv, e1);
-            const float v = dot(d, qv) * inv;
-            if (v < 0.0f || u + v > 1.0f) continue;
-            const float z = dot(e2, qv) * inv * dot(d, forward);
-            if (z < f.near_plane || z > f.far_plane) continue;
-            visibility_write(visibility, y * f.width + x, z, id);
-        }
+    if (!f->ground || d.y >= 0.0f || o.y <= 0.0f) return INFINITY;
+    const float z = -o.y / d.y;
+    return z >= f->near_plane && z <= f->far_plane ? z : INFINITY;
+}
+
+#define CROWD_OUTPUTS \
+    __global float4 *out_color, __global float2 *out_depth, __global float4 *out_normal, __global int *out_instance
+#define CROWD_OUTPUT_ARGS out_color, out_depth, out_normal, out_instance
+
+inline void write_pixel(__constant CrowdFrame* f, int pixel, float3 d, int hit, float z, float3 albedo, float3 n,
+                        int character, CROWD_OUTPUTS)
+{
+    float4 color = (float4)(f->background[0], f->background[1], f->background[2], f->background[3]);
+    if (hit) {
+#if SHADING == 0
+        float3 lit = albedo;
+#else
+        float3 lit = albedo * (float3)(f->ambient[0], f->ambient[1], f->ambient[2]);
+        const float3 to_eye = -normalize(d);
+        const float3 nf = tv_facing(n, to_eye);
+        for (int l = 0; l < f->light_count; ++l)
+            lit += tv_light_term(albedo, nf, to_eye,
+                                 -(float3)(f->light_direction[l][0], f->light_direction[l][1], f->light_direction[l][2]),
+                                 (float3)(f->light_color[l][0], f->light_color[l][1], f->light_color[l][2]),
+                                 SHADING == 2);
+#endif
+        color = (float4)(lit, 1.0f);
+    }
+    out_color[pixel] = color;
+#if OUT_DEPTH
+    out_depth[pixel] = hit ? (float2)(z, tv_gl_depth(z, f->near_plane, f->far_plane)) : (float2)(f->far_plane, 1.0f);
+#endif
+#if OUT_NORMAL
+    out_normal[pixel] = hit ? (float4)(n, 0.0f) : (float4)(0.0f);
+#endif
+#if OUT_INSTANCE
+    out_instance[pixel] = character;
+#endif
 }
 
 inline float3 unpack_rgb8(uint c) { return (float3)(c & 255u, (c >> 8) & 255u, (c >> 16) & 255u) / 255.0f; }
@@ -144,101 +130,120 @@ inline float3 crowd_tint(uint seed, uint id)
     return 0.55f + 0.45f * cos(CROWD_TWO_PI * (h + (float3)(0.0f, 0.333333f, 0.666667f)));
 }
 
-__kernel void crowd_resolve(const CrowdFrame f, __global const CrowdCharacter* characters,
-                            __global const int* list, __global const float2* stack_v, __global const uint2* atlas,
-                            __global const float4* positions, __global const float4* normals,
-                            __global const uint* vertex_colors, __global const int4* triangles,
-                            __global const uint* visibility, __global float4* out_color,
-                            __global float2* out_depth, __global float4* out_normal, __global int* out_instance)
+/* SHADE 0: write fragments into the visibility buffer; SHADE 1: shade the pixels won. */
+__kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
+                               __global const int* list, __global const float2* stack_v, __global const uint2* atlas,
+                               __global uint* visibility, const int shade, CROWD_OUTPUTS)
+{
+    const int k = get_global_id(0);
+    if (k >= f->impostor_count) return;
+    const int id = list[k];
+    const CrowdCharacter ch = characters[id];
+    const CrowdBillboard b = crowd_billboard(f, stack_v, ch);
+    const int4 rect = billboard_rect(f, &b);
+    const float3 o = crowd_camera(f);
+#if TINT
+    const float3 tint = crowd_tint(f->seed, (uint)id);
+#else
+    const float3 tint = (float3)(1.0f);
+#endif
+    const float2 cs = crowd_heading_cs(ch.pose);
+    for (int y = rect.z; y <= rect.w; ++y)
+        for (int x = rect.x; x <= rect.y; ++x) {
+            const int pixel = y * f->width + x;
+            if (shade && visibility[2 * pixel] != (uint)id) continue;
+            const float3 d = crowd_pixel_ray(f, x, y);
+            float z;
+            const int texel = crowd_billboard_texel(f, &b, o, d, &z);
+            if (texel < 0) continue;
+            const uint2 a = atlas[texel];
+            if ((a.x >> 24) < 128u) continue; /* alpha test at 0.5 */
+            if (z < f->near_plane || z > f->far_plane) continue;
+            if (!shade) {
+                visibility_write(visibility, pixel, z, (uint)id);
+            } else if (!(ground_depth(f, o, d) < z)) {
+                write_pixel(f, pixel, d, 1, z, unpack_rgb8(a.x) * tint, crowd_to_world(cs, unpack_normal8(a.y)), id,
+                            CROWD_OUTPUT_ARGS);
+            }
+        }
+}
+
+/* One work-item per (near character, triangle): the paper's per-frame display lists, instanced. */
+__kernel void crowd_geometry(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
+                             __global const int* list, __global const float4* positions, __global const float4* normals,
+                             __global const uint* vertex_colors, __global const int4* triangles,
+                             __global uint* visibility, const int shade, CROWD_OUTPUTS)
+{
+    const int item = get_global_id(0);
+    if (item >= f->geometry_count * f->triangles) return;
+    const int g = item / f->triangles, tri = item % f->triangles;
+    const int character = list[f->list_capacity - 1 - g];
+    const CrowdCharacter ch = characters[character];
+    const float2 cs = crowd_heading_cs(ch.pose);
+    const int base = crowd_frame_of(f, ch.pose) * f->vertices;
+    const int4 t = triangles[tri];
+    const float3 at = (float3)(ch.x, 0.0f, ch.z);
+    const float3 p0 = at + crowd_to_world(cs, positions[base + t.x].xyz);
+    const float3 p1 = at + crowd_to_world(cs, positions[base + t.y].xyz);
+    const float3 p2 = at + crowd_to_world(cs, positions[base + t.z].xyz);
+    const float3 s0 = crowd_project(f, p0), s1 = crowd_project(f, p1), s2 = crowd_project(f, p2);
+    if (s0.z <= f->near_plane || s1.z <= f->near_plane || s2.z <= f->near_plane) return;
+    const int2 xs = pixel_span(min(s0.x, min(s1.x, s2.x)), max(s0.x, max(s1.x, s2.x)), f->width);
+    const int2 ys = pixel_span(min(s0.y, min(s1.y, s2.y)), max(s0.y, max(s1.y, s2.y)), f->height);
+    const float3 o = crowd_camera(f);
+    const float3 e1 = p1 - p0, e2 = p2 - p0;
+    const uint id = CROWD_GEOMETRY_BIT | (uint)item;
+    for (int y = ys.x; y <= ys.y; ++y)
+        for (int x = xs.x; x <= xs.y; ++x) {
+            const int pixel = y * f->width + x;
+            if (shade && visibility[2 * pixel] != id) continue;
+            const float3 d = crowd_pixel_ray(f, x, y);
+            /* Moller-Trumbore, both sides; d is one unit along the camera axis, so t is z. */
+            const float3 pv = cross(d, e2);
+            const float det = dot(e1, pv);
+            if (fabs(det) < 1e-20f) continue;
+            const float inv = 1.0f / det;
+            const float3 tv = o - p0;
+            const float u = dot(tv, pv) * inv;
+            if (u < 0.0f || u > 1.0f) continue;
+            const float3 qv = cross(tv, e1);
+            const float v = dot(d, qv) * inv;
+            if (v < 0.0f || u + v > 1.0f) continue;
+            const float z = dot(e2, qv) * inv;
+            if (z < f->near_plane || z > f->far_plane) continue;
+            if (!shade) {
+                visibility_write(visibility, pixel, z, id);
+                continue;
+            }
+            if (ground_depth(f, o, d) < z) continue;
+            const float w = 1.0f - u - v;
+            float3 albedo = w * unpack_rgb8(vertex_colors[t.x]) + u * unpack_rgb8(vertex_colors[t.y]) +
+                            v * unpack_rgb8(vertex_colors[t.z]);
+#if TINT
+            albedo *= crowd_tint(f->seed, (uint)character);
+#endif
+            const float3 nm = w * normals[base + t.x].xyz + u * normals[base + t.y].xyz + v * normals[base + t.z].xyz;
+            const float3 n = crowd_to_world(cs, dot(nm, nm) > 0.0f ? normalize(nm) : (float3)(0.0f, 1.0f, 0.0f));
+            write_pixel(f, pixel, d, 1, z, albedo, n, character, CROWD_OUTPUT_ARGS);
+        }
+}
+
+/* Every pixel as if no character stood there: ground or background. */
+__kernel void crowd_background(__constant CrowdFrame* f, CROWD_OUTPUTS)
 {
     const int x = get_global_id(0), y = get_global_id(1);
-    if (x >= f.width || y >= f.height) return;
-    const int pixel = y * f.width + x;
-    const float3 o = crowd_camera(&f), d = crowd_pixel_ray(&f, x, y), forward = crowd_forward(&f);
-    const uint id = visibility[2 * pixel];
-    float z = id == CROWD_NO_HIT ? INFINITY : as_float(visibility[2 * pixel + 1]);
-    int character = -1;
-    float3 albedo = (float3)(0.0f), n = (float3)(0.0f, 1.0f, 0.0f);
-    if (id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT) == 0) {
-        character = (int)id;
-        const CrowdCharacter ch = characters[character];
-        const CrowdBillboard b = crowd_billboard(&f, stack_v, ch);
-        float t;
-        const int texel = crowd_billboard_texel(&f, &b, o, d, &t);
-        const uint2 a = atlas[max(texel, 0)];
-        albedo = unpack_rgb8(a.x);
-        n = crowd_to_world(crowd_heading_cs(ch.pose), unpack_normal8(a.y));
-    } else if (id != CROWD_NO_HIT) {
-        const int item = (int)(id & ~CROWD_GEOMETRY_BIT);
-        const int g = item / f.triangles, tri = item % f.triangles;
-        character = list[f.list_capacity - 1 - g];
-        const CrowdCharacter ch = characters[character];
-        const float2 cs = crowd_heading_cs(ch.pose);
-        const int base = crowd_frame_of(&f, ch.pose) * f.vertices;
-        const int4 t = triangles[tri];
-        const float3 at = (float3)(ch.x, 0.0f, ch.z);
-        const float3 p0 = at + crowd_to_world(cs, positions[base + t.x].xyz);
-        const float3 e1 = at + crowd_to_world(cs, positions[base + t.y].xyz) - p0;
-        const float3 e2 = at + crowd_to_world(cs, positions[base + t.z].xyz) - p0;
-        const float3 pv = cross(d, e2);
-        const float inv = 1.0f / dot(e1, pv);
-        const float3 tv = o - p0;
-        const float u = clamp(dot(tv, pv) * inv, 0.0f, 1.0f);
-        const float v = clamp(dot(d, cross(tv, e1)) * inv, 0.0f, 1.0f - u);
-        const float w = 1.0f - u - v;
-        albedo = w * unpack_rgb8(vertex_colors[t.x]) + u * unpack_rgb8(vertex_colors[t.y]) +
-                 v * unpack_rgb8(vertex_colors[t.z]);
-        const float3 nm = w * normals[base + t.x].xyz + u * normals[base + t.y].xyz + v * normals[base + t.z].xyz;
-        n = crowd_to_world(cs, dot(nm, nm) > 0.0f ? normalize(nm) : (float3)(0.0f, 1.0f, 0.0f));
-    }
-#if TINT
-    if (character >= 0) albedo *= crowd_tint(f.seed, (uint)character);
-#endif
-    /* The ground plane y = 0, behind every character that covers the pixel. */
-    int ground = 0;
-    if (f.ground && d.y < 0.0f) {
-        const float zg = (-o.y / d.y) * dot(d, forward);
-        if (o.y > 0.0f && zg >= f.near_plane && zg <= f.far_plane && zg < z) {
-            z = zg;
-            ground = 1;
-            character = -1;
-            albedo = (float3)(f.ground_color[0], f.ground_color[1], f.ground_color[2]);
-            n = (float3)(0.0f, 1.0f, 0.0f);
-        }
-    }
-    const int hit = ground || id != CROWD_NO_HIT;
-    float4 color = (float4)(f.background[0], f.background[1], f.background[2], f.background[3]);
-    if (hit) {
-#if SHADING == 0
-        float3 lit = albedo;
-#else
-        float3 lit = albedo * (float3)(f.ambient[0], f.ambient[1], f.ambient[2]);
-        const float3 to_eye = -d;
-        const float3 nf = tv_facing(n, to_eye);
-        for (int l = 0; l < f.light_count; ++l)
-            lit += tv_light_term(albedo, nf, to_eye,
-                                 -(float3)(f.light_direction[l][0], f.light_direction[l][1], f.light_direction[l][2]),
-                                 (float3)(f.light_color[l][0], f.light_color[l][1], f.light_color[l][2]),
-                                 SHADING == 2);
-#endif
-        color = (float4)(lit, 1.0f);
-    }
-    out_color[pixel] = color;
-#if OUT_DEPTH
-    out_depth[pixel] = hit ? (float2)(z, tv_gl_depth(z, f.near_plane, f.far_plane)) : (float2)(f.far_plane, 1.0f);
-#endif
-#if OUT_NORMAL
-    out_normal[pixel] = hit ? (float4)(n, 0.0f) : (float4)(0.0f);
-#endif
-#if OUT_INSTANCE
-    out_instance[pixel] = character;
-#endif
+    if (x >= f->width || y >= f->height) return;
+    const float3 o = crowd_camera(f), d = crowd_pixel_ray(f, x, y);
+    const float zg = ground_depth(f, o, d);
+    const int ground = zg < INFINITY;
+    write_pixel(f, y * f->width + x, d, ground, zg, (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]),
+                (float3)(0.0f, 1.0f, 0.0f), -1, CROWD_OUTPUT_ARGS);
 }
 
 /* For the tests: the view crowd_select_view picks for each model-space direction. */
-__kernel void crowd_view_probe(const CrowdFrame f, __global const float4* directions, __global int2* views,
+__kernel void crowd_view_probe(__constant CrowdFrame* f, __global const float4* directions, __global int2* views,
                                const int count)
 {
     const int i = get_global_id(0);
-    if (i < count) views[i] = crowd_select_view(&f, normalize(directions[i].xyz));
+    if (i < count) views[i] = crowd_select_view(f, normalize(directions[i].xyz));
 }

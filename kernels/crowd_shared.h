@@ -65,6 +65,10 @@ typedef struct {
     tv_float far_plane;
     tv_int width;
     tv_int height;
+    /* Pixel (x, y)'s ray is ray0 + x ray_dx + y ray_dy, one unit along the camera axis. */
+    tv_float ray0[3];
+    tv_float ray_dx[3];
+    tv_float ray_dy[3];
     /* The frustum's six planes (a, b, c, d), normals inwards: inside when a x + b y + c z + d >= 0. */
     tv_float planes[6][4];
     /* LOD map: lod_size x lod_size texels over [area_min, area_max] on the plane y = center_y. */

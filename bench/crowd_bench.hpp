@@ -1,0 +1,34 @@
+#pragma once
+// `triview bench crowd`: the crowd paper's figure 5. N spinning characters at 1280x1024
+// along a fixed camera path, min / median / max fps per N, on the compute path; the raster
+// path's column is filled by the GL display layer where it is built (see raster_crowd_frame).
+#include <filesystem>
+#include <functional>
+#include <ostream>
+#include <string>
+#include <vector>
+
+#include "host/cl_context.hpp"
+#include "host/scene.hpp"
+
+namespace triview::bench {
+
+struct CrowdBenchOptions {
+  std::vector<long long> counts = {16384, 65536, 262144, 524288, 1048576};
+  int width = 1280, height = 1024;
+  int frames = 8;  // timed frames along the path, after one warm-up
+  std::string model = "builtin:walker";
+  std::filesystem::path csv;
+};
+
+// The scene and the camera of frame k of n for N characters, shared by both paths.
+Scene crowd_bench_scene(long long count, const CrowdBenchOptions& options);
+Camera crowd_bench_camera(const Scene& scene, int k, int n);
+
+// The raster path's renderer of one bench frame (ms), when this build has one; empty here.
+using RasterCrowdFrame = std::function<double(const Scene& scene, int frame)>;
+RasterCrowdFrame raster_crowd_frame();
+
+int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostream& out);
+
+}  // namespace triview::bench
