@@ -150,6 +150,7 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
     o.define("DEPTH_PASS", pass);
     billboards_.push_back(cl.kernel("crowd_raster.cl", "crowd_billboards", o));
     geometry_.push_back(cl.kernel("crowd_raster.cl", "crowd_geometry", o));
+    if (pass < 2) geometry_vertices_ = cl.kernel("crowd_raster.cl", "crowd_geometry_vertices", o);
   }
   BuildOptions resolve = raster;
   resolve.define("DEPTH_PASS", atomics64_ ? 0 : 1);
@@ -398,8 +399,15 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     // Every rasterizer's depth pass before any id pass (the fallback's two passes), then the
     // background, then each fragment source shades the pixels it won.
     const std::size_t items = std::size_t(counts.geometry) * triangles_;
+    const std::uint32_t geometry_batch =
+        std::uint32_t(std::max<std::size_t>(1, (32u << 20) / (16 * std::size_t(std::max(1, vertices_)))));
+    if (!screen_vertices_() && counts.geometry)
+      screen_vertices_ = device_buffer(context, std::size_t(geometry_batch) * vertices_ * 16);
     const std::size_t billboard_group = cl_.work_group_size_for(counts.impostors),
-                      geometry_group = cl_.work_group_size_for(items);
+                      geometry_group = cl_.work_group_size_for(
+                          std::min<std::size_t>(items, std::size_t(geometry_batch) * triangles_)),
+                      vertex_group = cl_.work_group_size_for(
+                          std::size_t(std::min(geometry_batch, counts.geometry)) * vertices_);
     double billboards_ms = 0, geometry_ms = 0;
     for (std::size_t pass = 0; pass <= billboards_.size(); ++pass) {
       const bool shade = pass == billboards_.size();
@@ -420,9 +428,17 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
       queue.finish();
       billboards_ms += ms_since(start);
       start = Clock::now();
-      set_args(geometry, frame_buffer, state_[current_], list_, positions_, normals_, colors_,
-               triangles_buffer_, visibility, tv_int(shade), color, depth, normal, instance);
-      run_1d(queue, geometry, items, geometry_group);
+      // Near characters in batches, so the projected vertices fit a bounded buffer.
+      for (std::uint32_t first = 0; first < counts.geometry; first += geometry_batch) {
+        const std::uint32_t batch = std::min(geometry_batch, counts.geometry - first);
+        set_args(geometry_vertices_, frame_buffer, state_[current_], list_, positions_, tv_int(first),
+                 tv_int(batch), screen_vertices_);
+        run_1d(queue, geometry_vertices_, std::size_t(batch) * vertices_, vertex_group);
+        set_args(geometry, frame_buffer, state_[current_], list_, normals_, colors_, triangles_buffer_,
+                 screen_vertices_, tv_int(first), tv_int(batch), visibility, tv_int(shade), color, depth,
+                 normal, instance);
+        run_1d(queue, geometry, std::size_t(batch) * triangles_, geometry_group);
+      }
       queue.finish();
       geometry_ms += ms_since(start);
     }

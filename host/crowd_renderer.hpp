@@ -89,6 +89,8 @@ class CrowdRenderer {
   CrowdCounts last_counts_;
   std::size_t frame_pixels_ = 0;
   cl::Buffer visibility_, color_, depth_, normal_, instance_;
+  cl::Kernel geometry_vertices_;
+  cl::Buffer screen_vertices_;  // projected vertices of one batch of near characters
 };
 
 }  // namespace triview

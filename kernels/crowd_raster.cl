@@ -168,62 +168,77 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
         }
 }
 
-/* One work-item per (near character, triangle): the paper's per-frame display lists, instanced. */
+/* Near geometry, the paper's per-frame display lists instanced, as a vertex pass and a
+ * triangle pass over a batch of the geometry list (entries first .. first + batch - 1):
+ * vertices posed in their character's frame, placed, and projected once each. */
+__kernel void crowd_geometry_vertices(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
+                                      __global const int* list, __global const float4* positions, const int first,
+                                      const int batch, __global float4* screen)
+{
+    const int item = get_global_id(0);
+    if (item >= batch * f->vertices) return;
+    const int g = first + item / f->vertices, v = item % f->vertices;
+    const CrowdCharacter ch = characters[list[f->list_capacity - 1 - g]];
+    const float3 p = (float3)(ch.x, 0.0f, ch.z) +
+                     crowd_to_world(crowd_heading_cs(ch.pose), positions[crowd_frame_of(f, ch.pose) * f->vertices + v].xyz);
+    const float3 s = crowd_project(f, p);
+    screen[item] = (float4)(s, 0.0f);
+}
+
+/* One work-item per (near character, triangle) of the batch: pixel centres inside the
+ * projected triangle (edge functions), depth from 1/z interpolated in screen space. */
 __kernel void crowd_geometry(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
-                             __global const int* list, __global const float4* positions, __global const float4* normals,
+                             __global const int* list, __global const float4* normals,
                              __global const uint* vertex_colors, __global const int4* triangles,
+                             __global const float4* screen, const int first, const int batch,
                              __global uint* visibility, const int shade, CROWD_OUTPUTS)
 {
     const int item = get_global_id(0);
-    if (item >= f->geometry_count * f->triangles) return;
-    const int g = item / f->triangles, tri = item % f->triangles;
-    const int character = list[f->list_capacity - 1 - g];
-    const CrowdCharacter ch = characters[character];
-    const float2 cs = crowd_heading_cs(ch.pose);
-    const int base = crowd_frame_of(f, ch.pose) * f->vertices;
+    if (item >= batch * f->triangles) return;
+    const int local_g = item / f->triangles, tri = item % f->triangles;
     const int4 t = triangles[tri];
-    const float3 at = (float3)(ch.x, 0.0f, ch.z);
-    const float3 p0 = at + crowd_to_world(cs, positions[base + t.x].xyz);
-    const float3 p1 = at + crowd_to_world(cs, positions[base + t.y].xyz);
-    const float3 p2 = at + crowd_to_world(cs, positions[base + t.z].xyz);
-    const float3 s0 = crowd_project(f, p0), s1 = crowd_project(f, p1), s2 = crowd_project(f, p2);
+    const int vbase = local_g * f->vertices;
+    const float3 s0 = screen[vbase + t.x].xyz, s1 = screen[vbase + t.y].xyz, s2 = screen[vbase + t.z].xyz;
     if (s0.z <= f->near_plane || s1.z <= f->near_plane || s2.z <= f->near_plane) return;
     const int2 xs = pixel_span(min(s0.x, min(s1.x, s2.x)), max(s0.x, max(s1.x, s2.x)), f->width);
     const int2 ys = pixel_span(min(s0.y, min(s1.y, s2.y)), max(s0.y, max(s1.y, s2.y)), f->height);
+    if (xs.x > xs.y || ys.x > ys.y) return;
+    const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
+    if (area == 0.0f) return;
+    const float inv_area = 1.0f / area;
+    const int g = first + local_g;
+    const uint id = CROWD_GEOMETRY_BIT | (uint)(g * f->triangles + tri);
     const float3 o = crowd_camera(f);
-    const float3 e1 = p1 - p0, e2 = p2 - p0;
-    const uint id = CROWD_GEOMETRY_BIT | (uint)item;
     for (int y = ys.x; y <= ys.y; ++y)
         for (int x = xs.x; x <= xs.y; ++x) {
-            const int pixel = y * f->width + x;
-            if (shade && visibility[2 * pixel] != id) continue;
-            const float3 d = crowd_pixel_ray(f, x, y);
-            /* Moller-Trumbore, both sides; d is one unit along the camera axis, so t is z. */
-            const float3 pv = cross(d, e2);
-            const float det = dot(e1, pv);
-            if (fabs(det) < 1e-20f) continue;
-            const float inv = 1.0f / det;
-            const float3 tv = o - p0;
-            const float u = dot(tv, pv) * inv;
-            if (u < 0.0f || u > 1.0f) continue;
-            const float3 qv = cross(tv, e1);
-            const float v = dot(d, qv) * inv;
-            if (v < 0.0f || u + v > 1.0f) continue;
-            const float z = dot(e2, qv) * inv;
+            const float px = x + 0.5f, py = y + 0.5f;
+            const float w0 = ((s1.x - px) * (s2.y - py) - (s2.x - px) * (s1.y - py)) * inv_area;
+            const float w1 = ((s2.x - px) * (s0.y - py) - (s0.x - px) * (s2.y - py)) * inv_area;
+            const float w2 = 1.0f - w0 - w1;
+            if (w0 < 0.0f || w1 < 0.0f || w2 < 0.0f) continue;
+            const float z = 1.0f / (w0 / s0.z + w1 / s1.z + w2 / s2.z);
             if (z < f->near_plane || z > f->far_plane) continue;
+            const int pixel = y * f->width + x;
             if (!shade) {
                 visibility_write(visibility, pixel, z, id);
                 continue;
             }
+            if (visibility[2 * pixel] != id) continue;
+            const float3 d = crowd_pixel_ray(f, x, y);
             if (ground_depth(f, o, d) < z) continue;
-            const float w = 1.0f - u - v;
-            float3 albedo = w * unpack_rgb8(vertex_colors[t.x]) + u * unpack_rgb8(vertex_colors[t.y]) +
-                            v * unpack_rgb8(vertex_colors[t.z]);
+            const int character = list[f->list_capacity - 1 - g];
+            const CrowdCharacter ch = characters[character];
+            const int base = crowd_frame_of(f, ch.pose) * f->vertices;
+            /* Perspective-correct weights. */
+            const float b0 = w0 / s0.z * z, b1 = w1 / s1.z * z, b2 = 1.0f - b0 - b1;
+            float3 albedo = b0 * unpack_rgb8(vertex_colors[t.x]) + b1 * unpack_rgb8(vertex_colors[t.y]) +
+                            b2 * unpack_rgb8(vertex_colors[t.z]);
 #if TINT
             albedo *= crowd_tint(f->seed, (uint)character);
 #endif
-            const float3 nm = w * normals[base + t.x].xyz + u * normals[base + t.y].xyz + v * normals[base + t.z].xyz;
-            const float3 n = crowd_to_world(cs, dot(nm, nm) > 0.0f ? normalize(nm) : (float3)(0.0f, 1.0f, 0.0f));
+            const float3 nm = b0 * normals[base + t.x].xyz + b1 * normals[base + t.y].xyz + b2 * normals[base + t.z].xyz;
+            const float3 n = crowd_to_world(crowd_heading_cs(ch.pose),
+                                            dot(nm, nm) > 0.0f ? normalize(nm) : (float3)(0.0f, 1.0f, 0.0f));
             write_pixel(f, pixel, d, 1, z, albedo, n, character, CROWD_OUTPUT_ARGS);
         }
 }
