@@ -45,6 +45,12 @@ float tx_of(const CrowdFrame& f) { return f.tan_half_fov_y * f.aspect; }
 
 float uniform01(std::uint32_t h) { return float(h >> 8) / float(1 << 24); }
 
+// One work-group size for every launch of a pass, whatever its item count: a driver that
+// specializes kernels per work-group size (PoCL does) then builds each pass once.
+std::size_t crowd_group(const ClContext& cl) {
+  return std::min<std::size_t>(64, cl.info().max_work_group_size);
+}
+
 void run_1d(cl::CommandQueue& queue, cl::Kernel& kernel, std::size_t items, std::size_t group) {
   if (items == 0) return;
   queue.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(round_up(items, group)), cl::NDRange(group));
@@ -293,7 +299,7 @@ void CrowdRenderer::advance_to(int frame) {
       current_ = 0;
       frame_ = 0;
     }
-    const std::size_t group = cl_.work_group_size_for(count_);
+    const std::size_t group = crowd_group(cl_);
     for (; frame_ < frame; ++frame_) {
       set_args(update_, update_params_, state_[current_], state_[1 - current_]);
       run_1d(queue, update_, count_, group);
@@ -326,14 +332,14 @@ CrowdCounts CrowdRenderer::select(const std::vector<float>* lod_map, CrowdPassTi
     }
     if (times) times->lod_ms = ms_since(start);
     start = Clock::now();
-    const std::size_t group = cl_.work_group_size_for(count_);
+    const std::size_t group = crowd_group(cl_);
     set_args(detail_, frame_buffer, state_[current_], lod_map_, tier_);
     run_1d(queue, detail_, count_, group);
     queue.finish();
     if (times) times->detail_ms = ms_since(start);
     start = Clock::now();
     const int blocks = int((count_ + CROWD_BLOCK - 1) / CROWD_BLOCK);
-    const std::size_t block_group = cl_.work_group_size_for(std::size_t(blocks));
+    const std::size_t block_group = crowd_group(cl_);
     set_args(counts_kernel_, tv_int(count_), tier_, block_counts_);
     run_1d(queue, counts_kernel_, std::size_t(blocks), block_group);
     set_args(scan_, tv_int(blocks), block_counts_, totals_);
@@ -398,16 +404,12 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     queue.enqueueFillBuffer(visibility, clear, 0, pixels * 8);
     // Every rasterizer's depth pass before any id pass (the fallback's two passes), then the
     // background, then each fragment source shades the pixels it won.
-    const std::size_t items = std::size_t(counts.geometry) * triangles_;
     const std::uint32_t geometry_batch =
         std::uint32_t(std::max<std::size_t>(1, (32u << 20) / (16 * std::size_t(std::max(1, vertices_)))));
     if (!screen_vertices_() && counts.geometry)
       screen_vertices_ = device_buffer(context, std::size_t(geometry_batch) * vertices_ * 16);
-    const std::size_t billboard_group = cl_.work_group_size_for(counts.impostors),
-                      geometry_group = cl_.work_group_size_for(
-                          std::min<std::size_t>(items, std::size_t(geometry_batch) * triangles_)),
-                      vertex_group = cl_.work_group_size_for(
-                          std::size_t(std::min(geometry_batch, counts.geometry)) * vertices_);
+    const std::size_t billboard_group = crowd_group(cl_), geometry_group = crowd_group(cl_),
+                      vertex_group = crowd_group(cl_);
     double billboards_ms = 0, geometry_ms = 0;
     for (std::size_t pass = 0; pass <= billboards_.size(); ++pass) {
       const bool shade = pass == billboards_.size();
@@ -503,7 +505,7 @@ std::vector<glm::ivec2> CrowdRenderer::probe_views(const std::vector<glm::vec3>&
   const cl::Buffer frame =
       upload(cl_.context(), std::vector<CrowdFrame>{frame_params()});  // alive until read
   set_args(probe_, frame, input, output, tv_int(in.size()));
-  run_1d(cl_.queue(), probe_, in.size(), cl_.work_group_size_for(in.size()));
+  run_1d(cl_.queue(), probe_, in.size(), crowd_group(cl_));
   cl_.queue().enqueueReadBuffer(output, CL_TRUE, 0, out.size() * 8, out.data());
   return out;
 }

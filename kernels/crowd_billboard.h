@@ -84,14 +84,48 @@ inline CrowdBillboard crowd_billboard(__constant CrowdFrame* f, __global const f
 
 /* Where the ray (o, d) crosses the billboard's plane, as an atlas texel; -1 when outside the
  * quad or parallel. *t is the ray parameter. */
-inline int crowd_billboard_texel(__constant CrowdFrame* f, const CrowdBillboard* b, float3 o, float3 d, float* t)
+/* The billboard's plane crossing as linear forms in pixel coordinates: with the pixel ray
+ * d(x, y) = ray0 + x ray_dx + y ray_dy, the ray parameter is t = k / dot(d, normal), and the
+ * crossing's offset along qx and its height are linear in t d: a division per pixel. */
+typedef struct {
+    float3 den;    /* dot(d, normal) = den.x + x den.y + y den.z */
+    float3 along;  /* dot(d, qx) */
+    float3 rise;   /* d.y */
+    float k;       /* dot(base - o, normal) */
+    float u0, h0;  /* the camera's own offset along qx and height, from the base */
+} CrowdBillboardSpan;
+
+inline float3 crowd_linear_form(__constant CrowdFrame* f, float3 n)
 {
-    const float dn = dot(d, b->normal);
-    if (fabs(dn) < 1e-12f) return -1;
-    *t = dot(b->base - o, b->normal) / dn;
-    const float3 x = o + *t * d - b->base;
-    const float u = (dot(x, b->qx) + f->half_width) / (2.0f * f->half_width);
-    const float v = (b->v1 - x.y) / (b->v1 - b->v0);
+    return (float3)(f->ray0[0] * n.x + f->ray0[1] * n.y + f->ray0[2] * n.z,
+                    f->ray_dx[0] * n.x + f->ray_dx[1] * n.y + f->ray_dx[2] * n.z,
+                    f->ray_dy[0] * n.x + f->ray_dy[1] * n.y + f->ray_dy[2] * n.z);
+}
+
+inline CrowdBillboardSpan crowd_billboard_span(__constant CrowdFrame* f, const CrowdBillboard* b, float3 o)
+{
+    CrowdBillboardSpan s;
+    s.den = crowd_linear_form(f, b->normal);
+    s.along = crowd_linear_form(f, b->qx);
+    s.rise = crowd_linear_form(f, (float3)(0.0f, 1.0f, 0.0f));
+    s.k = dot(b->base - o, b->normal);
+    s.u0 = dot(o - b->base, b->qx);
+    s.h0 = o.y - b->base.y;
+    return s;
+}
+
+/* The atlas texel pixel (x, y) sees on the billboard, or -1 outside the quad; *t is the ray
+ * parameter (the depth along the camera axis). */
+inline int crowd_billboard_texel(__constant CrowdFrame* f, const CrowdBillboard* b, const CrowdBillboardSpan* s,
+                                 int x, int y, float* t)
+{
+    const float fx = (float)x, fy = (float)y;
+    const float den = s->den.x + fx * s->den.y + fy * s->den.z;
+    if (fabs(den) < 1e-12f) return -1;
+    *t = s->k / den;
+    const float u = (s->u0 + *t * (s->along.x + fx * s->along.y + fy * s->along.z) + f->half_width) /
+                    (2.0f * f->half_width);
+    const float v = (b->v1 - (s->h0 + *t * (s->rise.x + fx * s->rise.y + fy * s->rise.z))) / (b->v1 - b->v0);
     if (!(u >= 0.0f && u < 1.0f && v >= 0.0f && v < 1.0f)) return -1;
     const int tx = min((int)(u * f->cell), f->cell - 1), ty = min((int)(v * f->cell), f->cell - 1);
     return (b->cell_y + ty) * f->atlas_width + b->cell_x + tx;

@@ -148,20 +148,23 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     const float3 tint = (float3)(1.0f);
 #endif
     const float2 cs = crowd_heading_cs(ch.pose);
+    const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
     for (int y = rect.z; y <= rect.w; ++y)
         for (int x = rect.x; x <= rect.y; ++x) {
             const int pixel = y * f->width + x;
             if (shade && visibility[2 * pixel] != (uint)id) continue;
-            const float3 d = crowd_pixel_ray(f, x, y);
             float z;
-            const int texel = crowd_billboard_texel(f, &b, o, d, &z);
+            const int texel = crowd_billboard_texel(f, &b, &span, x, y, &z);
             if (texel < 0) continue;
             const uint2 a = atlas[texel];
             if ((a.x >> 24) < 128u) continue; /* alpha test at 0.5 */
             if (z < f->near_plane || z > f->far_plane) continue;
             if (!shade) {
                 visibility_write(visibility, pixel, z, (uint)id);
-            } else if (!(ground_depth(f, o, d) < z)) {
+                continue;
+            }
+            const float3 d = crowd_pixel_ray(f, x, y);
+            if (!(ground_depth(f, o, d) < z)) {
                 write_pixel(f, pixel, d, 1, z, unpack_rgb8(a.x) * tint, crowd_to_world(cs, unpack_normal8(a.y)), id,
                             CROWD_OUTPUT_ARGS);
             }
@@ -206,17 +209,22 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, __global const CrowdChara
     const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
     if (area == 0.0f) return;
     const float inv_area = 1.0f / area;
+    /* Barycentrics as linear forms: w0 = a0 px + b0 py + c0, w1 likewise. */
+    const float a0 = (s1.y - s2.y) * inv_area, b0 = (s2.x - s1.x) * inv_area,
+                c0 = (s1.x * s2.y - s2.x * s1.y) * inv_area;
+    const float a1 = (s2.y - s0.y) * inv_area, b1 = (s0.x - s2.x) * inv_area,
+                c1 = (s2.x * s0.y - s0.x * s2.y) * inv_area;
+    const float iz0 = 1.0f / s0.z, iz1 = 1.0f / s1.z, iz2 = 1.0f / s2.z;
     const int g = first + local_g;
     const uint id = CROWD_GEOMETRY_BIT | (uint)(g * f->triangles + tri);
     const float3 o = crowd_camera(f);
     for (int y = ys.x; y <= ys.y; ++y)
         for (int x = xs.x; x <= xs.y; ++x) {
             const float px = x + 0.5f, py = y + 0.5f;
-            const float w0 = ((s1.x - px) * (s2.y - py) - (s2.x - px) * (s1.y - py)) * inv_area;
-            const float w1 = ((s2.x - px) * (s0.y - py) - (s0.x - px) * (s2.y - py)) * inv_area;
+            const float w0 = a0 * px + b0 * py + c0, w1 = a1 * px + b1 * py + c1;
             const float w2 = 1.0f - w0 - w1;
             if (w0 < 0.0f || w1 < 0.0f || w2 < 0.0f) continue;
-            const float z = 1.0f / (w0 / s0.z + w1 / s1.z + w2 / s2.z);
+            const float z = 1.0f / (w0 * iz0 + w1 * iz1 + w2 * iz2);
             if (z < f->near_plane || z > f->far_plane) continue;
             const int pixel = y * f->width + x;
             if (!shade) {
@@ -230,13 +238,13 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, __global const CrowdChara
             const CrowdCharacter ch = characters[character];
             const int base = crowd_frame_of(f, ch.pose) * f->vertices;
             /* Perspective-correct weights. */
-            const float b0 = w0 / s0.z * z, b1 = w1 / s1.z * z, b2 = 1.0f - b0 - b1;
-            float3 albedo = b0 * unpack_rgb8(vertex_colors[t.x]) + b1 * unpack_rgb8(vertex_colors[t.y]) +
-                            b2 * unpack_rgb8(vertex_colors[t.z]);
+            const float q0 = w0 * iz0 * z, q1 = w1 * iz1 * z, q2 = 1.0f - q0 - q1;
+            float3 albedo = q0 * unpack_rgb8(vertex_colors[t.x]) + q1 * unpack_rgb8(vertex_colors[t.y]) +
+                            q2 * unpack_rgb8(vertex_colors[t.z]);
 #if TINT
             albedo *= crowd_tint(f->seed, (uint)character);
 #endif
-            const float3 nm = b0 * normals[base + t.x].xyz + b1 * normals[base + t.y].xyz + b2 * normals[base + t.z].xyz;
+            const float3 nm = q0 * normals[base + t.x].xyz + q1 * normals[base + t.y].xyz + q2 * normals[base + t.z].xyz;
             const float3 n = crowd_to_world(crowd_heading_cs(ch.pose),
                                             dot(nm, nm) > 0.0f ? normalize(nm) : (float3)(0.0f, 1.0f, 0.0f));
             write_pixel(f, pixel, d, 1, z, albedo, n, character, CROWD_OUTPUT_ARGS);

@@ -2,6 +2,7 @@
 # Sets up a Debian 12 machine for triview (installs only the missing packages), configures,
 # builds, then runs one job:
 #   demo   render the built-in default scene (triview-demo.png)     [default]
+#   crowd  render the built-in crowd, scenes/crowd.json (triview-crowd.png)
 #   test   run the whole test suite
 #   asan   build with AddressSanitizer + UndefinedBehaviorSanitizer and run the test suite
 # Run as root, or with sudo available, from anywhere.
@@ -42,6 +43,10 @@ case "$job" in
     build "$root/build"
     "$root/build/triview" demo -o triview-demo.png
     ;;
+  crowd)
+    build "$root/build"
+    "$root/build/triview" render "$root/scenes/crowd.json" -o triview-crowd.png --stats
+    ;;
   test)
     build "$root/build"
     ctest --test-dir "$root/build" --output-on-failure -j"$(nproc)"
@@ -51,7 +56,7 @@ case "$job" in
     ctest --test-dir "$root/build-asan" --output-on-failure -j"$(nproc)"
     ;;
   *)
-    echo "usage: $0 [demo|test|asan]" >&2
+    echo "usage: $0 [demo|crowd|test|asan]" >&2
     exit 2
     ;;
 esac
