@@ -175,15 +175,26 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
     for (std::size_t v = 0; v < m.vertex_count(); ++v)
       positions.emplace_back(m.positions[v], 1.0f), normals.emplace_back(m.normals[v], 0.0f);
   const Mesh& bind = assets_.poses.front();
+  // Per vertex the material's base colour times the vertex colour; textures are sampled per
+  // pixel from the interpolated uv.
   std::vector<std::uint32_t> colors(bind.vertex_count(), pack_rgba8(glm::vec4(1)));
-  for (std::size_t t = 0; t < bind.triangle_count(); ++t)
-    for (int k = 0; k < 3; ++k) {
-      glm::vec3 b(0);
-      b[k] = 1;
-      colors[bind.triangles[t][k]] = pack_rgba8(bind.albedo(t, b));
-    }
   std::vector<glm::ivec4> triangles;
-  for (const glm::uvec3& t : bind.triangles) triangles.emplace_back(glm::ivec3(t), 0);
+  for (std::size_t t = 0; t < bind.triangle_count(); ++t) {
+    const Material& material = bind.materials[bind.triangle_material[t]];
+    for (int k = 0; k < 3; ++k)
+      colors[bind.triangles[t][k]] = pack_rgba8(material.base_color * bind.colors[bind.triangles[t][k]]);
+    const bool textured = material.texture >= 0 && bind.textures[material.texture].width > 0;
+    triangles.emplace_back(glm::ivec3(bind.triangles[t]), textured ? material.texture : -1);
+  }
+  std::vector<glm::ivec4> texture_table;
+  std::vector<std::uint32_t> texels;
+  for (const Texture& texture : bind.textures) {
+    texture_table.emplace_back(int(texels.size()), std::max(1, texture.width), std::max(1, texture.height),
+                               0);
+    for (const glm::vec4& c : texture.texels) texels.push_back(pack_rgba8(c));
+    if (texture.texels.empty()) texels.push_back(pack_rgba8(glm::vec4(1)));
+  }
+  std::vector<glm::vec2> uvs(bind.uvs.begin(), bind.uvs.end());
   triangles_ = int(triangles.size());
   vertices_ = int(bind.vertex_count());
 
@@ -203,6 +214,9 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
     positions_ = upload(context, positions);
     normals_ = upload(context, normals);
     colors_ = upload(context, colors);
+    uvs_ = upload(context, uvs);
+    texture_table_ = upload(context, texture_table);
+    texels_ = upload(context, texels);
     triangles_buffer_ = upload(context, triangles);
   } catch (const cl::Error& error) {
     throw RuntimeError("uploading the crowd: " + describe(error));
@@ -436,9 +450,9 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
         set_args(geometry_vertices_, frame_buffer, state_[current_], list_, positions_, tv_int(first),
                  tv_int(batch), screen_vertices_);
         run_1d(queue, geometry_vertices_, std::size_t(batch) * vertices_, vertex_group);
-        set_args(geometry, frame_buffer, state_[current_], list_, normals_, colors_, triangles_buffer_,
-                 screen_vertices_, tv_int(first), tv_int(batch), visibility, tv_int(shade), color, depth,
-                 normal, instance);
+        set_args(geometry, frame_buffer, state_[current_], list_, normals_, colors_, uvs_, texture_table_,
+                 texels_, triangles_buffer_, screen_vertices_, tv_int(first), tv_int(batch), visibility,
+                 tv_int(shade), color, depth, normal, instance);
         run_1d(queue, geometry, std::size_t(batch) * triangles_, geometry_group);
       }
       queue.finish();

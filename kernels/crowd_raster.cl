@@ -189,10 +189,13 @@ __kernel void crowd_geometry_vertices(__constant CrowdFrame* f, __global const C
 }
 
 /* One work-item per (near character, triangle) of the batch: pixel centres inside the
- * projected triangle (edge functions), depth from 1/z interpolated in screen space. */
+ * projected triangle (edge functions), depth from 1/z interpolated in screen space. A
+ * triangle's w names its texture in texture_table (offset, width, height), or is -1. */
 __kernel void crowd_geometry(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
                              __global const int* list, __global const float4* normals,
-                             __global const uint* vertex_colors, __global const int4* triangles,
+                             __global const uint* vertex_colors, __global const float2* vertex_uvs,
+                             __global const int4* texture_table, __global const uint* texels,
+                             __global const int4* triangles,
                              __global const float4* screen, const int first, const int batch,
                              __global uint* visibility, const int shade, CROWD_OUTPUTS)
 {
@@ -241,6 +244,12 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, __global const CrowdChara
             const float q0 = w0 * iz0 * z, q1 = w1 * iz1 * z, q2 = 1.0f - q0 - q1;
             float3 albedo = q0 * unpack_rgb8(vertex_colors[t.x]) + q1 * unpack_rgb8(vertex_colors[t.y]) +
                             q2 * unpack_rgb8(vertex_colors[t.z]);
+            if (t.w >= 0) { /* the triangle's texture, nearest texel, wrapping */
+                const int4 tex = texture_table[t.w];
+                const float2 uv = q0 * vertex_uvs[t.x] + q1 * vertex_uvs[t.y] + q2 * vertex_uvs[t.z];
+                const int i = (int)floor(uv.x * tex.y), j = (int)floor(uv.y * tex.z);
+                albedo *= unpack_rgb8(texels[tex.x + ((j % tex.z) + tex.z) % tex.z * tex.y + ((i % tex.y) + tex.y) % tex.y]);
+            }
 #if TINT
             albedo *= crowd_tint(f->seed, (uint)character);
 #endif
