@@ -16,4 +16,8 @@ struct BillboardBakeCommand {
 
 int run_bake_billboard(const BillboardBakeCommand& command);
 
+// Whether `file` is a billboard atlas (has triview:atlas_version), and `triview info` for one.
+bool is_billboard_atlas(const std::filesystem::path& file);
+int run_atlas_info(const std::filesystem::path& file);
+
 }  // namespace triview

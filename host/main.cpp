@@ -133,7 +133,7 @@ int run(int argc, char** argv) {
   render->add_flag("--overwrite", render_command.overwrite, "Batch: render frames that already exist");
 
   CLI::App* info =
-      app.add_subcommand("info", "Describe an impostor file: metadata, silhouette coverage, memory");
+      app.add_subcommand("info", "Describe an impostor or billboard atlas file: metadata, coverage, memory");
   std::string info_file;
   info->add_option("file", info_file, "Impostor file (.exr)")->required();
 
@@ -215,7 +215,7 @@ int run(int argc, char** argv) {
   }
 
   if (*devices) return list_devices();
-  if (*info) return run_info(info_file);
+  if (*info) return is_billboard_atlas(info_file) ? run_atlas_info(info_file) : run_info(info_file);
   ClContext cl(device_spec);
   if (*demo) {
     const DemoReport report = run_demo(cl, demo_size, demo_output);

@@ -434,15 +434,25 @@ double silhouette_mismatch(const std::string& model, int slice, int stack, float
   EXPECT_EQ(geometry.select().geometry, 1u);
   EXPECT_EQ(billboard.select().impostors, 1u);
   std::size_t both = 0, either = 0;
+  double color_difference = 0;
   for (std::size_t i = 0; i < g.instance_id.size(); ++i) {
     EXPECT_TRUE(g.instance_id[i] == -1 || g.instance_id[i] == 0);
-    both += g.instance_id[i] == 0 && b.instance_id[i] == 0;
+    const bool in_both = g.instance_id[i] == 0 && b.instance_id[i] == 0;
+    both += in_both;
     either += g.instance_id[i] == 0 || b.instance_id[i] == 0;
+    if (in_both)
+      color_difference += glm::length(glm::vec3(g.color[i]) - glm::vec3(b.color[i])) / std::sqrt(3.0f);
+  }
+  // The tiers shade alike: the atlas stores the albedo and normals the mesh has.
+  const double mean_difference = color_difference / double(std::max<std::size_t>(both, 1));
+  if (off_view_deg == 0) {
+    EXPECT_LT(mean_difference, 0.04);
   }
   EXPECT_GT(either, 400u);
   const double mismatch = 1.0 - double(both) / double(either);
-  std::printf("silhouette of %s from view %d,%d (+%g degrees): %zu pixels, mismatch %.4f\n", model.c_str(),
-              slice, stack, off_view_deg, either, mismatch);
+  std::printf(
+      "silhouette of %s from view %d,%d (+%g degrees): %zu pixels, mismatch %.4f, colour difference %.4f\n",
+      model.c_str(), slice, stack, off_view_deg, either, mismatch, mean_difference);
   return mismatch;
 }
 

@@ -45,6 +45,10 @@ TEST(CrowdCli, BakeBillboardWritesAnAtlas) {
       for (int x = 0; x < 12; ++x) covered += atlas.color[std::size_t(y0 + y) * 72 + x0 + x].a > 0.5f;
     EXPECT_GT(covered, 5) << "cell " << cell;
   }
+  const Process info = run_triview("info " + dir + "/walker.exr");
+  EXPECT_EQ(info.exit_code, 0) << info.output;
+  EXPECT_TRUE(contains(info.output, "billboard atlas, format version 1")) << info.output;
+  EXPECT_TRUE(contains(info.output, "6 slices x 3 stacks (upper hemisphere), 5 frames over 1 s")) << info.output;
   // A scene can use it.
   const std::string scene = dir + "/s.json";
   write_file(
