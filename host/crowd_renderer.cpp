@@ -418,20 +418,43 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     queue.enqueueFillBuffer(visibility, clear, 0, pixels * 8);
     // Every rasterizer's depth pass before any id pass (the fallback's two passes), then the
     // background, then each fragment source shades the pixels it won.
+    // Every near character's projected vertices at once when they fit screen_bytes (then the
+    // vertices are projected once and the background pass shades geometry pixels from their
+    // ids); else batches that fit, each projected again and walked again to shade.
+    const std::size_t kScreenBytes = screen_bytes_;
+    const std::size_t vertex_bytes = 16 * std::size_t(std::max(1, vertices_));
+    const bool all_at_once = std::size_t(counts.geometry) * vertex_bytes <= kScreenBytes;
     const std::uint32_t geometry_batch =
-        std::uint32_t(std::max<std::size_t>(1, (32u << 20) / (16 * std::size_t(std::max(1, vertices_)))));
-    if (!screen_vertices_() && counts.geometry)
-      screen_vertices_ = device_buffer(context, std::size_t(geometry_batch) * vertices_ * 16);
-    const std::size_t billboard_group = crowd_group(cl_), geometry_group = crowd_group(cl_),
-                      vertex_group = crowd_group(cl_);
+        all_at_once ? std::max(1u, counts.geometry)
+                    : std::uint32_t(std::max<std::size_t>(1, kScreenBytes / vertex_bytes));
+    if (counts.geometry && screen_capacity_ < geometry_batch) {
+      screen_vertices_ = device_buffer(context, std::size_t(geometry_batch) * vertex_bytes);
+      screen_capacity_ = geometry_batch;
+    }
+    if (!screen_vertices_()) screen_vertices_ = device_buffer(context, 16);
+    const std::size_t group = crowd_group(cl_);
     double billboards_ms = 0, geometry_ms = 0;
+    auto project = [&](std::uint32_t first, std::uint32_t batch) {
+      set_args(geometry_vertices_, frame_buffer, state_[current_], list_, positions_, tv_int(first),
+               tv_int(batch), screen_vertices_);
+      run_1d(queue, geometry_vertices_, std::size_t(batch) * vertices_, group);
+    };
+    auto walk_triangles = [&](cl::Kernel& kernel, std::uint32_t first, std::uint32_t batch, bool shade) {
+      set_args(kernel, frame_buffer, state_[current_], list_, normals_, colors_, uvs_, texture_table_,
+               texels_, triangles_buffer_, screen_vertices_, tv_int(first), tv_int(batch), visibility,
+               tv_int(shade), color, depth, normal, instance);
+      run_1d(queue, kernel, std::size_t(batch) * triangles_, group);
+    };
+    if (all_at_once && counts.geometry) project(0, counts.geometry);
     for (std::size_t pass = 0; pass <= billboards_.size(); ++pass) {
       const bool shade = pass == billboards_.size();
       cl::Kernel& billboards = billboards_[shade ? 0 : pass];
       cl::Kernel& geometry = geometry_[shade ? 0 : pass];
       if (shade) {
         start = Clock::now();
-        set_args(resolve_, frame_buffer, color, depth, normal, instance);
+        set_args(resolve_, frame_buffer, visibility, tv_int(all_at_once), state_[current_], list_, normals_,
+                 colors_, uvs_, texture_table_, texels_, triangles_buffer_, screen_vertices_, color, depth,
+                 normal, instance);
         queue.enqueueNDRangeKernel(resolve_, cl::NullRange,
                                    cl::NDRange(round_up(width, 8), round_up(height, 8)), cl::NDRange(8, 8));
         queue.finish();
@@ -440,20 +463,18 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
       start = Clock::now();
       set_args(billboards, frame_buffer, state_[current_], list_, stack_v_, atlas_, visibility, tv_int(shade),
                color, depth, normal, instance);
-      run_1d(queue, billboards, counts.impostors, billboard_group);
+      run_1d(queue, billboards, counts.impostors, group);
       queue.finish();
       billboards_ms += ms_since(start);
       start = Clock::now();
-      // Near characters in batches, so the projected vertices fit a bounded buffer.
-      for (std::uint32_t first = 0; first < counts.geometry; first += geometry_batch) {
-        const std::uint32_t batch = std::min(geometry_batch, counts.geometry - first);
-        set_args(geometry_vertices_, frame_buffer, state_[current_], list_, positions_, tv_int(first),
-                 tv_int(batch), screen_vertices_);
-        run_1d(queue, geometry_vertices_, std::size_t(batch) * vertices_, vertex_group);
-        set_args(geometry, frame_buffer, state_[current_], list_, normals_, colors_, uvs_, texture_table_,
-                 texels_, triangles_buffer_, screen_vertices_, tv_int(first), tv_int(batch), visibility,
-                 tv_int(shade), color, depth, normal, instance);
-        run_1d(queue, geometry, std::size_t(batch) * triangles_, geometry_group);
+      if (all_at_once) {
+        if (!shade) walk_triangles(geometry, 0, counts.geometry, false);
+      } else {
+        for (std::uint32_t first = 0; first < counts.geometry; first += geometry_batch) {
+          const std::uint32_t batch = std::min(geometry_batch, counts.geometry - first);
+          project(first, batch);
+          walk_triangles(geometry, first, batch, shade);
+        }
       }
       queue.finish();
       geometry_ms += ms_since(start);

@@ -30,6 +30,7 @@ class CrowdRenderer {
  public:
   struct Options {
     bool force_depth_fallback = false;  // the 32-bit two-pass depth test even with 64-bit atomics
+    std::size_t screen_bytes = std::size_t(256) << 20;  // projected near vertices held at once
   };
   CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets assets, Options options);
   CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets assets)
@@ -87,10 +88,12 @@ class CrowdRenderer {
   cl::Buffer tier_, list_, block_counts_, totals_, lod_map_, stack_v_, atlas_, positions_, normals_, colors_,
       triangles_buffer_;
   CrowdCounts last_counts_;
+  std::size_t screen_bytes_ = 0;
   std::size_t frame_pixels_ = 0;
   cl::Buffer visibility_, color_, depth_, normal_, instance_;
   cl::Kernel geometry_vertices_;
-  cl::Buffer screen_vertices_;
+  cl::Buffer screen_vertices_;  // projected vertices of the near characters (or of one batch)
+  std::uint32_t screen_capacity_ = 0;  // characters screen_vertices_ holds
   cl::Buffer uvs_, texture_table_, texels_;  // the geometry's textures  // projected vertices of one batch of near characters
 };
 

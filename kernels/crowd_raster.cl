@@ -188,14 +188,62 @@ __kernel void crowd_geometry_vertices(__constant CrowdFrame* f, __global const C
     screen[item] = (float4)(s, 0.0f);
 }
 
+/* A projected triangle's barycentrics as linear forms in pixel centres, w0 = a0 px + b0 py + c0
+ * and w1 likewise, and its vertices' 1/z. */
+typedef struct {
+    float a0, b0, c0, a1, b1, c1;
+    float3 iz;
+} CrowdTriangleSetup;
+
+inline CrowdTriangleSetup crowd_triangle_setup(float3 s0, float3 s1, float3 s2, float inv_area)
+{
+    CrowdTriangleSetup t;
+    t.a0 = (s1.y - s2.y) * inv_area;
+    t.b0 = (s2.x - s1.x) * inv_area;
+    t.c0 = (s1.x * s2.y - s2.x * s1.y) * inv_area;
+    t.a1 = (s2.y - s0.y) * inv_area;
+    t.b1 = (s0.x - s2.x) * inv_area;
+    t.c1 = (s2.x * s0.y - s0.x * s2.y) * inv_area;
+    t.iz = (float3)(1.0f / s0.z, 1.0f / s1.z, 1.0f / s2.z);
+    return t;
+}
+
+#define CROWD_MESH_DECL                                                                                          \
+    __global const CrowdCharacter *characters, __global const int *list, __global const float4 *normals,         \
+        __global const uint *vertex_colors, __global const float2 *vertex_uvs, __global const int4 *texture_table, \
+        __global const uint *texels
+#define CROWD_MESH_ARGS characters, list, normals, vertex_colors, vertex_uvs, texture_table, texels
+
+/* Shades pixel (x, y) of geometry list entry g's triangle t at depth z, with screen-space
+ * barycentrics w0, w1 (perspective-corrected here). */
+inline void shade_geometry_fragment(__constant CrowdFrame* f, int g, int4 t, float w0, float w1, float z, float3 iz,
+                                    int x, int y, CROWD_MESH_DECL, CROWD_OUTPUTS)
+{
+    const int character = list[f->list_capacity - 1 - g];
+    const CrowdCharacter ch = characters[character];
+    const int base = crowd_frame_of(f, ch.pose) * f->vertices;
+    const float q0 = w0 * iz.x * z, q1 = w1 * iz.y * z, q2 = 1.0f - q0 - q1;
+    float3 albedo = q0 * unpack_rgb8(vertex_colors[t.x]) + q1 * unpack_rgb8(vertex_colors[t.y]) +
+                    q2 * unpack_rgb8(vertex_colors[t.z]);
+    if (t.w >= 0) { /* the triangle's texture, nearest texel, wrapping */
+        const int4 tex = texture_table[t.w];
+        const float2 uv = q0 * vertex_uvs[t.x] + q1 * vertex_uvs[t.y] + q2 * vertex_uvs[t.z];
+        const int i = (int)floor(uv.x * tex.y), j = (int)floor(uv.y * tex.z);
+        albedo *= unpack_rgb8(texels[tex.x + ((j % tex.z) + tex.z) % tex.z * tex.y + ((i % tex.y) + tex.y) % tex.y]);
+    }
+#if TINT
+    albedo *= crowd_tint(f->seed, (uint)character);
+#endif
+    const float3 nm = q0 * normals[base + t.x].xyz + q1 * normals[base + t.y].xyz + q2 * normals[base + t.z].xyz;
+    const float3 n = crowd_to_world(crowd_heading_cs(ch.pose), dot(nm, nm) > 0.0f ? normalize(nm) : (float3)(0.0f, 1.0f, 0.0f));
+    write_pixel(f, y * f->width + x, crowd_pixel_ray(f, x, y), 1, z, albedo, n, character, CROWD_OUTPUT_ARGS);
+}
+
 /* One work-item per (near character, triangle) of the batch: pixel centres inside the
  * projected triangle (edge functions), depth from 1/z interpolated in screen space. A
- * triangle's w names its texture in texture_table (offset, width, height), or is -1. */
-__kernel void crowd_geometry(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
-                             __global const int* list, __global const float4* normals,
-                             __global const uint* vertex_colors, __global const float2* vertex_uvs,
-                             __global const int4* texture_table, __global const uint* texels,
-                             __global const int4* triangles,
+ * triangle's w names its texture in texture_table (offset, width, height), or is -1. In shade
+ * mode it shades the pixels it won (when the background pass cannot: see below). */
+__kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
                              __global const float4* screen, const int first, const int batch,
                              __global uint* visibility, const int shade, CROWD_OUTPUTS)
 {
@@ -211,64 +259,58 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, __global const CrowdChara
     if (xs.x > xs.y || ys.x > ys.y) return;
     const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
     if (area == 0.0f) return;
-    const float inv_area = 1.0f / area;
-    /* Barycentrics as linear forms: w0 = a0 px + b0 py + c0, w1 likewise. */
-    const float a0 = (s1.y - s2.y) * inv_area, b0 = (s2.x - s1.x) * inv_area,
-                c0 = (s1.x * s2.y - s2.x * s1.y) * inv_area;
-    const float a1 = (s2.y - s0.y) * inv_area, b1 = (s0.x - s2.x) * inv_area,
-                c1 = (s2.x * s0.y - s0.x * s2.y) * inv_area;
-    const float iz0 = 1.0f / s0.z, iz1 = 1.0f / s1.z, iz2 = 1.0f / s2.z;
+    const CrowdTriangleSetup e = crowd_triangle_setup(s0, s1, s2, 1.0f / area);
     const int g = first + local_g;
     const uint id = CROWD_GEOMETRY_BIT | (uint)(g * f->triangles + tri);
     const float3 o = crowd_camera(f);
     for (int y = ys.x; y <= ys.y; ++y)
         for (int x = xs.x; x <= xs.y; ++x) {
             const float px = x + 0.5f, py = y + 0.5f;
-            const float w0 = a0 * px + b0 * py + c0, w1 = a1 * px + b1 * py + c1;
+            const float w0 = e.a0 * px + e.b0 * py + e.c0, w1 = e.a1 * px + e.b1 * py + e.c1;
             const float w2 = 1.0f - w0 - w1;
             if (w0 < 0.0f || w1 < 0.0f || w2 < 0.0f) continue;
-            const float z = 1.0f / (w0 * iz0 + w1 * iz1 + w2 * iz2);
+            const float z = 1.0f / (w0 * e.iz.x + w1 * e.iz.y + w2 * e.iz.z);
             if (z < f->near_plane || z > f->far_plane) continue;
             const int pixel = y * f->width + x;
             if (!shade) {
                 visibility_write(visibility, pixel, z, id);
                 continue;
             }
-            if (visibility[2 * pixel] != id) continue;
-            const float3 d = crowd_pixel_ray(f, x, y);
-            if (ground_depth(f, o, d) < z) continue;
-            const int character = list[f->list_capacity - 1 - g];
-            const CrowdCharacter ch = characters[character];
-            const int base = crowd_frame_of(f, ch.pose) * f->vertices;
-            /* Perspective-correct weights. */
-            const float q0 = w0 * iz0 * z, q1 = w1 * iz1 * z, q2 = 1.0f - q0 - q1;
-            float3 albedo = q0 * unpack_rgb8(vertex_colors[t.x]) + q1 * unpack_rgb8(vertex_colors[t.y]) +
-                            q2 * unpack_rgb8(vertex_colors[t.z]);
-            if (t.w >= 0) { /* the triangle's texture, nearest texel, wrapping */
-                const int4 tex = texture_table[t.w];
-                const float2 uv = q0 * vertex_uvs[t.x] + q1 * vertex_uvs[t.y] + q2 * vertex_uvs[t.z];
-                const int i = (int)floor(uv.x * tex.y), j = (int)floor(uv.y * tex.z);
-                albedo *= unpack_rgb8(texels[tex.x + ((j % tex.z) + tex.z) % tex.z * tex.y + ((i % tex.y) + tex.y) % tex.y]);
-            }
-#if TINT
-            albedo *= crowd_tint(f->seed, (uint)character);
-#endif
-            const float3 nm = q0 * normals[base + t.x].xyz + q1 * normals[base + t.y].xyz + q2 * normals[base + t.z].xyz;
-            const float3 n = crowd_to_world(crowd_heading_cs(ch.pose),
-                                            dot(nm, nm) > 0.0f ? normalize(nm) : (float3)(0.0f, 1.0f, 0.0f));
-            write_pixel(f, pixel, d, 1, z, albedo, n, character, CROWD_OUTPUT_ARGS);
+            if (visibility[2 * pixel] != id || ground_depth(f, o, crowd_pixel_ray(f, x, y)) < z) continue;
+            shade_geometry_fragment(f, g, t, w0, w1, z, e.iz, x, y, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
         }
 }
 
-/* Every pixel as if no character stood there: ground or background. */
-__kernel void crowd_background(__constant CrowdFrame* f, CROWD_OUTPUTS)
+/* Every pixel as if no character stood there: ground or background. With shade_geometry
+ * (every near character's projected vertices are in `screen`), a pixel won by a near triangle
+ * is shaded here from its id instead, so no triangle is walked twice. */
+__kernel void crowd_background(__constant CrowdFrame* f, __global const uint* visibility, const int shade_geometry,
+                               CROWD_MESH_DECL, __global const int4* triangles, __global const float4* screen,
+                               CROWD_OUTPUTS)
 {
     const int x = get_global_id(0), y = get_global_id(1);
     if (x >= f->width || y >= f->height) return;
+    const int pixel = y * f->width + x;
     const float3 o = crowd_camera(f), d = crowd_pixel_ray(f, x, y);
     const float zg = ground_depth(f, o, d);
-    const int ground = zg < INFINITY;
-    write_pixel(f, y * f->width + x, d, ground, zg, (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]),
+    const uint id = visibility[2 * pixel];
+    if (shade_geometry && id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT)) {
+        const float z = as_float(visibility[2 * pixel + 1]);
+        if (!(zg < z)) {
+            const int item = (int)(id & ~CROWD_GEOMETRY_BIT);
+            const int g = item / f->triangles;
+            const int4 t = triangles[item % f->triangles];
+            const int vbase = g * f->vertices;
+            const float3 s0 = screen[vbase + t.x].xyz, s1 = screen[vbase + t.y].xyz, s2 = screen[vbase + t.z].xyz;
+            const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
+            const CrowdTriangleSetup e = crowd_triangle_setup(s0, s1, s2, 1.0f / area);
+            const float px = x + 0.5f, py = y + 0.5f;
+            shade_geometry_fragment(f, g, t, e.a0 * px + e.b0 * py + e.c0, e.a1 * px + e.b1 * py + e.c1, z, e.iz, x, y,
+                                    CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+            return;
+        }
+    }
+    write_pixel(f, pixel, d, zg < INFINITY, zg, (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]),
                 (float3)(0.0f, 1.0f, 0.0f), -1, CROWD_OUTPUT_ARGS);
 }
 

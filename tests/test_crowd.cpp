@@ -373,7 +373,7 @@ TEST(CrowdUpdate, StaticCrowdRunsNoUpdate) {
 const char* kCloseCamera =
     R"({"position": [0, 2.5, 14], "target": [0, 1, 0], "width": 200, "height": 150, "far": 100})";
 
-TEST(CrowdRender, SameImageEveryRunAndWithTheFallbackDepthTest) {
+TEST(CrowdRender, SameImageEveryRunWithTheFallbackDepthTestAndInBatches) {
   const Scene scene = parse_scene(std::string(R"({"camera": )") + kCloseCamera +
                                       R"(, "effects": {"outputs": ["instance_id", "depth"]},
     "crowd": {"count": 3000, "area": {"min": [-15, -40], "max": [15, 12]}, )" +
@@ -385,7 +385,10 @@ TEST(CrowdRender, SameImageEveryRunAndWithTheFallbackDepthTest) {
   CrowdRenderer b = make_renderer(scene, fallback);
   if (!a.uses_64bit_atomics()) GTEST_SKIP() << "the device has no 64-bit atomics: only the fallback runs";
   ASSERT_FALSE(b.uses_64bit_atomics());
-  const Framebuffer fa = a.render(5), fa2 = a.render(5), fb = b.render(5);
+  CrowdRenderer::Options batched;
+  batched.screen_bytes = 5 * 16 * 2000;  // five near walkers per batch
+  CrowdRenderer c = make_renderer(scene, batched);
+  const Framebuffer fa = a.render(5), fa2 = a.render(5), fb = b.render(5), fc = c.render(5);
   const CrowdCounts counts = a.select();
   EXPECT_GT(counts.geometry, 10u);
   EXPECT_GT(counts.impostors, 100u);
@@ -395,6 +398,8 @@ TEST(CrowdRender, SameImageEveryRunAndWithTheFallbackDepthTest) {
     ASSERT_EQ(fa.color[i], fa2.color[i]) << "pixel " << i;
     ASSERT_EQ(fa.color[i], fb.color[i]) << "pixel " << i;
     ASSERT_EQ(fa.instance_id[i], fb.instance_id[i]) << "pixel " << i;
+    ASSERT_EQ(fa.color[i], fc.color[i]) << "pixel " << i << ": batched near geometry differs";
+    ASSERT_EQ(fa.depth[i], fc.depth[i]) << "pixel " << i;
   }
 }
 
