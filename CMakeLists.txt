@@ -59,6 +59,8 @@ add_library(triview_core STATIC
   bake/procedural.cpp
   bake/skinned_model.cpp
   bake/walker.cpp
+  bake/true_impostor.cpp
+  bake/true_impostor_file.cpp
   host/atomic_file.cpp
   host/batch.cpp
   host/cl_context.cpp
@@ -78,6 +80,7 @@ add_library(triview_core STATIC
   host/render_command.cpp
   host/scene.cpp
   host/scene_assets.cpp
+  host/trace_assets.cpp
   host/tile_binning.cpp
   ${PROJECT_BINARY_DIR}/generated/embedded_kernels.cpp)
 target_include_directories(triview_core PUBLIC

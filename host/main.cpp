@@ -86,6 +86,10 @@ int run(int argc, char** argv) {
   bake->add_option("--epsilon", bake_command.parameters.epsilon, "Bias of the interval tests, in texels")
       ->capture_default_str();
   bake->add_flag("--cube", bake_command.parameters.cube, "Bake in the paper's cube instead of the tight box");
+  bake->add_flag("--true-impostor", bake_command.true_impostor,
+                 "Bake the True Impostors baseline instead: depth-peeled layers along z");
+  bake->add_option("--layers", bake_command.layers, "Depth layers of --true-impostor, a multiple of 4")
+      ->capture_default_str();
   BillboardBakeCommand billboard_command;
   bool billboard = false;
   bake->add_flag("--billboard", billboard,
@@ -132,8 +136,9 @@ int run(int argc, char** argv) {
                      "Batch: render part i of n (0-based) of the frames, for job arrays");
   render->add_flag("--overwrite", render_command.overwrite, "Batch: render frames that already exist");
 
-  CLI::App* info =
-      app.add_subcommand("info", "Describe an impostor or billboard atlas file: metadata, coverage, memory");
+  CLI::App* info = app.add_subcommand("info",
+                                      "Describe an impostor file (3-view or True Impostors) or a billboard "
+                                      "atlas: metadata, coverage, memory");
   std::string info_file;
   info->add_option("file", info_file, "Impostor file (.exr)")->required();
 
@@ -172,6 +177,10 @@ int run(int argc, char** argv) {
   bench_trace->add_option("--res", trace_options.resolutions, "Impostor resolutions")
       ->capture_default_str()
       ->check(CLI::Range(1, 16384));
+  bench_trace->add_option("--radius", trace_options.radius, "Cylinder radius of the 3-view bakes, texels")
+      ->capture_default_str();
+  bench_trace->add_option("--linear-steps", trace_options.linear_steps, "True Impostors linear step counts")
+      ->capture_default_str();
   bench_trace->add_option("--size", trace_options.size, "Frame width and height")
       ->capture_default_str()
       ->check(CLI::Range(1, 16384));

@@ -57,9 +57,7 @@ int run_render(ClContext& cl, const RenderCommand& command) {
   }
   const std::optional<BatchOptions> batch = batch_options(command);
   if (scene.crowd) return run_crowd_render(cl, scene, command, batch);
-  std::vector<Impostor> impostors;
-  for (const SceneObject& object : scene.objects) impostors.push_back(object_impostor(cl, object));
-  ComputeRenderer renderer(cl, scene, std::move(impostors));
+  ComputeRenderer renderer(cl, scene, load_scene_assets(cl, scene));
   if (batch) return finish_batch(run_batch(*batch, [&](int) { return renderer.render(); }));
 
   std::vector<PassTimes> times;
