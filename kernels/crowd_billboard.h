@@ -29,17 +29,26 @@ inline float3 crowd_view_direction(__constant CrowdFrame* f, int slice, int stac
  * camera (any length). For any stack the nearest slice is the nearest azimuth; along that
  * slice the dot product is R cos(e - peak) with peak = atan2(c.y, |c.xz| cos(da)), so the best
  * stack is the one whose centre is nearest the peak. */
-inline int2 crowd_select_view(__constant CrowdFrame* f, float3 c)
+/* The same from the direction's azimuth (from +z towards +x), its horizontal length and its
+ * height. */
+inline int2 crowd_select_view_azimuth(__constant CrowdFrame* f, float a, float horizontal, float height)
 {
     const float slice_angle = CROWD_TWO_PI / (float)f->slices;
-    const float a = atan2(c.x, c.z);
     int slice = (int)floor(a / slice_angle + 0.5f);
     const float da = a - (float)slice * slice_angle;
     slice = ((slice % f->slices) + f->slices) % f->slices;
-    const float peak = atan2(c.y, sqrt(c.x * c.x + c.z * c.z) * cos(da));
+    const float peak = atan2(height, horizontal * cos(da));
     const int stack = clamp((int)floor((peak - f->elevation_min) / f->elevation_step), 0, f->stacks - 1);
     return (int2)(slice, stack);
 }
+
+inline int2 crowd_select_view(__constant CrowdFrame* f, float3 c)
+{
+    return crowd_select_view_azimuth(f, atan2(c.x, c.z), sqrt(c.x * c.x + c.z * c.z), c.y);
+}
+
+/* The heading as an angle: turning by it adds it to every azimuth. */
+inline float crowd_heading_angle(tv_uint pose) { return (float)CROWD_HEADING(pose) * (CROWD_TWO_PI / 65536.0f); }
 
 inline int crowd_frame_of(__constant CrowdFrame* f, tv_uint pose)
 {
@@ -63,14 +72,17 @@ inline CrowdBillboard crowd_billboard(__constant CrowdFrame* f, __global const f
     CrowdBillboard b;
     b.base = (float3)(ch.x, 0.0f, ch.z);
     const float3 to_camera = crowd_camera(f) - (float3)(ch.x, f->center_y, ch.z);
-    const float2 cs = crowd_heading_cs(ch.pose);
-    const int2 view = crowd_select_view(f, crowd_to_model(cs, to_camera));
     const float2 flat = (float2)(to_camera.x, to_camera.z);
-    if (dot(flat, flat) > 1e-12f) {
-        const float2 n = normalize(flat);
+    const float horizontal = length(flat);
+    /* In the character's frame the camera's azimuth is the world's less the heading. */
+    const int2 view = crowd_select_view_azimuth(f, atan2(flat.x, flat.y) - crowd_heading_angle(ch.pose), horizontal,
+                                                to_camera.y);
+    if (horizontal > 1e-6f) {
+        const float2 n = flat / horizontal;
         b.normal = (float3)(n.x, 0.0f, n.y);
         b.qx = (float3)(n.y, 0.0f, -n.x); /* up x n */
     } else { /* straight above: face along the heading */
+        const float2 cs = crowd_heading_cs(ch.pose);
         b.normal = crowd_to_world(cs, (float3)(0.0f, 0.0f, 1.0f));
         b.qx = crowd_to_world(cs, (float3)(1.0f, 0.0f, 0.0f));
     }
@@ -82,8 +94,6 @@ inline CrowdBillboard crowd_billboard(__constant CrowdFrame* f, __global const f
     return b;
 }
 
-/* Where the ray (o, d) crosses the billboard's plane, as an atlas texel; -1 when outside the
- * quad or parallel. *t is the ray parameter. */
 /* The billboard's plane crossing as linear forms in pixel coordinates: with the pixel ray
  * d(x, y) = ray0 + x ray_dx + y ray_dy, the ray parameter is t = k / dot(d, normal), and the
  * crossing's offset along qx and its height are linear in t d: a division per pixel. */

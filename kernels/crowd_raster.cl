@@ -141,13 +141,14 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     const CrowdCharacter ch = characters[id];
     const CrowdBillboard b = crowd_billboard(f, stack_v, ch);
     const int4 rect = billboard_rect(f, &b);
+    if (rect.x > rect.y || rect.z > rect.w) return; /* covers no pixel centre */
     const float3 o = crowd_camera(f);
 #if TINT
-    const float3 tint = crowd_tint(f->seed, (uint)id);
+    const float3 tint = shade ? crowd_tint(f->seed, (uint)id) : (float3)(1.0f);
 #else
     const float3 tint = (float3)(1.0f);
 #endif
-    const float2 cs = crowd_heading_cs(ch.pose);
+    const float2 cs = shade ? crowd_heading_cs(ch.pose) : (float2)(1.0f, 0.0f); /* for normals */
     const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
     for (int y = rect.z; y <= rect.w; ++y)
         for (int x = rect.x; x <= rect.y; ++x) {
