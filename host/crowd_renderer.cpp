@@ -437,7 +437,8 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     auto project = [&](std::uint32_t first, std::uint32_t batch) {
       set_args(geometry_vertices_, frame_buffer, state_[current_], list_, positions_, tv_int(first),
                tv_int(batch), screen_vertices_);
-      run_1d(queue, geometry_vertices_, std::size_t(batch) * vertices_, group);
+      run_1d(queue, geometry_vertices_,
+             std::size_t(batch) * ((vertices_ + CROWD_VERTEX_RUN - 1) / CROWD_VERTEX_RUN), group);
     };
     auto walk_triangles = [&](cl::Kernel& kernel, std::uint32_t first, std::uint32_t batch, bool shade) {
       set_args(kernel, frame_buffer, state_[current_], list_, normals_, colors_, uvs_, texture_table_,

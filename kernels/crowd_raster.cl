@@ -179,14 +179,19 @@ __kernel void crowd_geometry_vertices(__constant CrowdFrame* f, __global const C
                                       __global const int* list, __global const float4* positions, const int first,
                                       const int batch, __global float4* screen)
 {
+    /* One work-item per character and run of CROWD_VERTEX_RUN vertices: the character's
+     * placement is worked out once per run. */
+    const int runs = (f->vertices + CROWD_VERTEX_RUN - 1) / CROWD_VERTEX_RUN;
     const int item = get_global_id(0);
-    if (item >= batch * f->vertices) return;
-    const int g = first + item / f->vertices, v = item % f->vertices;
-    const CrowdCharacter ch = characters[list[f->list_capacity - 1 - g]];
-    const float3 p = (float3)(ch.x, 0.0f, ch.z) +
-                     crowd_to_world(crowd_heading_cs(ch.pose), positions[crowd_frame_of(f, ch.pose) * f->vertices + v].xyz);
-    const float3 s = crowd_project(f, p);
-    screen[item] = (float4)(s, 0.0f);
+    if (item >= batch * runs) return;
+    const int local_g = item / runs, v0 = (item % runs) * CROWD_VERTEX_RUN;
+    const CrowdCharacter ch = characters[list[f->list_capacity - 1 - (first + local_g)]];
+    const float2 cs = crowd_heading_cs(ch.pose);
+    const float3 at = (float3)(ch.x, 0.0f, ch.z);
+    __global const float4* posed = positions + crowd_frame_of(f, ch.pose) * f->vertices;
+    const int v1 = min(v0 + CROWD_VERTEX_RUN, f->vertices);
+    for (int v = v0; v < v1; ++v)
+        screen[local_g * f->vertices + v] = (float4)(crowd_project(f, at + crowd_to_world(cs, posed[v].xyz)), 0.0f);
 }
 
 /* A projected triangle's barycentrics as linear forms in pixel centres, w0 = a0 px + b0 py + c0

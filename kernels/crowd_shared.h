@@ -19,8 +19,11 @@ typedef std::uint32_t tv_uint;
 #define CROWD_TIER_IMPOSTOR 1
 #define CROWD_TIER_GEOMETRY 2
 
-/* Characters per block of the prefix sum (the work-group size of detail and expansion). */
+/* Characters per block of the prefix sum (one expansion work-item each). */
 #define CROWD_BLOCK 256
+
+/* Vertices of one near character projected by one work-item. */
+#define CROWD_VERTEX_RUN 64
 
 /* Visibility buffer: per pixel a (depth, id) pair, smallest wins; a geometry id carries this
  * bit over (geometry list index * triangles + triangle). */
