@@ -49,19 +49,29 @@ configure_file(host/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.hpp @
 
 add_library(triview_core STATIC
   bake/bake.cpp
+  bake/billboard_atlas.cpp
+  bake/billboard_command.cpp
   bake/commands.cpp
+  bake/gltf_read.cpp
   bake/impostor_file.cpp
   bake/mesh.cpp
   bake/mesh_loader.cpp
   bake/mesh_normals.cpp
   bake/procedural.cpp
+  bake/skinned_model.cpp
+  bake/walker.cpp
   bake/true_impostor.cpp
   bake/true_impostor_file.cpp
   host/atomic_file.cpp
+  host/batch.cpp
   host/cl_context.cpp
   host/cl_devices.cpp
   host/cl_error.cpp
   host/compute_renderer.cpp
+  host/crowd_assets.cpp
+  host/crowd_render_command.cpp
+  host/crowd_renderer.cpp
+  host/crowd_scene.cpp
   host/demo.cpp
   host/edt.cpp
   host/frame_compare.cpp
@@ -83,8 +93,8 @@ target_link_libraries(triview_core PUBLIC OpenCL::OpenCL OpenCL::HeadersCpp Open
                                           Threads::Threads glm::glm TinyGLTF::TinyGLTF assimp::assimp
                                           nlohmann_json::nlohmann_json)
 
-add_library(triview_bench STATIC bench/bake_bench.cpp bench/bench_stats.cpp bench/edt_bench.cpp bench/raster_bench.cpp
-                               bench/trace_bench.cpp)
+add_library(triview_bench STATIC bench/bake_bench.cpp bench/bench_stats.cpp bench/crowd_bench.cpp bench/edt_bench.cpp
+                               bench/raster_bench.cpp bench/trace_bench.cpp)
 target_link_libraries(triview_bench PUBLIC triview_core)
 if(OpenCV_FOUND)
   target_compile_definitions(triview_bench PRIVATE TRIVIEW_HAVE_OPENCV)

@@ -4,8 +4,10 @@
 #include <cstdio>
 #include <iostream>
 
+#include "bake/billboard_command.hpp"
 #include "bake/commands.hpp"
 #include "bench/bake_bench.hpp"
+#include "bench/crowd_bench.hpp"
 #include "bench/edt_bench.hpp"
 #include "bench/raster_bench.hpp"
 #include "bench/trace_bench.hpp"
@@ -92,6 +94,24 @@ int run(int argc, char** argv) {
                  "Bake the True Impostors baseline instead: depth-peeled layers along z");
   bake->add_option("--layers", bake_command.layers, "Depth layers of --true-impostor, a multiple of 4")
       ->capture_default_str();
+  BillboardBakeCommand billboard_command;
+  bool billboard = false;
+  bake->add_flag("--billboard", billboard,
+                 "Bake an animated billboard atlas (crowds) instead: the posed model from slices x stacks "
+                 "directions for each frame");
+  bake->add_option("--slices", billboard_command.parameters.slices, "--billboard: views around the vertical")
+      ->capture_default_str();
+  bake->add_option("--stacks", billboard_command.parameters.stacks, "--billboard: views of elevation")
+      ->capture_default_str();
+  bake->add_option("--frames", billboard_command.parameters.frames,
+                   "--billboard: frames over the animation cycle")
+      ->capture_default_str();
+  bake->add_option("--cell", billboard_command.parameters.cell, "--billboard: texels per view side")
+      ->capture_default_str();
+  bake->add_flag("--hemisphere", billboard_command.parameters.hemisphere,
+                 "--billboard: stacks over the upper hemisphere only");
+  bake->add_option("--height", billboard_command.height, "--billboard: the model is scaled to this height")
+      ->capture_default_str();
 
   CLI::App* render = app.add_subcommand("render", "Render a scene file on the compute path");
   RenderCommand render_command;
@@ -150,9 +170,18 @@ int run(int argc, char** argv) {
   view->add_option("--screenshot", view_screenshot, "Write the last frame's window contents (with --frames)");
   bool view_no_hud = false;
   view->add_flag("--no-hud", view_no_hud, "No path and frame time in the top-left corner");
+  render->add_option("--frame", render_command.frame, "Scene time as a frame number (crowds move with it)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1 << 30));
+  render->add_option("--frames", render_command.frames,
+                     "Batch: render frames A-B (or A) to -o, a name with a %04d-style number");
+  render->add_option("--shard", render_command.shard,
+                     "Batch: render part i of n (0-based) of the frames, for job arrays");
+  render->add_flag("--overwrite", render_command.overwrite, "Batch: render frames that already exist");
 
-  CLI::App* info = app.add_subcommand(
-      "info", "Describe an impostor file (3-view or True Impostors): metadata, coverage, memory");
+  CLI::App* info = app.add_subcommand("info",
+                                      "Describe an impostor file (3-view or True Impostors) or a billboard "
+                                      "atlas: metadata, coverage, memory");
   std::string info_file;
   info->add_option("file", info_file, "Impostor file (.exr)")->required();
 
@@ -222,6 +251,25 @@ int run(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));
   bench_raster->add_option("--csv", raster_csv, "Also write the results as CSV to this file");
+  CLI::App* bench_crowd =
+      bench->add_subcommand("crowd", "N characters at 1280x1024 along a camera path: min / median / max fps");
+  bench::CrowdBenchOptions crowd_options;
+  std::string crowd_csv;
+  bench_crowd->add_option("--counts", crowd_options.counts, "Crowd sizes")
+      ->capture_default_str()
+      ->check(CLI::Range(0ll, 1ll << 31));
+  bench_crowd->add_option("--width", crowd_options.width, "Frame width")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_crowd->add_option("--height", crowd_options.height, "Frame height")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_crowd->add_option("--frames", crowd_options.frames, "Timed frames along the path (after one warm-up)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 10000));
+  bench_crowd->add_option("--model", crowd_options.model, "Character model (a glTF file or builtin:walker)")
+      ->capture_default_str();
+  bench_crowd->add_option("--csv", crowd_csv, "Also write the results as CSV to this file");
 
   try {
     app.parse(argc, argv);
@@ -238,7 +286,7 @@ int run(int argc, char** argv) {
   }
 
   if (*devices) return list_devices();
-  if (*info) return run_info(info_file);
+  if (*info) return is_billboard_atlas(info_file) ? run_atlas_info(info_file) : run_info(info_file);
   ClContext cl(device_spec);
   if (*demo) {
     const DemoReport report = run_demo(cl, demo_size, demo_output);
@@ -274,6 +322,11 @@ int run(int argc, char** argv) {
     compare_command.backend = parse_gl_backend(gl_backend);
     return run_compare(cl, compare_command, std::cout);
   }
+  if (*bake && billboard) {
+    billboard_command.input = bake_command.input;
+    billboard_command.output = bake_output;
+    return run_bake_billboard(billboard_command);
+  }
   if (*bake) {
     bake_command.output = bake_output;
     return run_bake(cl, bake_command);
@@ -293,6 +346,10 @@ int run(int argc, char** argv) {
     raster_options.csv = raster_csv;
     raster_options.backend = parse_gl_backend(gl_backend);
     return bench::run_raster_bench(cl, raster_options, std::cout);
+  }
+  if (*bench_crowd) {
+    crowd_options.csv = crowd_csv;
+    return bench::run_crowd_bench(cl, crowd_options, std::cout);
   }
   if (*bench_edt) {
     edt_options.csv = edt_csv;

@@ -1,0 +1,162 @@
+#ifndef TRIVIEW_CROWD_BILLBOARD_H
+#define TRIVIEW_CROWD_BILLBOARD_H
+/* A character's billboard, as both its rasterization and the resolve pass see it: the atlas
+ * view chosen from its heading and the view direction, its animation frame, and the camera-
+ * facing quad Qx = up x (camera - P), Qy = up. Needs crowd_shared.h and OpenCL C. */
+
+#define CROWD_TWO_PI 6.28318530717958647692f
+
+inline float3 crowd_camera(__constant CrowdFrame* f) { return (float3)(f->position[0], f->position[1], f->position[2]); }
+inline float3 crowd_forward(__constant CrowdFrame* f) { return (float3)(f->forward[0], f->forward[1], f->forward[2]); }
+
+/* Heading h turns model +z towards world +x: world = (x c + z s, y, -x s + z c). */
+inline float2 crowd_heading_cs(tv_uint pose)
+{
+    const float angle = (float)CROWD_HEADING(pose) * (CROWD_TWO_PI / 65536.0f);
+    return (float2)(cos(angle), sin(angle));
+}
+inline float3 crowd_to_world(float2 cs, float3 m) { return (float3)(m.x * cs.x + m.z * cs.y, m.y, -m.x * cs.y + m.z * cs.x); }
+inline float3 crowd_to_model(float2 cs, float3 w) { return (float3)(w.x * cs.x - w.z * cs.y, w.y, w.x * cs.y + w.z * cs.x); }
+
+inline float3 crowd_view_direction(__constant CrowdFrame* f, int slice, int stack)
+{
+    const float a = CROWD_TWO_PI * (float)slice / (float)f->slices;
+    const float e = f->elevation_min + ((float)stack + 0.5f) * f->elevation_step;
+    return (float3)(cos(e) * sin(a), sin(e), cos(e) * cos(a));
+}
+
+/* The atlas view nearest (largest dot product) to the model-space direction `c` towards the
+ * camera (any length). For any stack the nearest slice is the nearest azimuth; along that
+ * slice the dot product is R cos(e - peak) with peak = atan2(c.y, |c.xz| cos(da)), so the best
+ * stack is the one whose centre is nearest the peak. */
+/* The same from the direction's azimuth (from +z towards +x), its horizontal length and its
+ * height. */
+inline int2 crowd_select_view_azimuth(__constant CrowdFrame* f, float a, float horizontal, float height)
+{
+    const float slice_angle = CROWD_TWO_PI / (float)f->slices;
+    int slice = (int)floor(a / slice_angle + 0.5f);
+    const float da = a - (float)slice * slice_angle;
+    slice = ((slice % f->slices) + f->slices) % f->slices;
+    const float peak = atan2(height, horizontal * cos(da));
+    const int stack = clamp((int)floor((peak - f->elevation_min) / f->elevation_step), 0, f->stacks - 1);
+    return (int2)(slice, stack);
+}
+
+inline int2 crowd_select_view(__constant CrowdFrame* f, float3 c)
+{
+    return crowd_select_view_azimuth(f, atan2(c.x, c.z), sqrt(c.x * c.x + c.z * c.z), c.y);
+}
+
+/* The heading as an angle: turning by it adds it to every azimuth. */
+inline float crowd_heading_angle(tv_uint pose) { return (float)CROWD_HEADING(pose) * (CROWD_TWO_PI / 65536.0f); }
+
+inline int crowd_frame_of(__constant CrowdFrame* f, tv_uint pose)
+{
+#if ANIMATED
+    return (int)((CROWD_PHASE(pose) * (tv_uint)f->frames) >> 16);
+#else
+    return 0;
+#endif
+}
+
+typedef struct {
+    float3 base;   /* on the ground, below the character's centre */
+    float3 qx;     /* unit, horizontal */
+    float3 normal; /* unit, horizontal, towards the camera */
+    float v0, v1;  /* heights of the quad's bottom and top (the stack's rows) */
+    int cell_x, cell_y; /* the cell's first texel in the atlas */
+} CrowdBillboard;
+
+inline CrowdBillboard crowd_billboard(__constant CrowdFrame* f, __global const float2* stack_v, CrowdCharacter ch)
+{
+    CrowdBillboard b;
+    b.base = (float3)(ch.x, 0.0f, ch.z);
+    const float3 to_camera = crowd_camera(f) - (float3)(ch.x, f->center_y, ch.z);
+    const float2 flat = (float2)(to_camera.x, to_camera.z);
+    const float horizontal = length(flat);
+    /* In the character's frame the camera's azimuth is the world's less the heading. */
+    const int2 view = crowd_select_view_azimuth(f, atan2(flat.x, flat.y) - crowd_heading_angle(ch.pose), horizontal,
+                                                to_camera.y);
+    if (horizontal > 1e-6f) {
+        const float2 n = flat / horizontal;
+        b.normal = (float3)(n.x, 0.0f, n.y);
+        b.qx = (float3)(n.y, 0.0f, -n.x); /* up x n */
+    } else { /* straight above: face along the heading */
+        const float2 cs = crowd_heading_cs(ch.pose);
+        b.normal = crowd_to_world(cs, (float3)(0.0f, 0.0f, 1.0f));
+        b.qx = crowd_to_world(cs, (float3)(1.0f, 0.0f, 0.0f));
+    }
+    const float2 v = stack_v[view.y];
+    b.v0 = v.x;
+    b.v1 = v.y;
+    b.cell_x = view.x * f->cell;
+    b.cell_y = (crowd_frame_of(f, ch.pose) * f->stacks + view.y) * f->cell;
+    return b;
+}
+
+/* The billboard's plane crossing as linear forms in pixel coordinates: with the pixel ray
+ * d(x, y) = ray0 + x ray_dx + y ray_dy, the ray parameter is t = k / dot(d, normal), and the
+ * crossing's offset along qx and its height are linear in t d: a division per pixel. */
+typedef struct {
+    float3 den;    /* dot(d, normal) = den.x + x den.y + y den.z */
+    float3 along;  /* dot(d, qx) */
+    float3 rise;   /* d.y */
+    float k;       /* dot(base - o, normal) */
+    float u0, h0;  /* the camera's own offset along qx and height, from the base */
+} CrowdBillboardSpan;
+
+inline float3 crowd_linear_form(__constant CrowdFrame* f, float3 n)
+{
+    return (float3)(f->ray0[0] * n.x + f->ray0[1] * n.y + f->ray0[2] * n.z,
+                    f->ray_dx[0] * n.x + f->ray_dx[1] * n.y + f->ray_dx[2] * n.z,
+                    f->ray_dy[0] * n.x + f->ray_dy[1] * n.y + f->ray_dy[2] * n.z);
+}
+
+inline CrowdBillboardSpan crowd_billboard_span(__constant CrowdFrame* f, const CrowdBillboard* b, float3 o)
+{
+    CrowdBillboardSpan s;
+    s.den = crowd_linear_form(f, b->normal);
+    s.along = crowd_linear_form(f, b->qx);
+    s.rise = crowd_linear_form(f, (float3)(0.0f, 1.0f, 0.0f));
+    s.k = dot(b->base - o, b->normal);
+    s.u0 = dot(o - b->base, b->qx);
+    s.h0 = o.y - b->base.y;
+    return s;
+}
+
+/* The atlas texel pixel (x, y) sees on the billboard, or -1 outside the quad; *t is the ray
+ * parameter (the depth along the camera axis). */
+inline int crowd_billboard_texel(__constant CrowdFrame* f, const CrowdBillboard* b, const CrowdBillboardSpan* s,
+                                 int x, int y, float* t)
+{
+    const float fx = (float)x, fy = (float)y;
+    const float den = s->den.x + fx * s->den.y + fy * s->den.z;
+    if (fabs(den) < 1e-12f) return -1;
+    *t = s->k / den;
+    const float u = (s->u0 + *t * (s->along.x + fx * s->along.y + fy * s->along.z) + f->half_width) /
+                    (2.0f * f->half_width);
+    const float v = (b->v1 - (s->h0 + *t * (s->rise.x + fx * s->rise.y + fy * s->rise.z))) / (b->v1 - b->v0);
+    if (!(u >= 0.0f && u < 1.0f && v >= 0.0f && v < 1.0f)) return -1;
+    const int tx = min((int)(u * f->cell), f->cell - 1), ty = min((int)(v * f->cell), f->cell - 1);
+    return (b->cell_y + ty) * f->atlas_width + b->cell_x + tx;
+}
+
+/* The camera ray through pixel (x, y)'s centre (y grows downwards), scaled to one unit along
+ * the camera axis, so a ray parameter is the distance along that axis (z). Linear in x, y. */
+inline float3 crowd_pixel_ray(__constant CrowdFrame* f, int x, int y)
+{
+    return (float3)(f->ray0[0], f->ray0[1], f->ray0[2]) + (float)x * (float3)(f->ray_dx[0], f->ray_dx[1], f->ray_dx[2]) +
+           (float)y * (float3)(f->ray_dy[0], f->ray_dy[1], f->ray_dy[2]);
+}
+
+/* A world point on the screen: pixel coordinates and z along the camera axis. */
+inline float3 crowd_project(__constant CrowdFrame* f, float3 p)
+{
+    const float3 rel = p - crowd_camera(f);
+    const float z = dot(rel, crowd_forward(f));
+    const float sx = dot(rel, (float3)(f->right[0], f->right[1], f->right[2])) / (z * f->tan_half_fov_y * f->aspect);
+    const float sy = dot(rel, (float3)(f->up[0], f->up[1], f->up[2])) / (z * f->tan_half_fov_y);
+    return (float3)((sx + 1.0f) * 0.5f * f->width, (1.0f - sy) * 0.5f * f->height, z);
+}
+
+#endif

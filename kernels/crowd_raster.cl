@@ -1,0 +1,329 @@
+/* Crowd passes 5 and 6: billboards and near geometry rasterized into a visibility buffer,
+ * then shaded. The background pass writes every pixel as ground or sky; then each billboard
+ * and each near triangle walks its pixels again and shades those it won, so the per-character
+ * work (view selection, frame, quad) is done once per character, not once per pixel.
+ *
+ * Visibility: per pixel a (depth, id) pair, the smallest winning, so the image never depends
+ * on the order work-items run in. With 64-bit atomics (DEPTH_PASS 0) it is one atom_min of
+ * depth bits << 32 | id (the pair's two 32-bit words, id first, as a little-endian ulong).
+ * Without them the rasterizers run twice: DEPTH_PASS 1 takes the minimum depth, DEPTH_PASS 2
+ * the minimum id among fragments at exactly that depth: the same pair.
+ *
+ * Build options: DEPTH_PASS 0/1/2, ANIMATED 0/1, TINT 0/1, SHADING 0/1/2, OUT_DEPTH,
+ * OUT_NORMAL, OUT_INSTANCE 0/1. */
+#if DEPTH_PASS == 0
+#pragma OPENCL EXTENSION cl_khr_int64_base_atomics : enable
+#pragma OPENCL EXTENSION cl_khr_int64_extended_atomics : enable
+#endif
+#include "tv_prelude_cl.h"
+#include "crowd_shared.h"
+#include "shading.h"
+
+#ifndef DEPTH_PASS
+#define DEPTH_PASS 0
+#endif
+#ifndef ANIMATED
+#define ANIMATED 1
+#endif
+#ifndef TINT
+#define TINT 1
+#endif
+#ifndef SHADING
+#define SHADING 1
+#endif
+#ifndef OUT_DEPTH
+#define OUT_DEPTH 0
+#endif
+#ifndef OUT_NORMAL
+#define OUT_NORMAL 0
+#endif
+#ifndef OUT_INSTANCE
+#define OUT_INSTANCE 0
+#endif
+
+#include "crowd_billboard.h"
+
+inline void visibility_write(__global uint* visibility, int pixel, float depth, uint id)
+{
+    const uint d = as_uint(depth); /* depth > 0: its bits order as the floats do */
+#if DEPTH_PASS == 0
+    atom_min((volatile __global ulong*)visibility + pixel, ((ulong)d << 32) | (ulong)id);
+#elif DEPTH_PASS == 1
+    atomic_min(visibility + 2 * pixel + 1, d);
+#else
+    if (visibility[2 * pixel + 1] == d) atomic_min(visibility + 2 * pixel, id);
+#endif
+}
+
+/* Inclusive pixel range whose centres may fall in [lo, hi]. */
+inline int2 pixel_span(float lo, float hi, int size)
+{
+    return (int2)(max(0, (int)ceil(lo - 0.5f)), min(size - 1, (int)floor(hi - 0.5f)));
+}
+
+/* The billboard's screen rectangle (x0, x1, y0, y1); empty when it reaches behind the near
+ * plane (too close to draw). */
+inline int4 billboard_rect(__constant CrowdFrame* f, const CrowdBillboard* b)
+{
+    float2 lo = (float2)(INFINITY), hi = (float2)(-INFINITY);
+    for (int corner = 0; corner < 4; ++corner) {
+        const float3 p = b->base + ((corner & 1) ? f->half_width : -f->half_width) * b->qx +
+                         (float3)(0.0f, (corner & 2) ? b->v1 : b->v0, 0.0f);
+        const float3 s = crowd_project(f, p);
+        if (s.z <= f->near_plane) return (int4)(0, -1, 0, -1);
+        lo = min(lo, s.xy);
+        hi = max(hi, s.xy);
+    }
+    const int2 xs = pixel_span(lo.x, hi.x, f->width), ys = pixel_span(lo.y, hi.y, f->height);
+    return (int4)(xs, ys);
+}
+
+/* The ground's depth at a pixel's ray, infinite when it does not see the ground. */
+inline float ground_depth(__constant CrowdFrame* f, float3 o, float3 d)
+{
+    if (!f->ground || d.y >= 0.0f || o.y <= 0.0f) return INFINITY;
+    const float z = -o.y / d.y;
+    return z >= f->near_plane && z <= f->far_plane ? z : INFINITY;
+}
+
+#define CROWD_OUTPUTS \
+    __global float4 *out_color, __global float2 *out_depth, __global float4 *out_normal, __global int *out_instance
+#define CROWD_OUTPUT_ARGS out_color, out_depth, out_normal, out_instance
+
+inline void write_pixel(__constant CrowdFrame* f, int pixel, float3 d, int hit, float z, float3 albedo, float3 n,
+                        int character, CROWD_OUTPUTS)
+{
+    float4 color = (float4)(f->background[0], f->background[1], f->background[2], f->background[3]);
+    if (hit) {
+#if SHADING == 0
+        float3 lit = albedo;
+#else
+        float3 lit = albedo * (float3)(f->ambient[0], f->ambient[1], f->ambient[2]);
+        const float3 to_eye = -normalize(d);
+        const float3 nf = tv_facing(n, to_eye);
+        for (int l = 0; l < f->light_count; ++l)
+            lit += tv_light_term(albedo, nf, to_eye,
+                                 -(float3)(f->light_direction[l][0], f->light_direction[l][1], f->light_direction[l][2]),
+                                 (float3)(f->light_color[l][0], f->light_color[l][1], f->light_color[l][2]),
+                                 SHADING == 2);
+#endif
+        color = (float4)(lit, 1.0f);
+    }
+    out_color[pixel] = color;
+#if OUT_DEPTH
+    out_depth[pixel] = hit ? (float2)(z, tv_gl_depth(z, f->near_plane, f->far_plane)) : (float2)(f->far_plane, 1.0f);
+#endif
+#if OUT_NORMAL
+    out_normal[pixel] = hit ? (float4)(n, 0.0f) : (float4)(0.0f);
+#endif
+#if OUT_INSTANCE
+    out_instance[pixel] = character;
+#endif
+}
+
+inline float3 unpack_rgb8(uint c) { return (float3)(c & 255u, (c >> 8) & 255u, (c >> 16) & 255u) / 255.0f; }
+inline float3 unpack_normal8(uint n) { return normalize(unpack_rgb8(n) * 2.0f - 1.0f); }
+
+inline float3 crowd_tint(uint seed, uint id)
+{
+    const float h = (float)(crowd_variation(seed, id, CROWD_VARY_COLOR) & 0xffffu) / 65536.0f;
+    return 0.55f + 0.45f * cos(CROWD_TWO_PI * (h + (float3)(0.0f, 0.333333f, 0.666667f)));
+}
+
+/* SHADE 0: write fragments into the visibility buffer; SHADE 1: shade the pixels won. */
+__kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
+                               __global const int* list, __global const float2* stack_v, __global const uint2* atlas,
+                               __global uint* visibility, const int shade, CROWD_OUTPUTS)
+{
+    const int k = get_global_id(0);
+    if (k >= f->impostor_count) return;
+    const int id = list[k];
+    const CrowdCharacter ch = characters[id];
+    const CrowdBillboard b = crowd_billboard(f, stack_v, ch);
+    const int4 rect = billboard_rect(f, &b);
+    if (rect.x > rect.y || rect.z > rect.w) return; /* covers no pixel centre */
+    const float3 o = crowd_camera(f);
+#if TINT
+    const float3 tint = shade ? crowd_tint(f->seed, (uint)id) : (float3)(1.0f);
+#else
+    const float3 tint = (float3)(1.0f);
+#endif
+    const float2 cs = shade ? crowd_heading_cs(ch.pose) : (float2)(1.0f, 0.0f); /* for normals */
+    const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
+    for (int y = rect.z; y <= rect.w; ++y)
+        for (int x = rect.x; x <= rect.y; ++x) {
+            const int pixel = y * f->width + x;
+            if (shade && visibility[2 * pixel] != (uint)id) continue;
+            float z;
+            const int texel = crowd_billboard_texel(f, &b, &span, x, y, &z);
+            if (texel < 0) continue;
+            const uint2 a = atlas[texel];
+            if ((a.x >> 24) < 128u) continue; /* alpha test at 0.5 */
+            if (z < f->near_plane || z > f->far_plane) continue;
+            if (!shade) {
+                visibility_write(visibility, pixel, z, (uint)id);
+                continue;
+            }
+            const float3 d = crowd_pixel_ray(f, x, y);
+            if (!(ground_depth(f, o, d) < z)) {
+                write_pixel(f, pixel, d, 1, z, unpack_rgb8(a.x) * tint, crowd_to_world(cs, unpack_normal8(a.y)), id,
+                            CROWD_OUTPUT_ARGS);
+            }
+        }
+}
+
+/* Near geometry, the paper's per-frame display lists instanced, as a vertex pass and a
+ * triangle pass over a batch of the geometry list (entries first .. first + batch - 1):
+ * vertices posed in their character's frame, placed, and projected once each. */
+__kernel void crowd_geometry_vertices(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
+                                      __global const int* list, __global const float4* positions, const int first,
+                                      const int batch, __global float4* screen)
+{
+    /* One work-item per character and run of CROWD_VERTEX_RUN vertices: the character's
+     * placement is worked out once per run. */
+    const int runs = (f->vertices + CROWD_VERTEX_RUN - 1) / CROWD_VERTEX_RUN;
+    const int item = get_global_id(0);
+    if (item >= batch * runs) return;
+    const int local_g = item / runs, v0 = (item % runs) * CROWD_VERTEX_RUN;
+    const CrowdCharacter ch = characters[list[f->list_capacity - 1 - (first + local_g)]];
+    const float2 cs = crowd_heading_cs(ch.pose);
+    const float3 at = (float3)(ch.x, 0.0f, ch.z);
+    __global const float4* posed = positions + crowd_frame_of(f, ch.pose) * f->vertices;
+    const int v1 = min(v0 + CROWD_VERTEX_RUN, f->vertices);
+    for (int v = v0; v < v1; ++v)
+        screen[local_g * f->vertices + v] = (float4)(crowd_project(f, at + crowd_to_world(cs, posed[v].xyz)), 0.0f);
+}
+
+/* A projected triangle's barycentrics as linear forms in pixel centres, w0 = a0 px + b0 py + c0
+ * and w1 likewise, and its vertices' 1/z. */
+typedef struct {
+    float a0, b0, c0, a1, b1, c1;
+    float3 iz;
+} CrowdTriangleSetup;
+
+inline CrowdTriangleSetup crowd_triangle_setup(float3 s0, float3 s1, float3 s2, float inv_area)
+{
+    CrowdTriangleSetup t;
+    t.a0 = (s1.y - s2.y) * inv_area;
+    t.b0 = (s2.x - s1.x) * inv_area;
+    t.c0 = (s1.x * s2.y - s2.x * s1.y) * inv_area;
+    t.a1 = (s2.y - s0.y) * inv_area;
+    t.b1 = (s0.x - s2.x) * inv_area;
+    t.c1 = (s2.x * s0.y - s0.x * s2.y) * inv_area;
+    t.iz = (float3)(1.0f / s0.z, 1.0f / s1.z, 1.0f / s2.z);
+    return t;
+}
+
+#define CROWD_MESH_DECL                                                                                          \
+    __global const CrowdCharacter *characters, __global const int *list, __global const float4 *normals,         \
+        __global const uint *vertex_colors, __global const float2 *vertex_uvs, __global const int4 *texture_table, \
+        __global const uint *texels
+#define CROWD_MESH_ARGS characters, list, normals, vertex_colors, vertex_uvs, texture_table, texels
+
+/* Shades pixel (x, y) of geometry list entry g's triangle t at depth z, with screen-space
+ * barycentrics w0, w1 (perspective-corrected here). */
+inline void shade_geometry_fragment(__constant CrowdFrame* f, int g, int4 t, float w0, float w1, float z, float3 iz,
+                                    int x, int y, CROWD_MESH_DECL, CROWD_OUTPUTS)
+{
+    const int character = list[f->list_capacity - 1 - g];
+    const CrowdCharacter ch = characters[character];
+    const int base = crowd_frame_of(f, ch.pose) * f->vertices;
+    const float q0 = w0 * iz.x * z, q1 = w1 * iz.y * z, q2 = 1.0f - q0 - q1;
+    float3 albedo = q0 * unpack_rgb8(vertex_colors[t.x]) + q1 * unpack_rgb8(vertex_colors[t.y]) +
+                    q2 * unpack_rgb8(vertex_colors[t.z]);
+    if (t.w >= 0) { /* the triangle's texture, nearest texel, wrapping */
+        const int4 tex = texture_table[t.w];
+        const float2 uv = q0 * vertex_uvs[t.x] + q1 * vertex_uvs[t.y] + q2 * vertex_uvs[t.z];
+        const int i = (int)floor(uv.x * tex.y), j = (int)floor(uv.y * tex.z);
+        albedo *= unpack_rgb8(texels[tex.x + ((j % tex.z) + tex.z) % tex.z * tex.y + ((i % tex.y) + tex.y) % tex.y]);
+    }
+#if TINT
+    albedo *= crowd_tint(f->seed, (uint)character);
+#endif
+    const float3 nm = q0 * normals[base + t.x].xyz + q1 * normals[base + t.y].xyz + q2 * normals[base + t.z].xyz;
+    const float3 n = crowd_to_world(crowd_heading_cs(ch.pose), dot(nm, nm) > 0.0f ? normalize(nm) : (float3)(0.0f, 1.0f, 0.0f));
+    write_pixel(f, y * f->width + x, crowd_pixel_ray(f, x, y), 1, z, albedo, n, character, CROWD_OUTPUT_ARGS);
+}
+
+/* One work-item per (near character, triangle) of the batch: pixel centres inside the
+ * projected triangle (edge functions), depth from 1/z interpolated in screen space. A
+ * triangle's w names its texture in texture_table (offset, width, height), or is -1. In shade
+ * mode it shades the pixels it won (when the background pass cannot: see below). */
+__kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
+                             __global const float4* screen, const int first, const int batch,
+                             __global uint* visibility, const int shade, CROWD_OUTPUTS)
+{
+    const int item = get_global_id(0);
+    if (item >= batch * f->triangles) return;
+    const int local_g = item / f->triangles, tri = item % f->triangles;
+    const int4 t = triangles[tri];
+    const int vbase = local_g * f->vertices;
+    const float3 s0 = screen[vbase + t.x].xyz, s1 = screen[vbase + t.y].xyz, s2 = screen[vbase + t.z].xyz;
+    if (s0.z <= f->near_plane || s1.z <= f->near_plane || s2.z <= f->near_plane) return;
+    const int2 xs = pixel_span(min(s0.x, min(s1.x, s2.x)), max(s0.x, max(s1.x, s2.x)), f->width);
+    const int2 ys = pixel_span(min(s0.y, min(s1.y, s2.y)), max(s0.y, max(s1.y, s2.y)), f->height);
+    if (xs.x > xs.y || ys.x > ys.y) return;
+    const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
+    if (area == 0.0f) return;
+    const CrowdTriangleSetup e = crowd_triangle_setup(s0, s1, s2, 1.0f / area);
+    const int g = first + local_g;
+    const uint id = CROWD_GEOMETRY_BIT | (uint)(g * f->triangles + tri);
+    const float3 o = crowd_camera(f);
+    for (int y = ys.x; y <= ys.y; ++y)
+        for (int x = xs.x; x <= xs.y; ++x) {
+            const float px = x + 0.5f, py = y + 0.5f;
+            const float w0 = e.a0 * px + e.b0 * py + e.c0, w1 = e.a1 * px + e.b1 * py + e.c1;
+            const float w2 = 1.0f - w0 - w1;
+            if (w0 < 0.0f || w1 < 0.0f || w2 < 0.0f) continue;
+            const float z = 1.0f / (w0 * e.iz.x + w1 * e.iz.y + w2 * e.iz.z);
+            if (z < f->near_plane || z > f->far_plane) continue;
+            const int pixel = y * f->width + x;
+            if (!shade) {
+                visibility_write(visibility, pixel, z, id);
+                continue;
+            }
+            if (visibility[2 * pixel] != id || ground_depth(f, o, crowd_pixel_ray(f, x, y)) < z) continue;
+            shade_geometry_fragment(f, g, t, w0, w1, z, e.iz, x, y, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+        }
+}
+
+/* Every pixel as if no character stood there: ground or background. With shade_geometry
+ * (every near character's projected vertices are in `screen`), a pixel won by a near triangle
+ * is shaded here from its id instead, so no triangle is walked twice. */
+__kernel void crowd_background(__constant CrowdFrame* f, __global const uint* visibility, const int shade_geometry,
+                               CROWD_MESH_DECL, __global const int4* triangles, __global const float4* screen,
+                               CROWD_OUTPUTS)
+{
+    const int x = get_global_id(0), y = get_global_id(1);
+    if (x >= f->width || y >= f->height) return;
+    const int pixel = y * f->width + x;
+    const float3 o = crowd_camera(f), d = crowd_pixel_ray(f, x, y);
+    const float zg = ground_depth(f, o, d);
+    const uint id = visibility[2 * pixel];
+    if (shade_geometry && id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT)) {
+        const float z = as_float(visibility[2 * pixel + 1]);
+        if (!(zg < z)) {
+            const int item = (int)(id & ~CROWD_GEOMETRY_BIT);
+            const int g = item / f->triangles;
+            const int4 t = triangles[item % f->triangles];
+            const int vbase = g * f->vertices;
+            const float3 s0 = screen[vbase + t.x].xyz, s1 = screen[vbase + t.y].xyz, s2 = screen[vbase + t.z].xyz;
+            const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
+            const CrowdTriangleSetup e = crowd_triangle_setup(s0, s1, s2, 1.0f / area);
+            const float px = x + 0.5f, py = y + 0.5f;
+            shade_geometry_fragment(f, g, t, e.a0 * px + e.b0 * py + e.c0, e.a1 * px + e.b1 * py + e.c1, z, e.iz, x, y,
+                                    CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+            return;
+        }
+    }
+    write_pixel(f, pixel, d, zg < INFINITY, zg, (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]),
+                (float3)(0.0f, 1.0f, 0.0f), -1, CROWD_OUTPUT_ARGS);
+}
+
+/* For the tests: the view crowd_select_view picks for each model-space direction. */
+__kernel void crowd_view_probe(__constant CrowdFrame* f, __global const float4* directions, __global int2* views,
+                               const int count)
+{
+    const int i = get_global_id(0);
+    if (i < count) views[i] = crowd_select_view(f, normalize(directions[i].xyz));
+}
