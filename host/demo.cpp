@@ -1,8 +1,12 @@
 #include "host/demo.hpp"
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 
 #include "host/compute_renderer.hpp"
+#include "host/crowd_assets.hpp"
+#include "host/crowd_renderer.hpp"
 #include "host/errors.hpp"
 #include "host/scene_assets.hpp"
 
@@ -35,21 +39,53 @@ Scene demo_scene(int size) {
   return scene;
 }
 
-DemoReport run_demo(ClContext& cl, int size, const std::filesystem::path& output) {
-  if (size < 16 || size > 8192)
+Scene crowd_demo_scene(int width) {
+  // Kept equal to scenes/crowd.json (a test renders both).
+  Scene scene = parse_scene(R"({
+    "camera": {"position": [0, 7, 46], "target": [0, 0.5, 0], "fov_y": 50, "width": 1280, "height": 720, "far": 300},
+    "crowd": {"count": 16384, "area": {"min": [-64, -64], "max": [64, 40]}, "behavior": "walk", "seed": 1},
+    "render": {"background": [0.55, 0.65, 0.8, 1]}
+  })",
+                            "builtin:crowd");
+  if (width > 0) {
+    scene.camera.width = width;
+    scene.camera.height = std::max(1, int(std::lround(width * 9.0 / 16.0)));
+  }
+  return scene;
+}
+
+DemoReport run_demo(ClContext& cl, const std::string& which, int size, const std::filesystem::path& output) {
+  if (size != 0 && (size < 16 || size > 8192))
     throw InputError("--size " + std::to_string(size) + ": must be in [16, 8192]");
-  const Scene scene = demo_scene(size);
-  const auto start = std::chrono::steady_clock::now();
-  const TraceAssets assets = load_scene_assets(cl, scene);
+  using Clock = std::chrono::steady_clock;
+  auto ms_since = [](Clock::time_point start) {
+    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
+  };
   DemoReport report;
-  report.size = size;
   report.device = cl.info().name;
-  report.bake_ms =
-      std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  ComputeRenderer renderer(cl, scene, assets);
-  PassTimes times;
-  write_framebuffer(output, renderer.render(&times));
-  report.trace_ms = times.trace_ms;
+  const auto start = Clock::now();
+  Framebuffer frame;
+  if (which == "crowd") {
+    const Scene scene = crowd_demo_scene(size);
+    CrowdRenderer renderer(cl, scene, load_crowd_assets(*scene.crowd, scene.file.string()));
+    report.setup_ms = ms_since(start);
+    const auto render_start = Clock::now();
+    frame = renderer.render(0);
+    report.render_ms = ms_since(render_start);
+    report.what = "the built-in crowd: " + std::to_string(scene.crowd->count) + " walking figures";
+  } else {
+    const Scene scene = demo_scene(size == 0 ? 512 : size);
+    const TraceAssets assets = load_scene_assets(cl, scene);
+    report.setup_ms = ms_since(start);
+    ComputeRenderer renderer(cl, scene, assets);
+    PassTimes times;
+    frame = renderer.render(&times);
+    report.render_ms = times.trace_ms;
+    report.what = "the built-in interlocked tori, tree and aircraft as 3-view impostors";
+  }
+  write_framebuffer(output, frame);
+  report.width = frame.width;
+  report.height = frame.height;
   return report;
 }
 

@@ -67,12 +67,17 @@ int run(int argc, char** argv) {
 
   CLI::App* devices = app.add_subcommand("devices", "List OpenCL platforms and devices with their limits");
 
-  CLI::App* demo =
-      app.add_subcommand("demo", "Render the built-in default scene (3-view impostors) to a picture");
-  std::string demo_output = "triview-demo.png";
-  int demo_size = 512;
+  CLI::App* demo = app.add_subcommand(
+      "demo",
+      "Render a built-in default scene to a picture: the crowd, or 3-view impostors of the project's meshes");
+  std::string demo_output = "triview-demo.png", demo_scene_name = "crowd";
+  int demo_size = 0;
+  demo->add_option("--scene", demo_scene_name, "crowd (16,384 walking figures) or impostors")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"crowd", "impostors"}));
   demo->add_option("-o,--output", demo_output, "Output image (png, exr, tif, jpg)")->capture_default_str();
-  demo->add_option("--size", demo_size, "Picture size in pixels, 16 to 8192")->capture_default_str();
+  demo->add_option("--size", demo_size,
+                   "Picture width in pixels, 16 to 8192 (default: crowd 1280x720, impostors 512x512)");
 
   CLI::App* bake = app.add_subcommand(
       "bake", "Bake a mesh (.gltf .glb .obj .ply, or builtin:NAME) into a 3-view impostor");
@@ -289,12 +294,10 @@ int run(int argc, char** argv) {
   if (*info) return is_billboard_atlas(info_file) ? run_atlas_info(info_file) : run_info(info_file);
   ClContext cl(device_spec);
   if (*demo) {
-    const DemoReport report = run_demo(cl, demo_size, demo_output);
-    std::printf(
-        "wrote %s: the built-in interlocked tori, tree and aircraft as 3-view impostors, %dx%d; "
-        "bake %.0f ms (cached after the first run), trace %.1f ms on %s\n",
-        demo_output.c_str(), report.size, report.size, report.bake_ms, report.trace_ms,
-        report.device.c_str());
+    const DemoReport report = run_demo(cl, demo_scene_name, demo_size, demo_output);
+    std::printf("wrote %s: %s, %dx%d; setup %.0f ms, frame %.1f ms on %s\n", demo_output.c_str(),
+                report.what.c_str(), report.width, report.height, report.setup_ms, report.render_ms,
+                report.device.c_str());
     return kExitOk;
   }
   if (*render) {

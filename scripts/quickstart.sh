@@ -1,8 +1,8 @@
 #!/usr/bin/env bash
 # Sets up a Debian 12 machine for triview (installs only the missing packages), configures,
 # builds, then runs one job:
-#   demo   render the built-in default scene (triview-demo.png)     [default]
-#   crowd  render the built-in crowd, scenes/crowd.json (triview-crowd.png)
+#   demo       render the built-in crowd (triview-demo.png)      [default]
+#   impostors  render the built-in 3-view impostor scene (triview-impostors.png)
 #   test   run the whole test suite
 #   asan   build with AddressSanitizer + UndefinedBehaviorSanitizer and run the test suite
 # Run as root, or with sudo available, from anywhere.
@@ -45,9 +45,9 @@ case "$job" in
     build "$root/build"
     "$root/build/triview" demo -o triview-demo.png
     ;;
-  crowd)
+  impostors)
     build "$root/build"
-    "$root/build/triview" render "$root/scenes/crowd.json" -o triview-crowd.png --stats
+    "$root/build/triview" demo --scene impostors -o triview-impostors.png
     ;;
   test)
     build "$root/build"
@@ -58,7 +58,7 @@ case "$job" in
     ctest --test-dir "$root/build-asan" --output-on-failure -j"$(nproc)"
     ;;
   *)
-    echo "usage: $0 [demo|crowd|test|asan]" >&2
+    echo "usage: $0 [demo|impostors|test|asan]" >&2
     exit 2
     ;;
 esac

@@ -22,7 +22,8 @@ add_executable(triview_tests
   test_main.cpp)
 target_link_libraries(triview_tests PRIVATE triview_core triview_display GTest::gtest)
 target_compile_definitions(triview_tests PRIVATE TRIVIEW_EXE="$<TARGET_FILE:triview>"
-                                                 TRIVIEW_SHARED_MODELS="${PROJECT_SOURCE_DIR}/../shared/models")
+                                                 TRIVIEW_SHARED_MODELS="${PROJECT_SOURCE_DIR}/../shared/models"
+                                                 TRIVIEW_SCENES="${PROJECT_SOURCE_DIR}/scenes")
 add_dependencies(triview_tests triview)
 set(test_environment "")
 if(TRIVIEW_SANITIZE)

@@ -79,6 +79,24 @@ TEST(Cli, DemoWritesThePicture) {
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir), {}), 1);
 }
 
+TEST(Cli, DemoCrowdIsScenesCrowdJsonAndImpostorsIsTheOtherScene) {
+  const std::string dir = temp_dir("demo-crowd");
+  const Process demo = run_triview("demo --size 64 -o " + dir + "/demo.png");
+  ASSERT_EQ(demo.exit_code, 0) << demo.output;
+  EXPECT_TRUE(contains(demo.output, "the built-in crowd: 16384 walking figures, 64x36")) << demo.output;
+  const Process file = run_triview(std::string("render ") + TRIVIEW_SCENES +
+                                   "/crowd.json --width 64 --height 36 -o " + dir + "/file.png");
+  ASSERT_EQ(file.exit_code, 0) << file.output;
+  EXPECT_EQ(read_file(dir + "/demo.png"), read_file(dir + "/file.png"))
+      << "the built-in crowd and its file drifted";
+  const Process impostors = run_triview("demo --scene impostors --size 48 -o " + dir + "/impostors.png");
+  ASSERT_EQ(impostors.exit_code, 0) << impostors.output;
+  EXPECT_TRUE(contains(impostors.output, "3-view impostors, 48x48")) << impostors.output;
+  const Process bad = run_triview("demo --scene teapot -o " + dir + "/x.png");
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/x.png"));
+}
+
 TEST(Cli, DemoBadInputLeavesNoFile) {
   const std::string dir = temp_dir("demo-bad");
   Process p = run_triview("demo --size 5 -o " + dir + "/demo.png");
