@@ -105,6 +105,11 @@ struct View {
   float fov = 40;
 };
 
+// Printed in test names as the mesh and the eye, not as raw bytes.
+void PrintTo(const View& view, std::ostream* out) {
+  *out << view.mesh << " from (" << view.eye.x << ", " << view.eye.y << ", " << view.eye.z << ")";
+}
+
 class TraceOracle : public ::testing::TestWithParam<View> {};
 
 TEST_P(TraceOracle, HitsWhatADenseMarchHitsInEveryMode) {

@@ -215,6 +215,11 @@ struct TraceView {
   glm::vec3 eye;
 };
 
+// Printed in test names as the mesh and the eye, not as raw bytes.
+void PrintTo(const TraceView& view, std::ostream* out) {
+  *out << view.mesh << " from (" << view.eye.x << ", " << view.eye.y << ", " << view.eye.z << ")";
+}
+
 class TrueImpostorTrace : public ::testing::TestWithParam<TraceView> {};
 
 TEST_P(TrueImpostorTrace, FineStepsFindWhatADenseMarchFinds) {
