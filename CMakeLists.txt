@@ -124,6 +124,8 @@ add_library(triview_display STATIC
   display/presenter.cpp
   display/gl_render_command.cpp
   display/hud_text.cpp
+  display/raster_crowd.cpp
+  display/raster_crowd_command.cpp
   display/raster_frame.cpp
   display/raster_geometry.cpp
   display/raster_threeview.cpp

@@ -12,6 +12,7 @@
 #include <vector>
 
 #include "bake/procedural.hpp"
+#include "display/raster_crowd_command.hpp"
 #include "display/raster_geometry.hpp"
 #include "display/raster_threeview.hpp"
 #include "host/atomic_file.hpp"
@@ -74,6 +75,7 @@ void write_side_by_side(const std::filesystem::path& path, const std::vector<std
 
 int run_compare(ClContext& cl, const CompareCommand& command, std::ostream& out) {
   Scene scene = read_scene(command.scene);
+  if (scene.crowd) return run_crowd_compare(cl, scene, command, out);
   scene.effects.outputs.depth = scene.effects.outputs.normal = scene.effects.outputs.instance_id = true;
   // The ground truth first: a missing mesh is the user's to fix before any work is done.
   for (std::size_t o = 0; o < scene.objects.size(); ++o)

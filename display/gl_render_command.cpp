@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "display/presenter.hpp"
+#include "display/raster_crowd_command.hpp"
 #include "display/raster_threeview.hpp"
 #include "host/compute_renderer.hpp"
 #include "host/errors.hpp"
@@ -19,6 +20,7 @@ int run_render_gl(ClContext& cl, const RenderCommand& command, const GlRenderOpt
   Scene scene = read_scene(command.scene);
   if (command.width) scene.camera.width = *command.width;
   if (command.height) scene.camera.height = *command.height;
+  if (options.raster && scene.crowd) return run_crowd_render_raster(cl, scene, command, options);
   if (command.stats || !command.heat_map.empty()) {
     scene.effects.outputs.iterations = true;
     scene.effects.outputs.instance_id = true;

@@ -4,19 +4,10 @@
  * view chosen from its heading and the view direction, its animation frame, and the camera-
  * facing quad Qx = up x (camera - P), Qy = up. Needs crowd_shared.h and OpenCL C. */
 
-#define CROWD_TWO_PI 6.28318530717958647692f
+#include "crowd_view.h"
 
 inline float3 crowd_camera(__constant CrowdFrame* f) { return (float3)(f->position[0], f->position[1], f->position[2]); }
 inline float3 crowd_forward(__constant CrowdFrame* f) { return (float3)(f->forward[0], f->forward[1], f->forward[2]); }
-
-/* Heading h turns model +z towards world +x: world = (x c + z s, y, -x s + z c). */
-inline float2 crowd_heading_cs(tv_uint pose)
-{
-    const float angle = (float)CROWD_HEADING(pose) * (CROWD_TWO_PI / 65536.0f);
-    return (float2)(cos(angle), sin(angle));
-}
-inline float3 crowd_to_world(float2 cs, float3 m) { return (float3)(m.x * cs.x + m.z * cs.y, m.y, -m.x * cs.y + m.z * cs.x); }
-inline float3 crowd_to_model(float2 cs, float3 w) { return (float3)(w.x * cs.x - w.z * cs.y, w.y, w.x * cs.y + w.z * cs.x); }
 
 inline float3 crowd_view_direction(__constant CrowdFrame* f, int slice, int stack)
 {
@@ -25,21 +16,11 @@ inline float3 crowd_view_direction(__constant CrowdFrame* f, int slice, int stac
     return (float3)(cos(e) * sin(a), sin(e), cos(e) * cos(a));
 }
 
-/* The atlas view nearest (largest dot product) to the model-space direction `c` towards the
- * camera (any length). For any stack the nearest slice is the nearest azimuth; along that
- * slice the dot product is R cos(e - peak) with peak = atan2(c.y, |c.xz| cos(da)), so the best
- * stack is the one whose centre is nearest the peak. */
-/* The same from the direction's azimuth (from +z towards +x), its horizontal length and its
- * height. */
+/* The atlas view nearest the direction (see crowd_view_of), from its azimuth, horizontal
+ * length and height. */
 inline int2 crowd_select_view_azimuth(__constant CrowdFrame* f, float a, float horizontal, float height)
 {
-    const float slice_angle = CROWD_TWO_PI / (float)f->slices;
-    int slice = (int)floor(a / slice_angle + 0.5f);
-    const float da = a - (float)slice * slice_angle;
-    slice = ((slice % f->slices) + f->slices) % f->slices;
-    const float peak = atan2(height, horizontal * cos(da));
-    const int stack = clamp((int)floor((peak - f->elevation_min) / f->elevation_step), 0, f->stacks - 1);
-    return (int2)(slice, stack);
+    return crowd_view_of(f->slices, f->stacks, f->elevation_min, f->elevation_step, a, horizontal, height);
 }
 
 inline int2 crowd_select_view(__constant CrowdFrame* f, float3 c)
@@ -47,13 +28,10 @@ inline int2 crowd_select_view(__constant CrowdFrame* f, float3 c)
     return crowd_select_view_azimuth(f, atan2(c.x, c.z), sqrt(c.x * c.x + c.z * c.z), c.y);
 }
 
-/* The heading as an angle: turning by it adds it to every azimuth. */
-inline float crowd_heading_angle(tv_uint pose) { return (float)CROWD_HEADING(pose) * (CROWD_TWO_PI / 65536.0f); }
-
 inline int crowd_frame_of(__constant CrowdFrame* f, tv_uint pose)
 {
 #if ANIMATED
-    return (int)((CROWD_PHASE(pose) * (tv_uint)f->frames) >> 16);
+    return crowd_frame_index(CROWD_PHASE(pose), f->frames);
 #else
     return 0;
 #endif

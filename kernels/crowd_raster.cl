@@ -124,12 +124,6 @@ inline void write_pixel(__constant CrowdFrame* f, int pixel, float3 d, int hit, 
 inline float3 unpack_rgb8(uint c) { return (float3)(c & 255u, (c >> 8) & 255u, (c >> 16) & 255u) / 255.0f; }
 inline float3 unpack_normal8(uint n) { return normalize(unpack_rgb8(n) * 2.0f - 1.0f); }
 
-inline float3 crowd_tint(uint seed, uint id)
-{
-    const float h = (float)(crowd_variation(seed, id, CROWD_VARY_COLOR) & 0xffffu) / 65536.0f;
-    return 0.55f + 0.45f * cos(CROWD_TWO_PI * (h + (float3)(0.0f, 0.333333f, 0.666667f)));
-}
-
 /* SHADE 0: write fragments into the visibility buffer; SHADE 1: shade the pixels won. */
 __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
                                __global const int* list, __global const float2* stack_v, __global const uint2* atlas,

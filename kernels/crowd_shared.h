@@ -30,11 +30,7 @@ typedef std::uint32_t tv_uint;
 #define CROWD_GEOMETRY_BIT 0x80000000u
 #define CROWD_NO_HIT 0xffffffffu
 
-/* Pose word: heading in the high 16 bits (units of 2 pi / 65536, turning +z towards +x), the
- * animation phase in the low 16 (units of one cycle / 65536). */
-#define CROWD_HEADING(pose) ((pose) >> 16)
-#define CROWD_PHASE(pose) ((pose)&0xffffu)
-#define CROWD_POSE(heading, phase) ((((tv_uint)(heading)&0xffffu) << 16) | ((tv_uint)(phase)&0xffffu))
+#include "crowd_character.h" /* the pose word and the per-character variation */
 
 /* One character: 12 bytes. Everything else about it (speed, spin rate, colour) follows from
  * its id and the crowd's seed through crowd_variation, so it costs no memory. */
@@ -109,26 +105,6 @@ typedef struct {
     tv_float ambient[3];
     tv_float background[4];
 } CrowdFrame;
-
-/* ---- per-character variation: a hash of (seed, id, what), the same on host and device ---- */
-static inline tv_uint crowd_mix(tv_uint x)
-{
-    x ^= x >> 16;
-    x *= 0x85ebca6bu;
-    x ^= x >> 13;
-    x *= 0xc2b2ae35u;
-    x ^= x >> 16;
-    return x;
-}
-static inline tv_uint crowd_variation(tv_uint seed, tv_uint id, tv_uint what)
-{
-    return crowd_mix(crowd_mix(id + 0x9e3779b9u * (what + 1u)) ^ seed);
-}
-#define CROWD_VARY_SPIN 0u
-#define CROWD_VARY_RATE 1u
-#define CROWD_VARY_SPEED 2u
-#define CROWD_VARY_COLOR 3u
-#define CROWD_VARY_PLACE 4u
 
 /* Spin: heading units per frame, +-(96 .. 351). Rate and speed: factors in 1/256, 192 .. 319. */
 static inline tv_int crowd_spin_step(tv_uint seed, tv_uint id)

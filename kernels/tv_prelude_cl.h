@@ -5,14 +5,19 @@
 typedef float2 vec2;
 typedef float3 vec3;
 typedef float4 vec4;
+typedef int2 ivec2;
 typedef int3 ivec3;
 #define TV_INLINE inline
 #define TV_VEC2(a, b) ((float2)((a), (b)))
 #define TV_VEC3(a, b, c) ((float3)((a), (b), (c)))
 #define TV_VEC4(a, b, c, d) ((float4)((a), (b), (c), (d)))
+#define TV_IVEC2(a, b) ((int2)((a), (b)))
 #define TV_IVEC3(a, b, c) ((int3)((a), (b), (c)))
 #define TV_ABS(x) fabs(x)
 #define TV_FLOAT(x) ((float)(x))
+#define TV_INT(x) ((int)(x))
+#define TV_UINT(x) ((uint)(x))
+#define TV_ATAN2(y, x) atan2((y), (x))
 #define TV_FLOOR_INT(x) ((int)floor(x))
 #define TV_STRUCT_BEGIN(name) typedef struct {
 #define TV_STRUCT_END(name) } name;

@@ -6,9 +6,13 @@
 #define TV_VEC2(a, b) vec2((a), (b))
 #define TV_VEC3(a, b, c) vec3((a), (b), (c))
 #define TV_VEC4(a, b, c, d) vec4((a), (b), (c), (d))
+#define TV_IVEC2(a, b) ivec2((a), (b))
 #define TV_IVEC3(a, b, c) ivec3((a), (b), (c))
 #define TV_ABS(x) abs(x)
 #define TV_FLOAT(x) float(x)
+#define TV_INT(x) int(x)
+#define TV_UINT(x) uint(x)
+#define TV_ATAN2(y, x) atan((y), (x))
 #define TV_FLOOR_INT(x) int(floor(x))
 #define TV_STRUCT_BEGIN(name) struct name {
 #define TV_STRUCT_END(name) };

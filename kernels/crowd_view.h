@@ -1,0 +1,50 @@
+#ifndef TRIVIEW_CROWD_VIEW_H
+#define TRIVIEW_CROWD_VIEW_H
+/* What a character looks like from the camera, written once for the compute path (OpenCL C)
+ * and the raster path (GLSL) in the language of tv_prelude_cl.h: its heading, the atlas view
+ * (slice, stack) nearest the view direction, its animation frame and its tint. Needs
+ * crowd_character.h. */
+
+#define CROWD_TWO_PI 6.28318530717958647692f
+
+/* The heading as an angle: turning by it adds it to every azimuth. */
+TV_INLINE float crowd_heading_angle(tv_uint pose) { return TV_FLOAT(CROWD_HEADING(pose)) * (CROWD_TWO_PI / 65536.0f); }
+
+/* Heading h turns model +z towards world +x: world = (x c + z s, y, -x s + z c). */
+TV_INLINE vec2 crowd_heading_cs(tv_uint pose)
+{
+    const float angle = crowd_heading_angle(pose);
+    return TV_VEC2(cos(angle), sin(angle));
+}
+TV_INLINE vec3 crowd_to_world(vec2 cs, vec3 m) { return TV_VEC3(m.x * cs.x + m.z * cs.y, m.y, -m.x * cs.y + m.z * cs.x); }
+TV_INLINE vec3 crowd_to_model(vec2 cs, vec3 w) { return TV_VEC3(w.x * cs.x - w.z * cs.y, w.y, w.x * cs.y + w.z * cs.x); }
+
+/* The atlas view nearest (largest dot product) to the direction towards the camera, given by
+ * its azimuth a (from +z towards +x, in the character's frame), its horizontal length and its
+ * height. For any stack the nearest slice is the nearest azimuth; along that slice the dot
+ * product is R cos(e - peak) with peak = atan2(height, horizontal cos(da)), so the best stack
+ * is the one whose centre is nearest the peak. Stack j is centred at elevation_min +
+ * (j + 0.5) elevation_step. */
+TV_INLINE ivec2 crowd_view_of(int slices, int stacks, float elevation_min, float elevation_step, float a,
+                              float horizontal, float height)
+{
+    const float slice_angle = CROWD_TWO_PI / TV_FLOAT(slices);
+    int slice = TV_FLOOR_INT(a / slice_angle + 0.5f);
+    const float da = a - TV_FLOAT(slice) * slice_angle;
+    /* Wrapped into [0, slices) by a floored quotient: GLSL leaves % of negatives undefined. */
+    slice -= slices * TV_FLOOR_INT(TV_FLOAT(slice) / TV_FLOAT(slices));
+    const float peak = TV_ATAN2(height, horizontal * cos(da));
+    const int stack = clamp(TV_FLOOR_INT((peak - elevation_min) / elevation_step), 0, stacks - 1);
+    return TV_IVEC2(slice, stack);
+}
+
+/* The atlas frame of an animation phase (units of one cycle / 65536). */
+TV_INLINE int crowd_frame_index(tv_uint phase, int frames) { return TV_INT((phase * TV_UINT(frames)) >> 16); }
+
+/* The per-character colour: a hue from the character's id and the crowd's seed. */
+TV_INLINE vec3 crowd_tint(tv_uint seed, tv_uint id)
+{
+    const float h = TV_FLOAT(crowd_variation(seed, id, CROWD_VARY_COLOR) & 0xffffu) / 65536.0f;
+    return 0.55f + 0.45f * cos(CROWD_TWO_PI * (h + TV_VEC3(0.0f, 0.333333f, 0.666667f)));
+}
+#endif

@@ -1,0 +1,51 @@
+/* Crowd pass 5 on the raster path: one instance per entry of the impostor list, a camera-
+ * facing quad (Qx = up x (camera - P), Qy = up) as a four-vertex strip, its atlas cell chosen
+ * by crowd_view_of from the heading and the view direction, as the compute path chooses it. */
+#include "tv_prelude_glsl.h"
+#include "raster_frame.glsl"
+#include "raster_crowd.glsl"
+
+layout(std430, binding = 5) readonly buffer CrowdStackRows { vec2 stack_v[]; }; /* bottom, top per stack */
+
+out vec3 world_position;
+out vec2 quad_uv; /* across from -Qx, down from the top row */
+flat out ivec2 cell_origin;
+flat out int character;
+flat out vec2 heading_cs;
+
+void main()
+{
+    character = list_data[gl_InstanceID];
+    vec2 xz = character_xz(character);
+    uint pose = character_pose(character);
+    vec3 base = vec3(xz.x, 0.0f, xz.y);
+    vec3 to_camera = camera_position - vec3(xz.x, crowd_center_y, xz.y);
+    vec2 level = to_camera.xz;
+    float horizontal = length(level);
+    /* In the character's frame the camera's azimuth is the world's less the heading. */
+    ivec2 view = crowd_view_of(crowd_slices, crowd_stacks, crowd_elevation_min, crowd_elevation_step,
+                               TV_ATAN2(level.x, level.y) - crowd_heading_angle(pose), horizontal, to_camera.y);
+    heading_cs = crowd_heading_cs(pose);
+    vec3 qx;
+    if (horizontal > 1e-6f) {
+        vec2 n = level / horizontal;
+        qx = vec3(n.y, 0.0f, -n.x); /* up x n */
+    } else {                        /* straight above: face along the heading */
+        qx = crowd_to_world(heading_cs, vec3(1.0f, 0.0f, 0.0f));
+    }
+    vec2 rows = stack_v[view.y];
+    cell_origin = ivec2(view.x * crowd_cell, (character_frame(pose) * crowd_stacks + view.y) * crowd_cell);
+    /* The compute path draws no billboard that reaches to or behind the near plane. */
+    bool too_near = false;
+    for (int c = 0; c < 4; ++c) {
+        vec3 p = base + ((c & 1) != 0 ? crowd_half_width : -crowd_half_width) * qx +
+                 vec3(0.0f, (c & 2) != 0 ? rows.y : rows.x, 0.0f);
+        too_near = too_near || dot(p - camera_position, camera_forward) <= near_plane;
+    }
+    int corner = gl_VertexID;
+    world_position = base + ((corner & 1) != 0 ? crowd_half_width : -crowd_half_width) * qx +
+                     vec3(0.0f, (corner & 2) != 0 ? rows.y : rows.x, 0.0f);
+    quad_uv = vec2((corner & 1) != 0 ? 1.0f : 0.0f, (corner & 2) != 0 ? 0.0f : 1.0f);
+    /* Outside the clip volume on every side at once: the quad is dropped. */
+    gl_Position = too_near ? vec4(2.0f, 2.0f, 2.0f, 1.0f) : view_projection * vec4(world_position, 1.0f);
+}
