@@ -5,8 +5,11 @@
 #include <cmath>
 #include <cstdio>
 #include <glm/gtc/constants.hpp>
+#include <memory>
 
 #include "bench/bench_stats.hpp"
+#include "display/gl_context.hpp"
+#include "display/raster_crowd.hpp"
 #include "host/crowd_renderer.hpp"
 #include "host/errors.hpp"
 
@@ -59,13 +62,33 @@ Camera crowd_bench_camera(const Scene& scene, int k, int n) {
   return camera;
 }
 
-RasterCrowdFrame raster_crowd_frame() { return {}; }
+RasterCrowdFrame raster_crowd_frame(ClContext& cl, const CrowdAssets& assets) {
+  struct State {
+    GlContext context;
+    long long count = -1;
+    std::unique_ptr<CrowdRenderer> passes;
+    std::unique_ptr<RasterCrowd> renderer;
+  };
+  auto state = std::make_shared<State>();
+  return [state, &cl, &assets](const Scene& scene, int frame) {
+    state->context.make_current();
+    if (!state->renderer || state->count != scene.crowd->count) {
+      state->renderer.reset();
+      state->passes = std::make_unique<CrowdRenderer>(cl, scene, assets);
+      state->renderer = std::make_unique<RasterCrowd>(*state->passes, scene);
+      state->count = scene.crowd->count;
+    }
+    state->renderer->set_camera(scene.camera);
+    const auto start = std::chrono::steady_clock::now();
+    state->renderer->render(frame);
+    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+  };
+}
 
 int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostream& out) {
   if (options.frames < 1) throw InputError("--frames: must be at least 1");
   for (long long count : options.counts)
     if (count < 0) throw InputError("--counts: must not be negative, got " + std::to_string(count));
-  const RasterCrowdFrame raster = raster_crowd_frame();
   CsvTable csv({"count", "path", "width", "height", "frames", "min_fps", "median_fps", "max_fps", "median_ms",
                 "impostors", "geometry", "bytes_per_character"});
   char line[256];
@@ -76,40 +99,68 @@ int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostrea
   // One atlas for every N: it depends on the model only.
   const Scene first = crowd_bench_scene(options.counts.empty() ? 0 : options.counts.front(), options);
   const CrowdAssets assets = load_crowd_assets(*first.crowd, "bench-crowd");
+  RasterCrowdFrame raster;
+  std::string no_raster;
+  try {
+    raster = raster_crowd_frame(cl, assets);
+  } catch (const RuntimeError& error) {
+    no_raster = error.what();
+  }
   for (long long count : options.counts) {
     const Scene scene = crowd_bench_scene(count, options);
-    CrowdRenderer renderer(cl, scene, assets);
-    std::vector<double> ms;
-    CrowdCounts counts;
-    for (int k = 0; k <= options.frames; ++k) {
-      renderer.set_camera(crowd_bench_camera(scene, k, options.frames));
-      const auto start = std::chrono::steady_clock::now();
-      renderer.render(k);
-      const double elapsed =
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-      if (k > 0) ms.push_back(elapsed);  // frame 0 is the warm-up (kernel builds)
-      if (k == options.frames / 2) counts = renderer.select();
-    }
-    std::ranges::sort(ms);
-    const double median =
-        ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
-    const double target = target_fps(count);
-    const std::string verdict =
-        target == 0 ? "" : (1000 / median >= target ? "met (" : "missed (") + format_fps(target) + " fps)";
-    std::snprintf(line, sizeof line, "%11lld  compute %9.2f %11.2f %9.2f %10.1f %10u %9u  %s\n", count,
-                  1000 / ms.back(), 1000 / median, 1000 / ms.front(), median, counts.impostors,
-                  counts.geometry, verdict.c_str());
-    out << line;
-    csv.add_row({std::to_string(count), "compute", std::to_string(options.width),
-                 std::to_string(options.height), std::to_string(options.frames), format_fps(1000 / ms.back()),
-                 format_fps(1000 / median), format_fps(1000 / ms.front()), format_ms(median),
-                 std::to_string(counts.impostors), std::to_string(counts.geometry),
-                 format_fps(renderer.bytes_per_character())});
-    if (!raster) {
-      std::snprintf(line, sizeof line, "%11lld  raster   (the GL raster path is not part of this build)\n",
-                    count);
+    double bytes_per_character = 0;
+    // Frame 0 is the warm-up (kernel and shader builds); then `frames` timed frames.
+    auto row = [&](const char* path, const std::function<double(int)>& render_ms, CrowdCounts counts) {
+      std::vector<double> ms;
+      for (int k = 0; k <= options.frames; ++k) {
+        const double elapsed = render_ms(k);
+        if (k > 0) ms.push_back(elapsed);
+      }
+      std::ranges::sort(ms);
+      const double median =
+          ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
+      const double target = std::string(path) == "compute" ? target_fps(count) : 0;
+      const std::string verdict =
+          target == 0 ? "" : (1000 / median >= target ? "met (" : "missed (") + format_fps(target) + " fps)";
+      std::snprintf(line, sizeof line, "%11lld  %-7s %9.2f %11.2f %9.2f %10.1f %10u %9u  %s\n", count, path,
+                    1000 / ms.back(), 1000 / median, 1000 / ms.front(), median, counts.impostors,
+                    counts.geometry, verdict.c_str());
       out << line;
+      csv.add_row({std::to_string(count), path, std::to_string(options.width), std::to_string(options.height),
+                   std::to_string(options.frames), format_fps(1000 / ms.back()), format_fps(1000 / median),
+                   format_fps(1000 / ms.front()), format_ms(median), std::to_string(counts.impostors),
+                   std::to_string(counts.geometry), format_fps(bytes_per_character)});
+    };
+    CrowdCounts counts;
+    {
+      CrowdRenderer renderer(cl, scene, assets);
+      // The counts of the middle of the path, the same passes on both paths.
+      renderer.set_camera(crowd_bench_camera(scene, options.frames / 2, options.frames));
+      counts = renderer.select();
+      bytes_per_character = renderer.bytes_per_character();
+      row(
+          "compute",
+          [&](int k) {
+            renderer.set_camera(crowd_bench_camera(scene, k, options.frames));
+            const auto start = std::chrono::steady_clock::now();
+            renderer.render(k);
+            return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
+                .count();
+          },
+          counts);
     }
+    if (!raster) {
+      out << "           " << count << "  raster   (no GL context: " << no_raster << ")\n";
+      continue;
+    }
+    row(
+        "raster",
+        [&](int k) {
+          Scene at = scene;
+          at.camera = crowd_bench_camera(scene, k, options.frames);
+          return raster(at, k);
+        },
+        counts);
   }
   if (!options.csv.empty()) csv.write(options.csv);
   return kExitOk;

@@ -1,7 +1,7 @@
 #pragma once
 // `triview bench crowd`: the crowd paper's figure 5. N spinning characters at 1280x1024
-// along a fixed camera path, min / median / max fps per N, on the compute path; the raster
-// path's column is filled by the GL display layer where it is built (see raster_crowd_frame).
+// along a fixed camera path, min / median / max fps per N, on the compute path and on the
+// raster path (the same passes 1-4 on OpenCL, passes 5-6 drawn by GL) side by side.
 #include <filesystem>
 #include <functional>
 #include <ostream>
@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "host/cl_context.hpp"
+#include "host/crowd_assets.hpp"
 #include "host/scene.hpp"
 
 namespace triview::bench {
@@ -25,9 +26,12 @@ struct CrowdBenchOptions {
 Scene crowd_bench_scene(long long count, const CrowdBenchOptions& options);
 Camera crowd_bench_camera(const Scene& scene, int k, int n);
 
-// The raster path's renderer of one bench frame (ms), when this build has one; empty here.
+// The raster path's renderer of one bench frame: renders frame `frame` of `scene` (its crowd
+// and camera) and returns the milliseconds it took, the read-back of the image included as on
+// the compute path. One GL context for all calls; the renderer is rebuilt when the crowd's
+// size changes. RuntimeError when no GL context opens.
 using RasterCrowdFrame = std::function<double(const Scene& scene, int frame)>;
-RasterCrowdFrame raster_crowd_frame();
+RasterCrowdFrame raster_crowd_frame(ClContext& cl, const CrowdAssets& assets);
 
 int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostream& out);
 

@@ -7,6 +7,7 @@ add_executable(triview_tests
   test_cli.cpp
   test_crowd.cpp
   test_crowd_cli.cpp
+  test_crowd_raster.cpp
   test_batch.cpp
   test_edt.cpp
   test_edt_threads.cpp

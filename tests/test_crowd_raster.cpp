@@ -1,0 +1,234 @@
+// The crowd on the raster path against the compute path: the same pass buffers drawn by GL
+// (instanced billboards, instanced posed meshes) and by the OpenCL rasterizer agree in
+// silhouette, depth, ids and colour, on both tiers, over animation frames and with the
+// shared CesiumMan; the command line's crowd raster render and compare, and bad input.
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <filesystem>
+
+#include "display/gl_context.hpp"
+#include "display/raster_crowd.hpp"
+#include "host/crowd_renderer.hpp"
+#include "host/frame_compare.hpp"
+#include "host/scene.hpp"
+#include "tests/test_support.hpp"
+
+namespace triview::test {
+namespace {
+
+GlContext& gl_context() {
+  static GlContext context;
+  context.make_current();
+  return context;
+}
+
+const char* kSmallAtlas = R"("atlas": {"slices": 8, "stacks": 4, "frames": 4, "cell": 16})";
+
+Scene crowd_scene(const std::string& crowd, const std::string& camera = R"({"position": [0, 5, 24],
+    "target": [0, 0.5, 0], "width": 160, "height": 120, "far": 120})") {
+  return parse_scene(R"({"camera": )" + camera +
+                         R"(, "effects": {"outputs": ["depth", "normal", "instance_id"]}, "crowd": {)" +
+                         crowd + "}}",
+                     "crowd.json");
+}
+
+void expect_finite(const Framebuffer& fb) {
+  for (const glm::vec4& c : fb.color)
+    ASSERT_TRUE(std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b) && std::isfinite(c.a));
+  for (float d : fb.depth) ASSERT_TRUE(std::isfinite(d));
+  for (float d : fb.gl_depth) ASSERT_TRUE(std::isfinite(d));
+  for (const glm::vec3& n : fb.normal)
+    ASSERT_TRUE(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z));
+}
+
+struct Agreement {
+  FrameComparison comparison;
+  double same_id_fraction = 0;  // of the pixels either path covers
+  CrowdCounts counts;
+};
+
+// Renders `frames` of the scene on both paths; the worst frame's figures.
+Agreement agreement(const Scene& scene, std::vector<int> frames = {0}) {
+  gl_context();
+  const CrowdAssets assets = load_crowd_assets(*scene.crowd, "crowd.json");
+  CrowdRenderer compute(context(), scene, assets);
+  CrowdRenderer passes(context(), scene, assets);
+  RasterCrowd raster(passes, scene);
+  Agreement worst;
+  worst.same_id_fraction = 1;
+  for (int frame : frames) {
+    const Framebuffer a = compute.render(frame), b = raster.render(frame);
+    expect_finite(a);
+    expect_finite(b);
+    EXPECT_EQ(a.width, b.width);
+    EXPECT_EQ(b.instance_id.size(), a.instance_id.size());
+    std::size_t either = 0, same = 0;
+    for (std::size_t i = 0; i < a.instance_id.size(); ++i)
+      if (a.instance_id[i] >= 0 || b.instance_id[i] >= 0) {
+        ++either;
+        same += a.instance_id[i] == b.instance_id[i];
+      }
+    const FrameComparison c = compare_frames(a, b);
+    if (c.silhouette_mismatch_percent >= worst.comparison.silhouette_mismatch_percent) worst.comparison = c;
+    if (either) worst.same_id_fraction = std::min(worst.same_id_fraction, double(same) / double(either));
+    worst.counts = raster.last_counts();
+    EXPECT_EQ(worst.counts.impostors, compute.select().impostors);
+  }
+  return worst;
+}
+
+void expect_agreement(const Agreement& g, bool want_geometry) {
+  EXPECT_GT(g.counts.impostors, 0u);
+  if (want_geometry) {
+    EXPECT_GT(g.counts.geometry, 0u);
+  }
+  EXPECT_GT(g.comparison.both, 500u) << "too few character pixels to compare";
+  EXPECT_LE(g.comparison.silhouette_mismatch_percent, 1.0);
+  EXPECT_GT(g.same_id_fraction, 0.97);
+  EXPECT_LT(g.comparison.depth_rmse, 0.1);
+  EXPECT_GT(g.comparison.color_psnr, 30.0);
+}
+
+TEST(CrowdRaster, WalkerBothTiersAgreeWithComputeOverAnimationFrames) {
+  const Scene scene = crowd_scene(std::string(R"("count": 600, "area": {"min": [-12, -30], "max": [12, 12]},
+      "lod": {"threshold": 0.85}, )") +
+                                  kSmallAtlas);
+  expect_agreement(agreement(scene, {0, 5, 13}), true);
+}
+
+TEST(CrowdRaster, WalkersWalkingUntintedOneTier) {
+  const Scene scene = crowd_scene(std::string(R"("count": 500, "behavior": "walk", "color": false,
+      "area": {"min": [-12, -30], "max": [12, 12]}, "lod": {"tiers": 1}, )") +
+                                  kSmallAtlas);
+  const Agreement g = agreement(scene, {0, 9});
+  EXPECT_EQ(g.counts.geometry, 0u);
+  expect_agreement(g, false);
+}
+
+TEST(CrowdRaster, NearGeometryOnlyAgrees) {
+  // Every visible character above the threshold 0: the whole picture is posed meshes.
+  const Scene scene = crowd_scene(std::string(R"("count": 40, "area": {"min": [-4, -6], "max": [4, 4]},
+      "lod": {"threshold": 0.0}, )") + kSmallAtlas,
+                                  R"({"position": [0, 3, 10], "target": [0, 0.8, 0], "width": 160,
+      "height": 120, "far": 60})");
+  const Agreement g = agreement(scene, {0, 3});
+  EXPECT_GT(g.counts.geometry, 0u);
+  EXPECT_GT(g.comparison.both, 500u);
+  EXPECT_LE(g.comparison.silhouette_mismatch_percent, 1.0);
+  EXPECT_GT(g.same_id_fraction, 0.97);
+  EXPECT_GT(g.comparison.color_psnr, 30.0);
+}
+
+TEST(CrowdRaster, CameraAmongTheCrowdDropsBillboardsAtTheNearPlane) {
+  // Characters beside and behind the camera reach through the near plane: both paths leave
+  // them out (the compute path's rule), none is drawn clipped.
+  const Scene scene = crowd_scene(std::string(R"("count": 800, "area": {"min": [-10, -10], "max": [10, 10]},
+      "lod": {"tiers": 1}, )") + kSmallAtlas,
+                                  R"({"position": [0, 1.2, 0], "target": [0, 1.0, -10], "width": 160,
+      "height": 120, "near": 0.3, "far": 60})");
+  expect_agreement(agreement(scene), false);
+}
+
+TEST(CrowdRaster, EmptyCrowdIsTheSameGround) {
+  const Scene scene = crowd_scene(R"("count": 0)");
+  gl_context();
+  const CrowdAssets assets = load_crowd_assets(*scene.crowd, "crowd.json");
+  CrowdRenderer compute(context(), scene, assets), passes(context(), scene, assets);
+  RasterCrowd raster(passes, scene);
+  const Framebuffer a = compute.render(0), b = raster.render(0);
+  expect_finite(b);
+  const FrameComparison c = compare_frames(a, b);
+  EXPECT_EQ(c.covered_a, 0u);
+  EXPECT_EQ(c.covered_b, 0u);
+  // The ground and the sky, pixel for pixel to rounding.
+  double worst = 0;
+  for (std::size_t i = 0; i < a.color.size(); ++i)
+    for (int k = 0; k < 3; ++k) worst = std::max(worst, double(std::abs(a.color[i][k] - b.color[i][k])));
+  EXPECT_LT(worst, 1e-3);
+}
+
+TEST(CrowdRaster, CesiumManAgreesWithCompute) {
+  const std::string model = std::string(TRIVIEW_SHARED_MODELS) + "/CesiumMan.gltf";
+  if (!std::filesystem::exists(model)) GTEST_SKIP() << model << " is not there";
+  const Scene scene = crowd_scene(
+      R"("count": 300, "model": ")" + model +
+      R"(", "area": {"min": [-10, -24], "max": [10, 10]}, "lod": {"threshold": 0.85}, )" + kSmallAtlas);
+  expect_agreement(agreement(scene, {0, 7}), true);
+}
+
+// ---- the command line ---------------------------------------------------------------------
+
+std::string write_scene(const std::string& dir, const std::string& crowd) {
+  const std::string path = dir + "/crowd.json";
+  write_file(
+      path,
+      R"({"camera": {"position": [0, 4, 20], "target": [0, 0.5, 0], "width": 96, "height": 72, "far": 100},
+    "crowd": {"count": 300, "area": {"min": [-10, -20], "max": [10, 5]}, "atlas": {"slices": 8, "stacks": 4, "frames": 4, "cell": 16})" +
+          crowd + "}}");
+  return path;
+}
+
+TEST(CrowdRasterCli, RenderStatsAndBatch) {
+  const std::string dir = temp_dir("crowd-raster-cli");
+  const std::string scene = write_scene(dir, "");
+  const Process p = run_triview("render " + scene + " --path raster --stats --repeat 2 -o " + dir + "/r.png");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_TRUE(contains(p.output, "on the raster path")) << p.output;
+  EXPECT_TRUE(contains(p.output, "5-6 GL draw")) << p.output;
+  EXPECT_TRUE(std::filesystem::exists(dir + "/r.png"));
+  const Process batch =
+      run_triview("render " + scene + " --path raster --frames 0-2 -o " + dir + "/f_%04d.png");
+  ASSERT_EQ(batch.exit_code, 0) << batch.output;
+  for (const char* f : {"/f_0000.png", "/f_0001.png", "/f_0002.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir + f));
+  // The same frames again: the raster path is deterministic too.
+  const Process again =
+      run_triview("render " + scene + " --path raster --frames 1-1 --overwrite -o " + dir + "/g_%04d.png");
+  ASSERT_EQ(again.exit_code, 0) << again.output;
+  EXPECT_EQ(read_file(dir + "/g_0001.png"), read_file(dir + "/f_0001.png"));
+}
+
+TEST(CrowdRasterCli, CompareReportsTheCrowdPair) {
+  const std::string dir = temp_dir("crowd-compare-cli");
+  const std::string scene = write_scene(dir, "");
+  const Process p = run_triview("compare " + scene + " --repeat 1 -o " + dir + "/out");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_TRUE(contains(p.output, "compute vs raster crowd")) << p.output;
+  EXPECT_TRUE(contains(p.output, "geometry pairs              skipped")) << p.output;
+  for (const char* f : {"/out/compute.png", "/out/raster.png", "/out/diff_compute_raster.png"})
+    EXPECT_TRUE(std::filesystem::exists(dir + f)) << f;
+}
+
+TEST(CrowdRasterCli, BadInputExitsTwoAndWritesNothing) {
+  const std::string dir = temp_dir("crowd-raster-bad");
+  const std::string scene = write_scene(dir, "");
+  const std::vector<std::pair<std::string, std::string>> cases = {
+      {"render " + scene + " --path raster --frames x -o " + dir + "/f_%04d.png", "--frames: 'x'"},
+      {"render " + scene + " --path raster --shard 0/2 -o " + dir + "/f.png", "--shard: needs --frames"},
+  };
+  for (const auto& [args, message] : cases) {
+    const Process p = run_triview(args);
+    EXPECT_EQ(p.exit_code, 2) << args << "\n" << p.output;
+    EXPECT_TRUE(contains(p.output, message)) << args << "\n" << p.output;
+  }
+  write_file(dir + "/walk.json", R"({"crowd": {"behavior": "walk", "model": "builtin:torus"}})");
+  for (const std::string& command : {"render " + dir + "/walk.json --path raster -o " + dir + "/w.png",
+                                     "compare " + dir + "/walk.json -o " + dir + "/cmp"}) {
+    const Process p = run_triview(command);
+    EXPECT_EQ(p.exit_code, 2) << command << "\n" << p.output;
+    EXPECT_TRUE(contains(p.output, "crowd.model: builtin:torus has no animation")) << p.output;
+  }
+  write_file(dir + "/huge.json", R"({"crowd": {"count": 2000000000}})");
+  const Process huge = run_triview("render " + dir + "/huge.json --path raster -o " + dir + "/h.png");
+  EXPECT_EQ(huge.exit_code, 2) << huge.output;
+  EXPECT_TRUE(contains(huge.output, "crowd.count")) << huge.output;
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    names.push_back(entry.path().filename().string());
+  std::sort(names.begin(), names.end());
+  EXPECT_EQ(names, (std::vector<std::string>{"crowd.json", "huge.json", "walk.json"}));
+}
+
+}  // namespace
+}  // namespace triview::test
