@@ -39,7 +39,10 @@ GlslDefines crowd_defines(const Scene& scene, const CrowdRenderer& passes) {
   GlslDefines d = raster_defines(scene);
   d["TEXTURE"] = "1";  // the crowd's albedo is always its own
   d["TINT"] = scene.crowd->color ? "1" : "0";
-  d["ANIMATED"] = passes.assets().animated && passes.crowd().animate ? "1" : "0";
+  // Animated exactly when the compute path compiles ANIMATED=1.
+  const bool animated =
+      passes.assets().animated && CrowdRenderer::update_params(passes.crowd(), passes.assets().atlas).animate;
+  d["ANIMATED"] = animated ? "1" : "0";
   return d;
 }
 
