@@ -72,7 +72,7 @@ int run_crowd_render_raster(ClContext& cl, const Scene& scene, const RenderComma
   const CrowdCounts counts = renderer.last_counts();
   const CrowdSpec& crowd = passes.crowd();
   std::printf("gl          %s: %s\n", context.backend().c_str(), context.description().c_str());
-  std::printf("variant     raster crowd | passes 1-4 %s\n", passes.variant().c_str());
+  std::printf("variant     GL passes 5-6 | OpenCL passes 1-4 from the build %s\n", passes.variant().c_str());
   std::printf("crowd       %lld characters, %u impostors, %u geometry (%d triangles each), %lld culled\n",
               crowd.count, counts.impostors, counts.geometry,
               int(passes.assets().poses.front().triangle_count()),
