@@ -187,6 +187,11 @@ TEST(CrowdRasterCli, RenderStatsAndBatch) {
       run_triview("render " + scene + " --path raster --frames 1-1 --overwrite -o " + dir + "/g_%04d.png");
   ASSERT_EQ(again.exit_code, 0) << again.output;
   EXPECT_EQ(read_file(dir + "/g_0001.png"), read_file(dir + "/f_0001.png"));
+  // And at one thread, for OpenCL and for llvmpipe alike.
+  const Process one = run_triview("render " + scene + " --path raster --frames 1-1 -o " + dir + "/h_%04d.png",
+                                  "POCL_MAX_PTHREAD_COUNT=1 LP_NUM_THREADS=1");
+  ASSERT_EQ(one.exit_code, 0) << one.output;
+  EXPECT_EQ(read_file(dir + "/h_0001.png"), read_file(dir + "/f_0001.png"));
 }
 
 TEST(CrowdRasterCli, CompareReportsTheCrowdPair) {
