@@ -75,6 +75,7 @@ add_library(triview_core STATIC
   host/demo.cpp
   host/edt.cpp
   host/frame_compare.cpp
+  host/frame_readback.cpp
   host/framebuffer.cpp
   host/image_io.cpp
   host/kernel_source.cpp

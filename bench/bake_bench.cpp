@@ -9,15 +9,10 @@
 #include "bake/mesh_loader.hpp"
 #include "bench/bench_stats.hpp"
 #include "host/errors.hpp"
+#include "host/median.hpp"
 
 namespace triview::bench {
 namespace {
-
-double median(std::vector<double> values) {
-  std::ranges::sort(values);
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 // The stage a progress message closes: "view z: intervals" -> "intervals".
 std::string stage_of(const std::string& message) { return message.substr(message.find(": ") + 2); }

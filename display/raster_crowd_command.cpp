@@ -17,16 +17,10 @@
 #include "host/errors.hpp"
 #include "host/frame_compare.hpp"
 #include "host/image_io.hpp"
+#include "host/median.hpp"
 
 namespace triview {
 namespace {
-
-double median(std::vector<double> values) {
-  if (values.empty()) return 0;
-  std::ranges::sort(values);
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
 
 std::string number(double value, const char* format) {
   if (std::isinf(value)) return "inf";

@@ -6,6 +6,7 @@
 
 #include "host/cl_error.hpp"
 #include "host/errors.hpp"
+#include "host/frame_readback.hpp"
 #include "host/tile_binning.hpp"
 #include "host/units.hpp"
 #include "trace_shared.h"
@@ -190,28 +191,7 @@ Framebuffer ComputeRenderer::render(PassTimes* times) {
     if (times) times->trace_ms = ms_since(start);
 
     start = Clock::now();
-    queue.enqueueReadBuffer(color, CL_FALSE, 0, pixels * 16, fb.color.data());
-    std::vector<glm::vec2> depth_pairs;
-    std::vector<glm::vec4> normals;
-    if (outputs_.depth) {
-      depth_pairs.resize(pixels);
-      queue.enqueueReadBuffer(depth, CL_FALSE, 0, pixels * 8, depth_pairs.data());
-    }
-    if (outputs_.normal) {
-      normals.resize(pixels);
-      queue.enqueueReadBuffer(normal, CL_FALSE, 0, pixels * 16, normals.data());
-    }
-    if (outputs_.iterations) {
-      fb.iterations.resize(pixels);
-      queue.enqueueReadBuffer(iterations, CL_FALSE, 0, pixels * 4, fb.iterations.data());
-    }
-    if (outputs_.instance_id) {
-      fb.instance_id.resize(pixels);
-      queue.enqueueReadBuffer(instance, CL_FALSE, 0, pixels * 4, fb.instance_id.data());
-    }
-    queue.finish();
-    for (const glm::vec2& d : depth_pairs) fb.depth.push_back(d.x), fb.gl_depth.push_back(d.y);
-    for (const glm::vec4& n : normals) fb.normal.emplace_back(n);
+    read_frame(queue, DeviceFrame{&color, &depth, &normal, &iterations, &instance}, fb);
     if (times) times->read_ms = ms_since(start);
   } catch (const cl::Error& error) {
     throw RuntimeError("tracing " + scene_.file.string() + ": " + describe(error));

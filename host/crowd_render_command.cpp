@@ -7,17 +7,10 @@
 
 #include "host/crowd_renderer.hpp"
 #include "host/errors.hpp"
+#include "host/median.hpp"
 
 namespace triview {
-namespace {
-
-double median(std::vector<double> values) {
-  std::ranges::sort(values);
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 std::optional<BatchOptions> batch_options(const RenderCommand& command) {
   if (command.frames.empty()) {

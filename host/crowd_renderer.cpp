@@ -7,6 +7,7 @@
 
 #include "host/cl_error.hpp"
 #include "host/errors.hpp"
+#include "host/frame_readback.hpp"
 #include "host/units.hpp"
 
 namespace triview {
@@ -482,24 +483,7 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     }
     if (times) times->billboards_ms = billboards_ms, times->geometry_ms = geometry_ms;
     start = Clock::now();
-    queue.enqueueReadBuffer(color, CL_FALSE, 0, pixels * 16, fb.color.data());
-    std::vector<glm::vec2> depth_pairs;
-    std::vector<glm::vec4> normals;
-    if (outputs.depth) {
-      depth_pairs.resize(pixels);
-      queue.enqueueReadBuffer(depth, CL_FALSE, 0, pixels * 8, depth_pairs.data());
-    }
-    if (outputs.normal) {
-      normals.resize(pixels);
-      queue.enqueueReadBuffer(normal, CL_FALSE, 0, pixels * 16, normals.data());
-    }
-    if (outputs.instance_id) {
-      fb.instance_id.resize(pixels);
-      queue.enqueueReadBuffer(instance, CL_FALSE, 0, pixels * 4, fb.instance_id.data());
-    }
-    queue.finish();
-    for (const glm::vec2& d : depth_pairs) fb.depth.push_back(d.x), fb.gl_depth.push_back(d.y);
-    for (const glm::vec4& n : normals) fb.normal.emplace_back(n);
+    read_frame(queue, DeviceFrame{&color, &depth, &normal, nullptr, &instance}, fb);
     if (times) times->read_ms = ms_since(start);
   } catch (const cl::Error& error) {
     throw RuntimeError("rendering the crowd of " + scene_.file.string() + ": " + describe(error));

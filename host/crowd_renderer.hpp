@@ -92,9 +92,9 @@ class CrowdRenderer {
   std::size_t frame_pixels_ = 0;
   cl::Buffer visibility_, color_, depth_, normal_, instance_;
   cl::Kernel geometry_vertices_;
-  cl::Buffer screen_vertices_;  // projected vertices of the near characters (or of one batch)
-  std::uint32_t screen_capacity_ = 0;  // characters screen_vertices_ holds
-  cl::Buffer uvs_, texture_table_, texels_;  // the geometry's textures  // projected vertices of one batch of near characters
+  cl::Buffer screen_vertices_;               // projected vertices of the near characters (or of one batch)
+  std::uint32_t screen_capacity_ = 0;        // characters screen_vertices_ holds
+  cl::Buffer uvs_, texture_table_, texels_;  // the geometry's textures
 };
 
 }  // namespace triview

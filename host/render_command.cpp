@@ -10,19 +10,12 @@
 #include "host/errors.hpp"
 #include "host/framebuffer.hpp"
 #include "host/image_io.hpp"
+#include "host/median.hpp"
 #include "host/scene.hpp"
 #include "host/scene_assets.hpp"
 
 namespace triview {
-namespace {
-
-double median(std::vector<double> values) {
-  std::ranges::sort(values);
-  const std::size_t n = values.size();
-  return n % 2 ? values[n / 2] : 0.5 * (values[n / 2 - 1] + values[n / 2]);
-}
-
-}  // namespace
+namespace {}  // namespace
 
 IterationStats iteration_stats(const Framebuffer& frame) {
   IterationStats stats;
