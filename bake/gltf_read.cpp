@@ -57,4 +57,17 @@ Texture texture_from_image(const tinygltf::Image& image) {
   return texture;
 }
 
+void read_materials(const tinygltf::Model& model, Mesh& mesh) {
+  for (const tinygltf::Image& image : model.images) mesh.textures.push_back(texture_from_image(image));
+  for (const tinygltf::Material& m : model.materials) {
+    Material material;
+    const auto& factor = m.pbrMetallicRoughness.baseColorFactor;
+    if (factor.size() == 4) material.base_color = glm::vec4(factor[0], factor[1], factor[2], factor[3]);
+    const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
+    if (texture >= 0 && texture < int(model.textures.size()))
+      material.texture = model.textures[texture].source;
+    mesh.materials.push_back(material);
+  }
+}
+
 }  // namespace triview

@@ -80,4 +80,8 @@ glm::mat4 node_matrix(const tinygltf::Node& node);
 // An 8-bit image as RGBA in [0, 1]; empty when the image is not 8-bit.
 Texture texture_from_image(const tinygltf::Image& image);
 
+// The model's images as the mesh's textures and its materials' base colours and colour
+// textures as the mesh's materials, in the model's order.
+void read_materials(const tinygltf::Model& model, Mesh& mesh);
+
 }  // namespace triview

@@ -101,16 +101,7 @@ Mesh load_gltf(const std::filesystem::path& path, bool binary) {
   }
   Mesh mesh;
   mesh.source = path.filename().string();
-  for (const tinygltf::Image& image : model.images) mesh.textures.push_back(texture_from_image(image));
-  for (const tinygltf::Material& m : model.materials) {
-    Material material;
-    const auto& factor = m.pbrMetallicRoughness.baseColorFactor;
-    if (factor.size() == 4) material.base_color = glm::vec4(factor[0], factor[1], factor[2], factor[3]);
-    const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
-    if (texture >= 0 && texture < int(model.textures.size()))
-      material.texture = model.textures[texture].source;
-    mesh.materials.push_back(material);
-  }
+  read_materials(model, mesh);
   try {
     if (model.scenes.empty()) {
       for (int n = 0; n < int(model.nodes.size()); ++n)

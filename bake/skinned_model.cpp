@@ -136,16 +136,7 @@ SkinnedModel load_gltf_skinned(const std::string& file) {
   // The skinned primitives, in mesh space (a skinned mesh's node transform is ignored).
   Mesh& mesh = out.mesh;
   mesh.source = std::filesystem::path(file).filename().string();
-  for (const tinygltf::Image& image : model.images) mesh.textures.push_back(texture_from_image(image));
-  for (const tinygltf::Material& m : model.materials) {
-    Material material;
-    const auto& factor = m.pbrMetallicRoughness.baseColorFactor;
-    if (factor.size() == 4) material.base_color = glm::vec4(factor[0], factor[1], factor[2], factor[3]);
-    const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
-    if (texture >= 0 && texture < int(model.textures.size()))
-      material.texture = model.textures[texture].source;
-    mesh.materials.push_back(material);
-  }
+  read_materials(model, mesh);
   for (const tinygltf::Node& node : model.nodes) {
     if (node.mesh < 0 || node.skin != 0) continue;
     for (const tinygltf::Primitive& primitive : model.meshes.at(node.mesh).primitives) {

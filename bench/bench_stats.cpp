@@ -54,4 +54,16 @@ std::string format_ms(double ms) {
   return text;
 }
 
+std::vector<std::filesystem::path> shared_bench_models(std::ostream& out) {
+  std::vector<std::filesystem::path> meshes;
+  for (const char* name : {"stanford-bunny.obj", "f16.obj"}) {
+    const std::filesystem::path file = std::filesystem::path("../shared/models") / name;
+    if (std::filesystem::exists(file))
+      meshes.push_back(file);
+    else
+      out << file.string() << " is absent: skipped (give meshes with --mesh)\n";
+  }
+  return meshes;
+}
+
 }  // namespace triview::bench

@@ -2,6 +2,7 @@
 // Timing and reporting helpers shared by every `triview bench` command.
 #include <filesystem>
 #include <functional>
+#include <ostream>
 #include <string>
 #include <vector>
 
@@ -16,6 +17,10 @@ struct Timing {
 
 // Runs `work` once to warm up, then `repeats` times, and summarizes the wall-clock times.
 Timing time_runs(int repeats, const std::function<void()>& work);
+
+// The shared bunny and F-16 (../shared/models) that are present; each absent one is said on
+// `out`, with the hint to name meshes with --mesh.
+std::vector<std::filesystem::path> shared_bench_models(std::ostream& out);
 
 // Rows of comma-separated values, written atomically at the end.
 class CsvTable {

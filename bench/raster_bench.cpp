@@ -50,15 +50,8 @@ Scene grid_scene(const Bounds& box, int count, int size) {
 }  // namespace
 
 int run_raster_bench(ClContext& cl, const RasterBenchOptions& options, std::ostream& out) {
-  std::vector<std::filesystem::path> meshes = options.meshes;
-  if (meshes.empty())
-    for (const char* name : {"stanford-bunny.obj", "f16.obj"}) {
-      const std::filesystem::path file = std::filesystem::path("../shared/models") / name;
-      if (std::filesystem::exists(file))
-        meshes.push_back(file);
-      else
-        out << file.string() << " is absent: skipped (give meshes with --mesh)\n";
-    }
+  const std::vector<std::filesystem::path> meshes =
+      options.meshes.empty() ? shared_bench_models(out) : options.meshes;
   if (meshes.empty()) throw InputError("no meshes to draw: give one with --mesh");
   GlContext context(options.backend);
   out << "gl: " << context.backend() << ", " << context.description() << "\nopencl: " << cl.info().name

@@ -110,16 +110,8 @@ class EmbreePeer {
 }  // namespace
 
 int run_trace_bench(ClContext& cl, const TraceBenchOptions& options, std::ostream& out) {
-  std::vector<std::filesystem::path> meshes = options.meshes;
-  if (meshes.empty()) {
-    for (const char* name : {"stanford-bunny.obj", "f16.obj"}) {
-      const std::filesystem::path file = std::filesystem::path("../shared/models") / name;
-      if (std::filesystem::exists(file))
-        meshes.push_back(file);
-      else
-        out << file.string() << " is absent: skipped (give meshes with --mesh)\n";
-    }
-  }
+  const std::vector<std::filesystem::path> meshes =
+      options.meshes.empty() ? shared_bench_models(out) : options.meshes;
   if (meshes.empty()) throw InputError("no meshes to trace: give one with --mesh");
 #ifndef TRIVIEW_HAVE_EMBREE
   out << "Embree is missing from this build (install libembree-dev and reconfigure): no peer column\n";
@@ -222,7 +214,8 @@ int run_trace_bench(ClContext& cl, const TraceBenchOptions& options, std::ostrea
     }
   }
   out << "ms: trace kernel, median of " << options.repeats
-      << " frames after a warm-up; vs_mesh: time over Embree's for the same rays (all cores); iou: hit pixels "
+      << " frames after a warm-up; vs_mesh: time over Embree's for the same rays (all cores); iou: hit "
+         "pixels "
          "against the mesh's; ti N: True Impostors (16 layers) with N linear and 8 binary steps\n";
   if (!options.csv.empty()) {
     csv.write(options.csv);

@@ -14,7 +14,7 @@ namespace triview::bench {
 struct TraceBenchOptions {
   std::vector<std::filesystem::path> meshes;  // empty: the shared bunny and F-16
   std::vector<int> resolutions = {128, 256, 512};
-  float radius = BakeParameters{}.radius;  // the 3-view bakes' cylinder radius, texels
+  float radius = BakeParameters{}.radius;                   // the 3-view bakes' cylinder radius, texels
   std::vector<int> linear_steps = {10, 50, 100, 250, 500};  // True Impostors rows
   int size = 512;                                           // frame width and height
   int repeats = 5;

@@ -16,6 +16,7 @@
 #include "host/errors.hpp"
 #include "host/scene.hpp"
 #include "tests/test_support.hpp"
+#include "tests/trace_support.hpp"
 
 namespace triview::test {
 namespace {
@@ -32,15 +33,6 @@ Scene crowd_scene(
 
 CrowdRenderer make_renderer(const Scene& scene, CrowdRenderer::Options options = {}) {
   return CrowdRenderer(context(), scene, load_crowd_assets(*scene.crowd, "crowd.json"), options);
-}
-
-void expect_finite(const Framebuffer& fb) {
-  for (const glm::vec4& c : fb.color)
-    ASSERT_TRUE(std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b) && std::isfinite(c.a));
-  for (float d : fb.depth) ASSERT_TRUE(std::isfinite(d));
-  for (float d : fb.gl_depth) ASSERT_TRUE(std::isfinite(d));
-  for (const glm::vec3& n : fb.normal)
-    ASSERT_TRUE(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z));
 }
 
 // ---- LOD map -------------------------------------------------------------------------------
@@ -470,7 +462,8 @@ TEST(CrowdRender, BillboardSilhouetteBetweenViews) {
 }
 TEST(CrowdRender, BillboardSilhouetteMatchesGeometryCesiumMan) {
   const std::string model = std::string(TRIVIEW_SHARED_MODELS) + "/CesiumMan.gltf";
-  if (!std::filesystem::exists(model)) GTEST_SKIP() << model << " is not there";
+  if (!std::filesystem::exists(model))
+    GTEST_SKIP() << model << " is absent: the shared test models are not beside this checkout";
   EXPECT_LT(silhouette_mismatch(model, 5, 4), 0.05);
 }
 
@@ -546,7 +539,8 @@ TEST(CrowdRender, MillionCharacters) {
 
 TEST(CrowdSkinning, CesiumManRestPoseIsItsBindPose) {
   const std::string model = std::string(TRIVIEW_SHARED_MODELS) + "/CesiumMan.gltf";
-  if (!std::filesystem::exists(model)) GTEST_SKIP() << model << " is not there";
+  if (!std::filesystem::exists(model))
+    GTEST_SKIP() << model << " is absent: the shared test models are not beside this checkout";
   SkinnedModel m = load_skinned_model(model);
   ASSERT_TRUE(m.skinned());
   ASSERT_TRUE(m.animated());

@@ -48,7 +48,8 @@ TEST(CrowdCli, BakeBillboardWritesAnAtlas) {
   const Process info = run_triview("info " + dir + "/walker.exr");
   EXPECT_EQ(info.exit_code, 0) << info.output;
   EXPECT_TRUE(contains(info.output, "billboard atlas, format version 1")) << info.output;
-  EXPECT_TRUE(contains(info.output, "6 slices x 3 stacks (upper hemisphere), 5 frames over 1 s")) << info.output;
+  EXPECT_TRUE(contains(info.output, "6 slices x 3 stacks (upper hemisphere), 5 frames over 1 s"))
+      << info.output;
   // A scene can use it.
   const std::string scene = dir + "/s.json";
   write_file(

@@ -13,6 +13,7 @@
 #include "host/frame_compare.hpp"
 #include "host/scene.hpp"
 #include "tests/test_support.hpp"
+#include "tests/trace_support.hpp"
 
 namespace triview::test {
 namespace {
@@ -31,15 +32,6 @@ Scene crowd_scene(const std::string& crowd, const std::string& camera = R"({"pos
                          R"(, "effects": {"outputs": ["depth", "normal", "instance_id"]}, "crowd": {)" +
                          crowd + "}}",
                      "crowd.json");
-}
-
-void expect_finite(const Framebuffer& fb) {
-  for (const glm::vec4& c : fb.color)
-    ASSERT_TRUE(std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b) && std::isfinite(c.a));
-  for (float d : fb.depth) ASSERT_TRUE(std::isfinite(d));
-  for (float d : fb.gl_depth) ASSERT_TRUE(std::isfinite(d));
-  for (const glm::vec3& n : fb.normal)
-    ASSERT_TRUE(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z));
 }
 
 struct Agreement {
@@ -150,7 +142,8 @@ TEST(CrowdRaster, EmptyCrowdIsTheSameGround) {
 
 TEST(CrowdRaster, CesiumManAgreesWithCompute) {
   const std::string model = std::string(TRIVIEW_SHARED_MODELS) + "/CesiumMan.gltf";
-  if (!std::filesystem::exists(model)) GTEST_SKIP() << model << " is not there";
+  if (!std::filesystem::exists(model))
+    GTEST_SKIP() << model << " is absent: the shared test models are not beside this checkout";
   const Scene scene = crowd_scene(
       R"("count": 300, "model": ")" + model +
       R"(", "area": {"min": [-10, -24], "max": [10, 10]}, "lod": {"threshold": 0.85}, )" + kSmallAtlas);

@@ -71,6 +71,15 @@ double object_distance(const Scene& scene, int x, int y, double depth, const glm
   return t_world * glm::length(glm::dvec3(to_object * glm::dvec4(world_dir, 0.0)));
 }
 
+void expect_finite(const Framebuffer& fb) {
+  for (const glm::vec4& c : fb.color)
+    ASSERT_TRUE(std::isfinite(c.r) && std::isfinite(c.g) && std::isfinite(c.b) && std::isfinite(c.a));
+  for (float d : fb.depth) ASSERT_TRUE(std::isfinite(d));
+  for (float d : fb.gl_depth) ASSERT_TRUE(std::isfinite(d));
+  for (const glm::vec3& n : fb.normal)
+    ASSERT_TRUE(std::isfinite(n.x) && std::isfinite(n.y) && std::isfinite(n.z));
+}
+
 void expect_finite_within_cap(const Framebuffer& fb, const Scene& scene) {
   const std::size_t n = std::size_t(fb.width) * fb.height;
   ASSERT_EQ(fb.color.size(), n);

@@ -1,6 +1,6 @@
 #pragma once
-// Shared by the tracer tests: a one-object scene, the exact camera ray of a pixel in double,
-// and the check every traced frame must pass.
+// Shared by the renderer tests: a one-object scene, the exact camera ray of a pixel in double,
+// and the checks every rendered frame must pass.
 #include <glm/glm.hpp>
 #include <utility>
 
@@ -25,6 +25,9 @@ OracleRay pixel_ray(const Scene& scene, int x, int y, const glm::dmat4& to_objec
 
 // Object units along pixel (x, y)'s ray to the point at linear depth `depth`.
 double object_distance(const Scene& scene, int x, int y, double depth, const glm::dmat4& to_object);
+
+// Every colour, depth and normal the frame holds is finite.
+void expect_finite(const Framebuffer& fb);
 
 // Every output finite, GL depth in [0, 1], iterations within the technique's cap.
 void expect_finite_within_cap(const Framebuffer& fb, const Scene& scene);
