@@ -1,5 +1,6 @@
 #include "bake/gltf_read.hpp"
 
+#include <algorithm>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
@@ -55,6 +56,20 @@ Texture texture_from_image(const tinygltf::Image& image) {
         glm::vec4(p[0], c > 1 ? p[1] : p[0], c > 2 ? p[2] : p[0], c > 3 ? p[3] : 255) / 255.0f;
   }
   return texture;
+}
+
+tinygltf::Model read_gltf_model(const std::string& file, bool binary) {
+  tinygltf::Model model;
+  tinygltf::TinyGLTF loader;
+  std::string error, warning;
+  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &error, &warning, file)
+                         : loader.LoadASCIIFromFile(&model, &error, &warning, file);
+  if (!ok) {
+    std::string message = error.empty() ? warning : error;
+    std::replace(message.begin(), message.end(), '\n', ' ');
+    throw InputError(file + ": not a valid glTF file: " + message);
+  }
+  return model;
 }
 
 void read_materials(const tinygltf::Model& model, Mesh& mesh) {

@@ -71,6 +71,10 @@ std::vector<glm::vec<N, float>> read_floats(const tinygltf::Model& model, int in
   return out;
 }
 
+// The whole model of a .gltf (binary false) or .glb file; InputError naming the file when
+// tinygltf cannot read it.
+tinygltf::Model read_gltf_model(const std::string& file, bool binary);
+
 // One index accessor as 32-bit indices.
 std::vector<std::uint32_t> read_indices(const tinygltf::Model& model, int index, const std::string& file);
 

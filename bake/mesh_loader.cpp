@@ -89,16 +89,7 @@ void append_gltf_node(const tinygltf::Model& model, int node_index, const glm::m
 
 Mesh load_gltf(const std::filesystem::path& path, bool binary) {
   const std::string file = path.string();
-  tinygltf::Model model;
-  tinygltf::TinyGLTF loader;
-  std::string error, warning;
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &error, &warning, file)
-                         : loader.LoadASCIIFromFile(&model, &error, &warning, file);
-  if (!ok) {
-    std::string message = error.empty() ? warning : error;
-    std::replace(message.begin(), message.end(), '\n', ' ');
-    throw InputError(file + ": not a valid glTF file: " + message);
-  }
+  const tinygltf::Model model = read_gltf_model(file, binary);
   Mesh mesh;
   mesh.source = path.filename().string();
   read_materials(model, mesh);

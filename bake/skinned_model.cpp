@@ -56,17 +56,8 @@ std::vector<glm::uvec4> read_joints(const tinygltf::Model& model, int index, con
 }
 
 SkinnedModel load_gltf_skinned(const std::string& file) {
-  tinygltf::Model model;
-  tinygltf::TinyGLTF loader;
-  std::string error, warning;
   const bool binary = file.size() > 4 && (file.ends_with(".glb") || file.ends_with(".GLB"));
-  const bool ok = binary ? loader.LoadBinaryFromFile(&model, &error, &warning, file)
-                         : loader.LoadASCIIFromFile(&model, &error, &warning, file);
-  if (!ok) {
-    std::string message = error.empty() ? warning : error;
-    std::replace(message.begin(), message.end(), '\n', ' ');
-    throw InputError(file + ": not a valid glTF file: " + message);
-  }
+  const tinygltf::Model model = read_gltf_model(file, binary);
   if (model.skins.empty()) {
     SkinnedModel rigid;
     rigid.mesh = load_mesh_or_builtin(file);
