@@ -27,6 +27,7 @@ GlslDefines raster_defines(const Scene& scene) {
       {"TRIVIEW_MODE_DF", std::to_string(TRIVIEW_MODE_DF)},
       {"TRIVIEW_MODE_CDF", std::to_string(TRIVIEW_MODE_CDF)},
       {"TRIVIEW_MODE_CYLINDER", std::to_string(TRIVIEW_MODE_CYLINDER)},
+      {"TRIVIEW_BLOCK_TEXELS", std::to_string(TRIVIEW_BLOCK_TEXELS)},
       {"TRIVIEW_MAX_LIGHTS", std::to_string(TRIVIEW_MAX_LIGHTS)},
       {"TRIVIEW_NO_INSTANCE", std::to_string(TRIVIEW_NO_INSTANCE)},
       {"SHADING", std::to_string(int(scene.effects.shading))},

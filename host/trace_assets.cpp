@@ -16,6 +16,27 @@ TraceImpostor box_part(const Bounds& box, float h) {
   return t;
 }
 
+// After a view's texels, rows of its width (the first ceil(width / B) used) hold the blocks
+// of B x B texels: the union of their intervals, empty (near > far) where none is covered.
+// The attributes are padded alike, so one index serves both buffers.
+void append_block_columns(const ImpostorView& view, const Bounds& box, TraceAssets& out) {
+  const int b = TRIVIEW_BLOCK_TEXELS;
+  const int blocks_wide = (view.width + b - 1) / b, blocks_high = (view.height + b - 1) / b;
+  for (int bj = 0; bj < blocks_high; ++bj)
+    for (int bi = 0; bi < view.width; ++bi) {
+      float lo = box.max[view.axis_d], hi = box.min[view.axis_d];
+      for (int j = bj * b; bi < blocks_wide && j < std::min(view.height, bj * b + b); ++j)
+        for (int i = bi * b; i < std::min(view.width, bi * b + b); ++i) {
+          const std::size_t k = std::size_t(j) * view.width + i;
+          if (!view.covered(k)) continue;
+          lo = std::min(lo, view.near[k]);
+          hi = std::max(hi, view.far[k]);
+        }
+      out.texels.emplace_back(lo, hi, 0.0f, 0.0f);
+      out.attributes.insert(out.attributes.end(), 4, glm::vec4(0.0f));
+    }
+}
+
 }  // namespace
 
 TraceAssets pack_assets(const std::vector<Impostor>& impostors) {
@@ -38,6 +59,7 @@ TraceAssets pack_assets(const std::vector<Impostor>& impostors) {
         out.attributes.emplace_back(view.back.normal[i], 0.0f);
         out.attributes.push_back(view.back.albedo[i]);
       }
+      append_block_columns(view, imp.box, out);
     }
     out.impostors.push_back(t);
     out.boxes.push_back(imp.box);

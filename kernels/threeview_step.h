@@ -7,6 +7,8 @@
  *   TV_DATA_DECL / TV_DATA: extra parameters the fetch needs (buffers in OpenCL, none in GLSL).
  * Views: 0 along z samples (x, y), 1 along x samples (z, y), 2 along y samples (x, z).
  *
+ * Beside the paper's safe steps, each view's column of texels, and of blocks of texels, bounds
+ * the step exactly (the blocks follow each view's texels in rows of the same width).
  * The march leaps by safe steps while they are at least min_step texels; closer than that it
  * goes cell by cell through the h grid that all three views share, where each view's texel is
  * constant, so the entry into the carved volume is found exactly, not stepped over. */
@@ -78,17 +80,18 @@ TV_INLINE float tv_view_step(vec4 s, float depth, float dir_d, float lateral, in
     return min(through_base, through_wall);
 }
 
-/* Safe distance along the ray from t as one view's texel column sees it: the view's carved
- * set in the column lies within the texel's interval, so the ray is safe until it leaves the
- * column (a, b: the view-plane axes; lo_a, lo_b: the texel's corner) or reaches that interval
- * along the depth axis d (the point is at `depth`). 0 once inside the interval; exact, so it
- * never steps over anything. */
+/* Safe distance along the ray from t as one view's column sees it, the column a texel or a
+ * block of texels (`size` wide, s.x and s.y its interval): the view's carved set in the column
+ * lies within the interval, so the ray is safe until it leaves the column (a, b: the
+ * view-plane axes; lo_a, lo_b: the column's corner) or reaches that interval along the depth
+ * axis d (the point is at `depth`). 0 once inside the interval; exact, so it never steps over
+ * anything. */
 TV_INLINE float tv_column_step(float oa, float ia, float ob, float ib, float od, float id, float depth, float t,
-                               float lo_a, float lo_b, vec4 s, TvBox box)
+                               float lo_a, float lo_b, float size, vec4 s, TvBox box)
 {
     /* i*: 1 / direction, 0 for a zero component (which never leaves or reaches anything). */
-    float ea = ia > 0.0f ? (lo_a + box.h - oa) * ia : (ia < 0.0f ? (lo_a - oa) * ia : TV_FAR);
-    float eb = ib > 0.0f ? (lo_b + box.h - ob) * ib : (ib < 0.0f ? (lo_b - ob) * ib : TV_FAR);
+    float ea = ia > 0.0f ? (lo_a + size - oa) * ia : (ia < 0.0f ? (lo_a - oa) * ia : TV_FAR);
+    float eb = ib > 0.0f ? (lo_b + size - ob) * ib : (ib < 0.0f ? (lo_b - ob) * ib : TV_FAR);
     float leave = min(ea, eb);
     if (s.x <= s.y) {
         float lo = s.x - box.bias, hi = s.y + box.bias;
@@ -140,11 +143,25 @@ TV_INLINE TvMarch tv_march(vec3 o, vec3 d, vec2 span, TvBox box, int mode, float
         float step = max(tv_view_step(sz, p.z, d.z, lateral.z, mode, box),
                          max(tv_view_step(sx, p.x, d.x, lateral.x, mode, box),
                              tv_view_step(sy, p.y, d.y, lateral.y, mode, box)));
+        /* Near a silhouette the distances are short; the block columns still allow a long
+         * step where the ray runs beside a thin part or over a flat one. */
+        ivec3 block = cell / TRIVIEW_BLOCK_TEXELS;
+        float block_size = box.h * TV_FLOAT(TRIVIEW_BLOCK_TEXELS);
+        vec3 block_lo = box.lo + block_size * TV_VEC3(TV_FLOAT(block.x), TV_FLOAT(block.y), TV_FLOAT(block.z));
+        step = max(step, tv_column_step(o.x, inv.x, o.y, inv.y, o.z, inv.z, p.z, t, block_lo.x, block_lo.y,
+                                        block_size, TV_FETCH(0, block.x, box.cells.y + block.y), box));
+        step = max(step, tv_column_step(o.z, inv.z, o.y, inv.y, o.x, inv.x, p.x, t, block_lo.z, block_lo.y,
+                                        block_size, TV_FETCH(1, block.z, box.cells.y + block.y), box));
+        step = max(step, tv_column_step(o.x, inv.x, o.z, inv.z, o.y, inv.y, p.y, t, block_lo.x, block_lo.z,
+                                        block_size, TV_FETCH(2, block.x, box.cells.z + block.z), box));
         vec3 cell_lo = box.lo + box.h * TV_VEC3(TV_FLOAT(cell.x), TV_FLOAT(cell.y), TV_FLOAT(cell.z));
         if (step < min_step * box.h) { /* short of a leap: the texel columns may still allow one */
-            step = max(step, tv_column_step(o.x, inv.x, o.y, inv.y, o.z, inv.z, p.z, t, cell_lo.x, cell_lo.y, sz, box));
-            step = max(step, tv_column_step(o.z, inv.z, o.y, inv.y, o.x, inv.x, p.x, t, cell_lo.z, cell_lo.y, sx, box));
-            step = max(step, tv_column_step(o.x, inv.x, o.z, inv.z, o.y, inv.y, p.y, t, cell_lo.x, cell_lo.z, sy, box));
+            step = max(step, tv_column_step(o.x, inv.x, o.y, inv.y, o.z, inv.z, p.z, t, cell_lo.x, cell_lo.y, box.h,
+                                            sz, box));
+            step = max(step, tv_column_step(o.z, inv.z, o.y, inv.y, o.x, inv.x, p.x, t, cell_lo.z, cell_lo.y, box.h,
+                                            sx, box));
+            step = max(step, tv_column_step(o.x, inv.x, o.z, inv.z, o.y, inv.y, p.y, t, cell_lo.x, cell_lo.z, box.h,
+                                            sy, box));
         }
         if (step >= min_step * box.h) {
             t += step;

@@ -42,9 +42,14 @@ typedef struct {
     tv_int binary_steps;
 } TraceFrame;
 
+/* Texels per side of a block column: the union of a block's intervals bounds long steps
+ * beside thin parts (16 took the F-16's 90th-percentile iterations from 11 to 9). */
+#define TRIVIEW_BLOCK_TEXELS 16
+
 /* One impostor as the tracer sees it. 3-view: texels of view v start at texel_offset[v] in the
  * texel buffer (float4: near, far, dist outside the silhouette or cyl_front inside,
- * cyl_back), attributes at the same offsets (two float4 per side: normal, albedo). */
+ * cyl_back), attributes at the same offsets (two float4 per side: normal, albedo). Block
+ * (I, J) of a view with H rows follows as texel (I, H + J): near, far of the union. */
 typedef struct {
     tv_float box_min[3];
     tv_float box_max[3];
