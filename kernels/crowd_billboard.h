@@ -16,16 +16,10 @@ inline float3 crowd_view_direction(__constant CrowdFrame* f, int slice, int stac
     return (float3)(cos(e) * sin(a), sin(e), cos(e) * cos(a));
 }
 
-/* The atlas view nearest the direction (see crowd_view_of), from its azimuth, horizontal
- * length and height. */
-inline int2 crowd_select_view_azimuth(__constant CrowdFrame* f, float a, float horizontal, float height)
-{
-    return crowd_view_of(f->slices, f->stacks, f->elevation_min, f->elevation_step, a, horizontal, height);
-}
-
+/* The atlas view nearest a direction in the character's frame (see crowd_view_of). */
 inline int2 crowd_select_view(__constant CrowdFrame* f, float3 c)
 {
-    return crowd_select_view_azimuth(f, atan2(c.x, c.z), sqrt(c.x * c.x + c.z * c.z), c.y);
+    return crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, 0u, c);
 }
 
 inline int crowd_frame_of(__constant CrowdFrame* f, tv_uint pose)
@@ -52,9 +46,8 @@ inline CrowdBillboard crowd_billboard(__constant CrowdFrame* f, __global const f
     const float3 to_camera = crowd_camera(f) - (float3)(ch.x, f->center_y, ch.z);
     const float2 flat = (float2)(to_camera.x, to_camera.z);
     const float horizontal = length(flat);
-    /* In the character's frame the camera's azimuth is the world's less the heading. */
-    const int2 view = crowd_select_view_azimuth(f, atan2(flat.x, flat.y) - crowd_heading_angle(ch.pose), horizontal,
-                                                to_camera.y);
+    const int2 view =
+        crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, ch.pose, to_camera);
     if (horizontal > 1e-6f) {
         const float2 n = flat / horizontal;
         b.normal = (float3)(n.x, 0.0f, n.y);

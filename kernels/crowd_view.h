@@ -19,6 +19,20 @@ TV_INLINE vec2 crowd_heading_cs(tv_uint pose)
 TV_INLINE vec3 crowd_to_world(vec2 cs, vec3 m) { return TV_VEC3(m.x * cs.x + m.z * cs.y, m.y, -m.x * cs.y + m.z * cs.x); }
 TV_INLINE vec3 crowd_to_model(vec2 cs, vec3 w) { return TV_VEC3(w.x * cs.x - w.z * cs.y, w.y, w.x * cs.y + w.z * cs.x); }
 
+/* atan2(y, x) within 1e-5 radians (Abramowitz and Stegun 4.4.49 on the octant), the same
+ * arithmetic on both paths and a fraction of a library atan2's cost, paid per character. */
+TV_INLINE float crowd_atan2(float y, float x)
+{
+    const float ax = TV_ABS(x), ay = TV_ABS(y);
+    const float big = max(ax, ay);
+    if (big == 0.0f) return 0.0f;
+    const float r = min(ax, ay) / big, r2 = r * r;
+    float a = r * (0.9998660f + r2 * (-0.3302995f + r2 * (0.1801410f + r2 * (-0.0851330f + r2 * 0.0208351f))));
+    if (ay > ax) a = 1.57079632679489662f - a;
+    if (x < 0.0f) a = 3.14159265358979324f - a;
+    return y < 0.0f ? -a : a;
+}
+
 /* The atlas view nearest (largest dot product) to the direction towards the camera, given by
  * its azimuth a (from +z towards +x, in the character's frame), its horizontal length and its
  * height. For any stack the nearest slice is the nearest azimuth; along that slice the dot
@@ -33,9 +47,19 @@ TV_INLINE ivec2 crowd_view_of(int slices, int stacks, float elevation_min, float
     const float da = a - TV_FLOAT(slice) * slice_angle;
     /* Wrapped into [0, slices) by a floored quotient: GLSL leaves % of negatives undefined. */
     slice -= slices * TV_FLOOR_INT(TV_FLOAT(slice) / TV_FLOAT(slices));
-    const float peak = TV_ATAN2(height, horizontal * cos(da));
+    const float peak = crowd_atan2(height, horizontal * cos(da));
     const int stack = clamp(TV_FLOOR_INT((peak - elevation_min) / elevation_step), 0, stacks - 1);
     return TV_IVEC2(slice, stack);
+}
+
+/* The view of a character whose pose is `pose` seen from `to_camera` (world, from its centre):
+ * in the character's frame the camera's azimuth is the world's less the heading. */
+TV_INLINE ivec2 crowd_view_toward(int slices, int stacks, float elevation_min, float elevation_step, tv_uint pose,
+                                  vec3 to_camera)
+{
+    const float horizontal = sqrt(to_camera.x * to_camera.x + to_camera.z * to_camera.z);
+    return crowd_view_of(slices, stacks, elevation_min, elevation_step,
+                         crowd_atan2(to_camera.x, to_camera.z) - crowd_heading_angle(pose), horizontal, to_camera.y);
 }
 
 /* The atlas frame of an animation phase (units of one cycle / 65536). */

@@ -22,9 +22,8 @@ void main()
     vec3 to_camera = camera_position - vec3(xz.x, crowd_center_y, xz.y);
     vec2 level = to_camera.xz;
     float horizontal = length(level);
-    /* In the character's frame the camera's azimuth is the world's less the heading. */
-    ivec2 view = crowd_view_of(crowd_slices, crowd_stacks, crowd_elevation_min, crowd_elevation_step,
-                               TV_ATAN2(level.x, level.y) - crowd_heading_angle(pose), horizontal, to_camera.y);
+    ivec2 view = crowd_view_toward(crowd_slices, crowd_stacks, crowd_elevation_min, crowd_elevation_step, pose,
+                                   to_camera);
     heading_cs = crowd_heading_cs(pose);
     vec3 qx;
     if (horizontal > 1e-6f) {

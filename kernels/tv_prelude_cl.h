@@ -17,7 +17,6 @@ typedef int3 ivec3;
 #define TV_FLOAT(x) ((float)(x))
 #define TV_INT(x) ((int)(x))
 #define TV_UINT(x) ((uint)(x))
-#define TV_ATAN2(y, x) atan2((y), (x))
 #define TV_FLOOR_INT(x) ((int)floor(x))
 #define TV_STRUCT_BEGIN(name) typedef struct {
 #define TV_STRUCT_END(name) } name;

@@ -12,7 +12,6 @@
 #define TV_FLOAT(x) float(x)
 #define TV_INT(x) int(x)
 #define TV_UINT(x) uint(x)
-#define TV_ATAN2(y, x) atan((y), (x))
 #define TV_FLOOR_INT(x) int(floor(x))
 #define TV_STRUCT_BEGIN(name) struct name {
 #define TV_STRUCT_END(name) };
