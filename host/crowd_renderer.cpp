@@ -161,7 +161,7 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
   }
   BuildOptions resolve = raster;
   resolve.define("DEPTH_PASS", atomics64_ ? 0 : 1);
-  resolve_ = cl.kernel("crowd_raster.cl", "crowd_background", resolve);
+  resolve_ = cl.kernel("crowd_raster.cl", "crowd_resolve", resolve);
   probe_ = cl.kernel("crowd_raster.cl", "crowd_view_probe", resolve);
   variant_ = "lod " + lod.str() + " | raster " + resolve.str();
 
@@ -418,10 +418,10 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     const std::uint32_t clear = CROWD_NO_HIT;
     queue.enqueueFillBuffer(visibility, clear, 0, pixels * 8);
     // Every rasterizer's depth pass before any id pass (the fallback's two passes), then the
-    // background, then each fragment source shades the pixels it won.
+    // resolve pass shades each pixel from what won it.
     // Every near character's projected vertices at once when they fit screen_bytes (then the
-    // vertices are projected once and the background pass shades geometry pixels from their
-    // ids); else batches that fit, each projected again and walked again to shade.
+    // vertices are projected once and the resolve pass shades geometry pixels from their
+    // ids too); else batches that fit, each projected again and walked again to shade.
     const std::size_t kScreenBytes = screen_bytes_;
     const std::size_t vertex_bytes = 16 * std::size_t(std::max(1, vertices_));
     const bool all_at_once = std::size_t(counts.geometry) * vertex_bytes <= kScreenBytes;
@@ -447,37 +447,39 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
                tv_int(shade), color, depth, normal, instance);
       run_1d(queue, kernel, std::size_t(batch) * triangles_, group);
     };
-    if (all_at_once && counts.geometry) project(0, counts.geometry);
-    for (std::size_t pass = 0; pass <= billboards_.size(); ++pass) {
-      const bool shade = pass == billboards_.size();
-      cl::Kernel& billboards = billboards_[shade ? 0 : pass];
-      cl::Kernel& geometry = geometry_[shade ? 0 : pass];
-      if (shade) {
-        start = Clock::now();
-        set_args(resolve_, frame_buffer, visibility, tv_int(all_at_once), state_[current_], list_, normals_,
-                 colors_, uvs_, texture_table_, texels_, triangles_buffer_, screen_vertices_, color, depth,
-                 normal, instance);
-        queue.enqueueNDRangeKernel(resolve_, cl::NullRange,
-                                   cl::NDRange(round_up(width, 8), round_up(height, 8)), cl::NDRange(8, 8));
-        queue.finish();
-        if (times) times->resolve_ms = ms_since(start);
+    auto walk_batches = [&](cl::Kernel& kernel, bool shade) {
+      for (std::uint32_t first = 0; first < counts.geometry; first += geometry_batch) {
+        const std::uint32_t batch = std::min(geometry_batch, counts.geometry - first);
+        project(first, batch);
+        walk_triangles(kernel, first, batch, shade);
       }
+    };
+    if (all_at_once && counts.geometry) project(0, counts.geometry);
+    for (std::size_t pass = 0; pass < billboards_.size(); ++pass) {
       start = Clock::now();
-      set_args(billboards, frame_buffer, state_[current_], list_, stack_v_, atlas_, visibility, tv_int(shade),
-               color, depth, normal, instance);
-      run_1d(queue, billboards, counts.impostors, group);
+      set_args(billboards_[pass], frame_buffer, state_[current_], list_, stack_v_, atlas_, visibility);
+      run_1d(queue, billboards_[pass], counts.impostors, group);
       queue.finish();
       billboards_ms += ms_since(start);
       start = Clock::now();
-      if (all_at_once) {
-        if (!shade) walk_triangles(geometry, 0, counts.geometry, false);
-      } else {
-        for (std::uint32_t first = 0; first < counts.geometry; first += geometry_batch) {
-          const std::uint32_t batch = std::min(geometry_batch, counts.geometry - first);
-          project(first, batch);
-          walk_triangles(geometry, first, batch, shade);
-        }
-      }
+      if (all_at_once)
+        walk_triangles(geometry_[pass], 0, counts.geometry, false);
+      else
+        walk_batches(geometry_[pass], false);
+      queue.finish();
+      geometry_ms += ms_since(start);
+    }
+    start = Clock::now();
+    set_args(resolve_, frame_buffer, visibility, tv_int(all_at_once), state_[current_], list_, normals_,
+             colors_, uvs_, texture_table_, texels_, triangles_buffer_, screen_vertices_, stack_v_, atlas_,
+             color, depth, normal, instance);
+    queue.enqueueNDRangeKernel(resolve_, cl::NullRange, cl::NDRange(round_up(width, 8), round_up(height, 8)),
+                               cl::NDRange(8, 8));
+    queue.finish();
+    if (times) times->resolve_ms = ms_since(start);
+    if (!all_at_once) {  // the near triangles that did not fit shade the pixels they won
+      start = Clock::now();
+      walk_batches(geometry_[0], true);
       queue.finish();
       geometry_ms += ms_since(start);
     }
