@@ -280,6 +280,10 @@ CrowdFrame CrowdRenderer::frame_params() const {
   f.cell = atlas.parameters.cell;
   f.atlas_width = atlas.width();
   f.half_width = atlas.half_width;
+  // Taller than about 16 pixels, a billboard's pixels are cheaper shaded by walking it again
+  // than by working it out once per pixel.
+  f.walk_depth = atlas.model_height * float(scene_.camera.height) /
+                 (2 * 16 * std::tan(glm::radians(scene_.camera.fov_y_deg) / 2));
   f.elevation_min = atlas.elevation_min();
   f.elevation_step = atlas.elevation_step();
   f.vertices = vertices_;
@@ -457,7 +461,8 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     if (all_at_once && counts.geometry) project(0, counts.geometry);
     for (std::size_t pass = 0; pass < billboards_.size(); ++pass) {
       start = Clock::now();
-      set_args(billboards_[pass], frame_buffer, state_[current_], list_, stack_v_, atlas_, visibility);
+      set_args(billboards_[pass], frame_buffer, state_[current_], list_, stack_v_, atlas_, visibility,
+               tv_int(0), color, depth, normal, instance);
       run_1d(queue, billboards_[pass], counts.impostors, group);
       queue.finish();
       billboards_ms += ms_since(start);
@@ -477,6 +482,12 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
                                cl::NDRange(8, 8));
     queue.finish();
     if (times) times->resolve_ms = ms_since(start);
+    start = Clock::now();  // the near billboards shade the pixels they won
+    set_args(billboards_[0], frame_buffer, state_[current_], list_, stack_v_, atlas_, visibility, tv_int(1),
+             color, depth, normal, instance);
+    run_1d(queue, billboards_[0], counts.impostors, group);
+    queue.finish();
+    billboards_ms += ms_since(start);
     if (!all_at_once) {  // the near triangles that did not fit shade the pixels they won
       start = Clock::now();
       walk_batches(geometry_[0], true);

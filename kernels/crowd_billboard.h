@@ -120,6 +120,15 @@ inline float3 crowd_pixel_ray(__constant CrowdFrame* f, int x, int y)
            (float)y * (float3)(f->ray_dy[0], f->ray_dy[1], f->ray_dy[2]);
 }
 
+/* Whether a billboard's pixels are shaded by walking it again (large on screen: one setup
+ * for many pixels) or one by one in the resolve pass (a setup per pixel, but only for the
+ * pixels it won: far billboards cover a pixel or two). */
+inline int crowd_billboard_walked(__constant CrowdFrame* f, CrowdCharacter ch)
+{
+    const float3 rel = (float3)(ch.x, f->center_y, ch.z) - crowd_camera(f);
+    return dot(rel, crowd_forward(f)) < f->walk_depth;
+}
+
 /* A world point on the screen: pixel coordinates and z along the camera axis. */
 inline float3 crowd_project(__constant CrowdFrame* f, float3 p)
 {

@@ -1,8 +1,8 @@
 /* Crowd passes 5 and 6: billboards and near geometry rasterized into a visibility buffer,
- * then shaded once per pixel by the resolve pass from the (depth, id) that won it: the
- * billboard's texel (its view and quad worked out again from the character), the near
- * triangle's attributes, or ground or sky. Shading a billboard's pixels by walking it again
- * cost as much as its first walk: the setup is most of a far billboard's work.
+ * then shaded by the resolve pass from the (depth, id) that won each pixel: the billboard's
+ * texel (its view and quad worked out again from the character), the near triangle's
+ * attributes, or ground or sky. A far billboard's setup is most of its work, so its pixel or
+ * two are shaded that way; a near one covers many pixels and is walked again instead.
  *
  * Visibility: per pixel a (depth, id) pair, the smallest winning, so the image never depends
  * on the order work-items run in. With 64-bit atomics (DEPTH_PASS 0) it is one atom_min of
@@ -125,27 +125,48 @@ inline void write_pixel(__constant CrowdFrame* f, int pixel, float3 d, int hit, 
 inline float3 unpack_rgb8(uint c) { return (float3)(c & 255u, (c >> 8) & 255u, (c >> 16) & 255u) / 255.0f; }
 inline float3 unpack_normal8(uint n) { return normalize(unpack_rgb8(n) * 2.0f - 1.0f); }
 
-/* Each billboard's fragments into the visibility buffer; the resolve pass shades the pixels
- * they won. */
+/* SHADE 0: each billboard's fragments into the visibility buffer. SHADE 1: the walked
+ * billboards (crowd_billboard_walked) shade the pixels they won; crowd_resolve shades the
+ * others' pixels. */
 __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
                                __global const int* list, __global const float2* stack_v, __global const uint2* atlas,
-                               __global uint* visibility)
+                               __global uint* visibility, const int shade, CROWD_OUTPUTS)
 {
     const int k = get_global_id(0);
     if (k >= f->impostor_count) return;
     const int id = list[k];
-    const CrowdBillboard b = crowd_billboard(f, stack_v, characters[id]);
+    const CrowdCharacter ch = characters[id];
+    if (shade && !crowd_billboard_walked(f, ch)) return;
+    const CrowdBillboard b = crowd_billboard(f, stack_v, ch);
     const int4 rect = billboard_rect(f, &b);
     if (rect.x > rect.y || rect.z > rect.w) return; /* covers no pixel centre */
-    const CrowdBillboardSpan span = crowd_billboard_span(f, &b, crowd_camera(f));
+    const float3 o = crowd_camera(f);
+#if TINT
+    const float3 tint = shade ? crowd_tint(f->seed, (uint)id) : (float3)(1.0f);
+#else
+    const float3 tint = (float3)(1.0f);
+#endif
+    const float2 cs = shade ? crowd_heading_cs(ch.pose) : (float2)(1.0f, 0.0f); /* for normals */
+    const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
     for (int y = rect.z; y <= rect.w; ++y)
         for (int x = rect.x; x <= rect.y; ++x) {
+            const int pixel = y * f->width + x;
+            if (shade && visibility[2 * pixel] != (uint)id) continue;
             float z;
             const int texel = crowd_billboard_texel(f, &b, &span, x, y, &z);
             if (texel < 0) continue;
-            if ((atlas[texel].x >> 24) < 128u) continue; /* alpha test at 0.5 */
+            const uint2 a = atlas[texel];
+            if ((a.x >> 24) < 128u) continue; /* alpha test at 0.5 */
             if (z < f->near_plane || z > f->far_plane) continue;
-            visibility_write(visibility, y * f->width + x, z, (uint)id);
+            if (!shade) {
+                visibility_write(visibility, pixel, z, (uint)id);
+                continue;
+            }
+            const float3 d = crowd_pixel_ray(f, x, y);
+            if (!(ground_depth(f, o, d) < z)) {
+                write_pixel(f, pixel, d, 1, z, unpack_rgb8(a.x) * tint, crowd_to_world(cs, unpack_normal8(a.y)), id,
+                            CROWD_OUTPUT_ARGS);
+            }
         }
 }
 
@@ -264,10 +285,11 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
         }
 }
 
-/* Every pixel: the billboard that won it, shaded from its character (the billboard worked out
- * again, for this pixel only), or ground or background. With shade_geometry (every near
- * character's projected vertices are in `screen`), a pixel won by a near triangle is shaded
- * here from its id too, so nothing is walked twice. */
+/* Every pixel: the billboard that won it, unless a walked one (shaded from its character,
+ * the billboard worked out again for this pixel only), or ground or background (a walked
+ * billboard's pixels too, until its shade walk). With shade_geometry (every near character's
+ * projected vertices are in `screen`), a pixel won by a near triangle is shaded here from its
+ * id too, so no triangle is walked twice. */
 __kernel void crowd_resolve(__constant CrowdFrame* f, __global const uint* visibility, const int shade_geometry,
                             CROWD_MESH_DECL, __global const int4* triangles, __global const float4* screen,
                             __global const float2* stack_v, __global const uint2* atlas, CROWD_OUTPUTS)
@@ -279,22 +301,25 @@ __kernel void crowd_resolve(__constant CrowdFrame* f, __global const uint* visib
     const float zg = ground_depth(f, o, d);
     const uint id = visibility[2 * pixel];
     if (id != CROWD_NO_HIT && !(id & CROWD_GEOMETRY_BIT)) {
-        const float z = as_float(visibility[2 * pixel + 1]);
         const CrowdCharacter ch = characters[id];
-        const CrowdBillboard b = crowd_billboard(f, stack_v, ch);
-        const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
-        float t;
-        const int texel = crowd_billboard_texel(f, &b, &span, x, y, &t); /* as the fragment found it */
-        if (texel >= 0 && !(zg < z)) {
-            const uint2 a = atlas[texel];
+        const float z = as_float(visibility[2 * pixel + 1]);
+        if (!crowd_billboard_walked(f, ch) && !(zg < z)) {
+            const CrowdBillboard b = crowd_billboard(f, stack_v, ch);
+            const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
+            float t;
+            const int texel = crowd_billboard_texel(f, &b, &span, x, y, &t); /* as the fragment found it */
+            if (texel >= 0) {
+                const uint2 a = atlas[texel];
 #if TINT
-            const float3 albedo = unpack_rgb8(a.x) * crowd_tint(f->seed, id);
+                const float3 albedo = unpack_rgb8(a.x) * crowd_tint(f->seed, id);
 #else
-            const float3 albedo = unpack_rgb8(a.x);
+                const float3 albedo = unpack_rgb8(a.x);
 #endif
-            write_pixel(f, pixel, d, 1, z, albedo, crowd_to_world(crowd_heading_cs(ch.pose), unpack_normal8(a.y)),
-                        (int)id, CROWD_OUTPUT_ARGS);
-            return;
+                write_pixel(f, pixel, d, 1, z, albedo,
+                            crowd_to_world(crowd_heading_cs(ch.pose), unpack_normal8(a.y)), (int)id,
+                            CROWD_OUTPUT_ARGS);
+                return;
+            }
         }
     }
     if (shade_geometry && id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT)) {
