@@ -21,11 +21,11 @@ TraceImpostor box_part(const Bounds& box, float h) {
 // The attributes are padded alike, so one index serves both buffers.
 void append_block_columns(const ImpostorView& view, const Bounds& box, TraceAssets& out) {
   const int b = TRIVIEW_BLOCK_TEXELS;
-  const int blocks_wide = (view.width + b - 1) / b, blocks_high = (view.height + b - 1) / b;
+  const int blocks_high = (view.height + b - 1) / b;
   for (int bj = 0; bj < blocks_high; ++bj)
-    for (int bi = 0; bi < view.width; ++bi) {
+    for (int bi = 0; bi < view.width; ++bi) {  // past ceil(width / B) the loops below are empty
       float lo = box.max[view.axis_d], hi = box.min[view.axis_d];
-      for (int j = bj * b; bi < blocks_wide && j < std::min(view.height, bj * b + b); ++j)
+      for (int j = bj * b; j < std::min(view.height, bj * b + b); ++j)
         for (int i = bi * b; i < std::min(view.width, bi * b + b); ++i) {
           const std::size_t k = std::size_t(j) * view.width + i;
           if (!view.covered(k)) continue;

@@ -125,6 +125,23 @@ inline void write_pixel(__constant CrowdFrame* f, int pixel, float3 d, int hit, 
 inline float3 unpack_rgb8(uint c) { return (float3)(c & 255u, (c >> 8) & 255u, (c >> 16) & 255u) / 255.0f; }
 inline float3 unpack_normal8(uint n) { return normalize(unpack_rgb8(n) * 2.0f - 1.0f); }
 
+inline float3 billboard_tint(__constant CrowdFrame* f, uint id)
+{
+#if TINT
+    return crowd_tint(f->seed, id);
+#else
+    return (float3)(1.0f);
+#endif
+}
+
+/* A billboard pixel from its atlas texel a (colour, packed normal in the character's frame). */
+inline void write_billboard_pixel(__constant CrowdFrame* f, int pixel, float3 d, float z, uint2 a, float3 tint,
+                                  float2 cs, int id, CROWD_OUTPUTS)
+{
+    write_pixel(f, pixel, d, 1, z, unpack_rgb8(a.x) * tint, crowd_to_world(cs, unpack_normal8(a.y)), id,
+                CROWD_OUTPUT_ARGS);
+}
+
 /* SHADE 0: each billboard's fragments into the visibility buffer. SHADE 1: the walked
  * billboards (crowd_billboard_walked) shade the pixels they won; crowd_resolve shades the
  * others' pixels. */
@@ -141,11 +158,7 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     const int4 rect = billboard_rect(f, &b);
     if (rect.x > rect.y || rect.z > rect.w) return; /* covers no pixel centre */
     const float3 o = crowd_camera(f);
-#if TINT
-    const float3 tint = shade ? crowd_tint(f->seed, (uint)id) : (float3)(1.0f);
-#else
-    const float3 tint = (float3)(1.0f);
-#endif
+    const float3 tint = shade ? billboard_tint(f, (uint)id) : (float3)(1.0f);
     const float2 cs = shade ? crowd_heading_cs(ch.pose) : (float2)(1.0f, 0.0f); /* for normals */
     const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
     for (int y = rect.z; y <= rect.w; ++y)
@@ -163,10 +176,7 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
                 continue;
             }
             const float3 d = crowd_pixel_ray(f, x, y);
-            if (!(ground_depth(f, o, d) < z)) {
-                write_pixel(f, pixel, d, 1, z, unpack_rgb8(a.x) * tint, crowd_to_world(cs, unpack_normal8(a.y)), id,
-                            CROWD_OUTPUT_ARGS);
-            }
+            if (!(ground_depth(f, o, d) < z)) write_billboard_pixel(f, pixel, d, z, a, tint, cs, id, CROWD_OUTPUT_ARGS);
         }
 }
 
@@ -309,15 +319,8 @@ __kernel void crowd_resolve(__constant CrowdFrame* f, __global const uint* visib
             float t;
             const int texel = crowd_billboard_texel(f, &b, &span, x, y, &t); /* as the fragment found it */
             if (texel >= 0) {
-                const uint2 a = atlas[texel];
-#if TINT
-                const float3 albedo = unpack_rgb8(a.x) * crowd_tint(f->seed, id);
-#else
-                const float3 albedo = unpack_rgb8(a.x);
-#endif
-                write_pixel(f, pixel, d, 1, z, albedo,
-                            crowd_to_world(crowd_heading_cs(ch.pose), unpack_normal8(a.y)), (int)id,
-                            CROWD_OUTPUT_ARGS);
+                write_billboard_pixel(f, pixel, d, z, atlas[texel], billboard_tint(f, id), crowd_heading_cs(ch.pose),
+                                      (int)id, CROWD_OUTPUT_ARGS);
                 return;
             }
         }
