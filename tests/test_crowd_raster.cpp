@@ -7,22 +7,16 @@
 #include <cmath>
 #include <filesystem>
 
-#include "display/gl_context.hpp"
 #include "display/raster_crowd.hpp"
 #include "host/crowd_renderer.hpp"
 #include "host/frame_compare.hpp"
 #include "host/scene.hpp"
+#include "tests/gl_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/trace_support.hpp"
 
 namespace triview::test {
 namespace {
-
-GlContext& gl_context() {
-  static GlContext context;
-  context.make_current();
-  return context;
-}
 
 const char* kSmallAtlas = R"("atlas": {"slices": 8, "stacks": 4, "frames": 4, "cell": 16})";
 

@@ -12,25 +12,17 @@
 #include "bake/bake.hpp"
 #include "bake/mesh_loader.hpp"
 #include "bake/procedural.hpp"
-#include "display/gl_context.hpp"
 #include "display/presenter.hpp"
 #include "display/raster_geometry.hpp"
 #include "display/raster_threeview.hpp"
 #include "host/compute_renderer.hpp"
 #include "host/frame_compare.hpp"
 #include "host/trace_assets.hpp"
+#include "tests/gl_support.hpp"
 #include "tests/test_support.hpp"
 
 namespace triview::test {
 namespace {
-
-// One context for the whole run. CI installs Mesa, so a machine without GL fails here loudly
-// rather than skipping the raster path's tests.
-GlContext& gl_context() {
-  static GlContext context;
-  context.make_current();
-  return context;
-}
 
 struct Subject {
   Mesh mesh;
