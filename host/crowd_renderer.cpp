@@ -458,14 +458,17 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
         walk_triangles(kernel, first, batch, shade);
       }
     };
-    if (all_at_once && counts.geometry) project(0, counts.geometry);
-    for (std::size_t pass = 0; pass < billboards_.size(); ++pass) {
+    auto walk_billboards = [&](cl::Kernel& kernel, bool shade) {
       start = Clock::now();
-      set_args(billboards_[pass], frame_buffer, state_[current_], list_, stack_v_, atlas_, visibility,
-               tv_int(0), color, depth, normal, instance);
-      run_1d(queue, billboards_[pass], counts.impostors, group);
+      set_args(kernel, frame_buffer, state_[current_], list_, stack_v_, atlas_, visibility, tv_int(shade),
+               color, depth, normal, instance);
+      run_1d(queue, kernel, counts.impostors, group);
       queue.finish();
       billboards_ms += ms_since(start);
+    };
+    if (all_at_once && counts.geometry) project(0, counts.geometry);
+    for (std::size_t pass = 0; pass < billboards_.size(); ++pass) {
+      walk_billboards(billboards_[pass], false);
       start = Clock::now();
       if (all_at_once)
         walk_triangles(geometry_[pass], 0, counts.geometry, false);
@@ -482,13 +485,8 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
                                cl::NDRange(8, 8));
     queue.finish();
     if (times) times->resolve_ms = ms_since(start);
-    start = Clock::now();  // the near billboards shade the pixels they won
-    set_args(billboards_[0], frame_buffer, state_[current_], list_, stack_v_, atlas_, visibility, tv_int(1),
-             color, depth, normal, instance);
-    run_1d(queue, billboards_[0], counts.impostors, group);
-    queue.finish();
-    billboards_ms += ms_since(start);
-    if (!all_at_once) {  // the near triangles that did not fit shade the pixels they won
+    walk_billboards(billboards_[0], true);  // the near billboards shade the pixels they won
+    if (!all_at_once) {                     // the near triangles that did not fit shade the pixels they won
       start = Clock::now();
       walk_batches(geometry_[0], true);
       queue.finish();
