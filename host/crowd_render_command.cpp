@@ -79,6 +79,8 @@ int run_crowd_render(ClContext& cl, const Scene& scene, const RenderCommand& com
               two_tiers ? "" : "  (skipped)");
   std::printf("    resolve     %8.3f\n", pick(&CrowdPassTimes::resolve_ms));
   std::printf("    read        %8.3f\n", pick(&CrowdPassTimes::read_ms));
+  std::printf("    frame       %8.3f  (%.1f fps)\n", pick(&CrowdPassTimes::total_ms),
+              1000 / pick(&CrowdPassTimes::total_ms));
   for (const std::string& s : renderer.skipped()) std::printf("skipped     %s\n", s.c_str());
   return kExitOk;
 }

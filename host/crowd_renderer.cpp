@@ -388,7 +388,8 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     throw InputError(scene_.file.string() + ": camera " + std::to_string(width) + "x" +
                      std::to_string(height) + ": the frame needs " + mebibytes(2 * pixels * bytes_per_pixel) +
                      ", device '" + cl_.info().name + "' has " + mebibytes(cl_.info().global_memory));
-  auto start = Clock::now();
+  const auto frame_start = Clock::now();
+  auto start = frame_start;
   advance_to(frame);
   if (times) times->update_ms = ms_since(start);
   const CrowdCounts counts = select(nullptr, times);
@@ -495,7 +496,7 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     if (times) times->billboards_ms = billboards_ms, times->geometry_ms = geometry_ms;
     start = Clock::now();
     read_frame(queue, DeviceFrame{&color, &depth, &normal, nullptr, &instance}, fb);
-    if (times) times->read_ms = ms_since(start);
+    if (times) times->read_ms = ms_since(start), times->total_ms = ms_since(frame_start);
   } catch (const cl::Error& error) {
     throw RuntimeError("rendering the crowd of " + scene_.file.string() + ": " + describe(error));
   }

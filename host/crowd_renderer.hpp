@@ -19,7 +19,8 @@ namespace triview {
 
 struct CrowdPassTimes {
   double update_ms = 0, lod_ms = 0, detail_ms = 0, expand_ms = 0, billboards_ms = 0, geometry_ms = 0,
-         resolve_ms = 0, read_ms = 0;
+         resolve_ms = 0, read_ms = 0,
+         total_ms = 0;  // the whole of render(), the passes and what lies between them
 };
 
 struct CrowdCounts {
