@@ -77,7 +77,27 @@ std::vector<CrowdCharacter> CrowdRenderer::initial_characters(const CrowdSpec& c
     }
     c.z = lo.y + (hi.y - lo.y) * uniform01(hz);
   }
-  return out;
+  // Ids in Morton order of the places: characters with nearby ids stand near each other, so
+  // the work-items of a pass (list order is id order) touch nearby pixels and the same cache
+  // lines of the visibility buffer. Which id stands where is as random as before.
+  const glm::vec2 extent = glm::max(hi - lo, glm::vec2(1e-6f));
+  auto morton = [&](const CrowdCharacter& c) {
+    auto spread = [](std::uint32_t v) {  // 16 bits to the even bits of 32
+      v &= 0xffffu;
+      v = (v | (v << 8)) & 0x00ff00ffu;
+      v = (v | (v << 4)) & 0x0f0f0f0fu;
+      v = (v | (v << 2)) & 0x33333333u;
+      return (v | (v << 1)) & 0x55555555u;
+    };
+    auto cell = [](float t) { return std::uint32_t(std::clamp(t, 0.0f, 1.0f) * 65535.0f); };
+    return spread(cell((c.x - lo.x) / extent.x)) | spread(cell((c.z - lo.y) / extent.y)) << 1;
+  };
+  std::vector<std::pair<std::uint32_t, std::uint32_t>> order(out.size());  // (code, slot)
+  for (std::size_t i = 0; i < out.size(); ++i) order[i] = {morton(out[i]), std::uint32_t(i)};
+  std::sort(order.begin(), order.end());
+  std::vector<CrowdCharacter> sorted(out.size());
+  for (std::size_t i = 0; i < out.size(); ++i) sorted[i] = out[order[i].second];
+  return sorted;
 }
 
 CrowdUpdateParams CrowdRenderer::update_params(const CrowdSpec& crowd, const BillboardAtlas& atlas) {
