@@ -191,6 +191,10 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
     atlas_texels[2 * t] = pack_rgba8(atlas.color[t]);
     atlas_texels[2 * t + 1] = pack_rgba8(glm::vec4(atlas.normal[t] * 0.5f + 0.5f, 1.0f));
   }
+  // The alpha test's bits, one per texel: opaque at alpha 0.5 or more (as the 8-bit alpha).
+  std::vector<std::uint32_t> opaque_bits((atlas.color.size() + 31) / 32, 0);
+  for (std::size_t t = 0; t < atlas.color.size(); ++t)
+    if ((atlas_texels[2 * t] >> 24) >= 128) opaque_bits[t >> 5] |= 1u << (t & 31);
   std::vector<glm::vec4> positions, normals;
   for (const Mesh& m : assets_.poses)
     for (std::size_t v = 0; v < m.vertex_count(); ++v)
@@ -232,6 +236,7 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
     lod_map_ = device_buffer(context, std::size_t(crowd_.lod_size) * crowd_.lod_size * 4);
     stack_v_ = upload(context, atlas.stack_v);
     atlas_ = upload(context, atlas_texels);
+    opaque_ = upload(context, opaque_bits);
     positions_ = upload(context, positions);
     normals_ = upload(context, normals);
     colors_ = upload(context, colors);
@@ -481,7 +486,7 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     };
     auto walk_billboards = [&](cl::Kernel& kernel, bool shade) {
       start = Clock::now();
-      set_args(kernel, frame_buffer, state_[current_], list_, stack_v_, atlas_, visibility, tv_int(shade),
+      set_args(kernel, frame_buffer, state_[current_], list_, stack_v_, atlas_, opaque_, visibility, tv_int(shade),
                color, depth, normal, instance);
       run_1d(queue, kernel, counts.impostors, group);
       queue.finish();

@@ -56,10 +56,20 @@ inline void visibility_write(__global uint* visibility, int pixel, float depth, 
 #endif
 }
 
-/* Inclusive pixel range whose centres may fall in [lo, hi]. */
+/* Inclusive pixel range whose centres may fall in [lo, hi], clamped to [0, size - 1]: ceil and
+ * floor by truncation of non-negative values, the same range for a fraction of the cost of
+ * the library's rounding (paid per triangle). NaN bounds give an empty range. */
 inline int2 pixel_span(float lo, float hi, int size)
 {
-    return (int2)(max(0, (int)ceil(lo - 0.5f)), min(size - 1, (int)floor(hi - 0.5f)));
+    const float l = lo - 0.5f, h = hi - 0.5f;
+    int first = 0;
+    if (l > 0.0f) {
+        const float c = min(l, (float)size);
+        first = (int)c;
+        first += (float)first < c;
+    }
+    const int last = h >= 0.0f ? (int)min(h, (float)(size - 1)) : -1;
+    return (int2)(first, last);
 }
 
 /* The billboard's screen rectangle (x0, x1, y0, y1); empty when it reaches behind the near
@@ -142,12 +152,15 @@ inline void write_billboard_pixel(__constant CrowdFrame* f, int pixel, float3 d,
                 CROWD_OUTPUT_ARGS);
 }
 
-/* SHADE 0: each billboard's fragments into the visibility buffer. SHADE 1: the walked
+/* The alpha test reads `opaque`, one bit per atlas texel (alpha at least 0.5), not the 8-byte
+ * texels: 64 times less memory to miss in, and the whole test of a fragment.
+ * SHADE 0: each billboard's fragments into the visibility buffer. SHADE 1: the walked
  * billboards (crowd_billboard_walked) shade the pixels they won; crowd_resolve shades the
  * others' pixels. */
 __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
                                __global const int* list, __global const float2* stack_v, __global const uint2* atlas,
-                               __global uint* visibility, const int shade, CROWD_OUTPUTS)
+                               __global const uint* opaque, __global uint* visibility, const int shade,
+                               CROWD_OUTPUTS)
 {
     const int k = get_global_id(0);
     if (k >= f->impostor_count) return;
@@ -167,16 +180,15 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
             if (shade && visibility[2 * pixel] != (uint)id) continue;
             float z;
             const int texel = crowd_billboard_texel(f, &b, &span, x, y, &z);
-            if (texel < 0) continue;
-            const uint2 a = atlas[texel];
-            if ((a.x >> 24) < 128u) continue; /* alpha test at 0.5 */
+            if (texel < 0 || !((opaque[texel >> 5] >> (texel & 31)) & 1u)) continue;
             if (z < f->near_plane || z > f->far_plane) continue;
             if (!shade) {
                 visibility_write(visibility, pixel, z, (uint)id);
                 continue;
             }
             const float3 d = crowd_pixel_ray(f, x, y);
-            if (!(ground_depth(f, o, d) < z)) write_billboard_pixel(f, pixel, d, z, a, tint, cs, id, CROWD_OUTPUT_ARGS);
+            if (!(ground_depth(f, o, d) < z))
+                write_billboard_pixel(f, pixel, d, z, atlas[texel], tint, cs, id, CROWD_OUTPUT_ARGS);
         }
 }
 
