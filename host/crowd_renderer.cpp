@@ -271,6 +271,8 @@ CrowdFrame CrowdRenderer::frame_params() const {
   f.far_plane = camera.far_plane;
   f.width = camera.width;
   f.height = camera.height;
+  f.focal[0] = 0.5f * float(f.width) / tx_of(f);
+  f.focal[1] = 0.5f * float(f.height) / f.tan_half_fov_y;
   const glm::vec3 ray0 =
       forward + tx_of(f) * (1.0f / f.width - 1) * right + f.tan_half_fov_y * (1 - 1.0f / f.height) * up;
   const glm::vec3 ray_dx = (2 * tx_of(f) / f.width) * right, ray_dy = -(2 * f.tan_half_fov_y / f.height) * up;

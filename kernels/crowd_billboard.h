@@ -134,9 +134,9 @@ inline float3 crowd_project(__constant CrowdFrame* f, float3 p)
 {
     const float3 rel = p - crowd_camera(f);
     const float z = dot(rel, crowd_forward(f));
-    const float sx = dot(rel, (float3)(f->right[0], f->right[1], f->right[2])) / (z * f->tan_half_fov_y * f->aspect);
-    const float sy = dot(rel, (float3)(f->up[0], f->up[1], f->up[2])) / (z * f->tan_half_fov_y);
-    return (float3)((sx + 1.0f) * 0.5f * f->width, (1.0f - sy) * 0.5f * f->height, z);
+    const float iz = 1.0f / z; /* one division per point: the projection is paid per vertex and corner */
+    return (float3)(0.5f * f->width + dot(rel, (float3)(f->right[0], f->right[1], f->right[2])) * iz * f->focal[0],
+                    0.5f * f->height - dot(rel, (float3)(f->up[0], f->up[1], f->up[2])) * iz * f->focal[1], z);
 }
 
 #endif

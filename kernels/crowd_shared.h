@@ -64,6 +64,7 @@ typedef struct {
     tv_float far_plane;
     tv_int width;
     tv_int height;
+    tv_float focal[2]; /* pixels per unit of x / z and of y / z */
     /* Pixel (x, y)'s ray is ray0 + x ray_dx + y ray_dy, one unit along the camera axis. */
     tv_float ray0[3];
     tv_float ray_dx[3];

@@ -10,11 +10,33 @@
 /* The heading as an angle: turning by it adds it to every azimuth. */
 TV_INLINE float crowd_heading_angle(tv_uint pose) { return TV_FLOAT(CROWD_HEADING(pose)) * (CROWD_TWO_PI / 65536.0f); }
 
-/* Heading h turns model +z towards world +x: world = (x c + z s, y, -x s + z c). */
+/* sin x for |x| <= pi / 2 within 1e-7 (Taylor to x^13); cos x = 1 - 2 sin^2(x / 2) for
+ * |x| <= pi. Polynomials, the same on both paths and free of the library's argument
+ * reduction, which cost more than the rest of a far billboard's setup. */
+TV_INLINE float crowd_sin_half_pi(float x)
+{
+    const float x2 = x * x;
+    return x * (1.0f - x2 / 6.0f * (1.0f - x2 / 20.0f * (1.0f - x2 / 42.0f * (1.0f - x2 / 72.0f *
+                                                                                   (1.0f - x2 / 110.0f * (1.0f - x2 / 156.0f))))));
+}
+TV_INLINE float crowd_cos_pi(float x)
+{
+    const float s = crowd_sin_half_pi(0.5f * x);
+    return 1.0f - 2.0f * s * s;
+}
+
+/* Heading h turns model +z towards world +x: world = (x c + z s, y, -x s + z c). The quadrant
+ * is exact in the 16-bit heading, the rest a polynomial. */
 TV_INLINE vec2 crowd_heading_cs(tv_uint pose)
 {
-    const float angle = crowd_heading_angle(pose);
-    return TV_VEC2(cos(angle), sin(angle));
+    const tv_uint h = CROWD_HEADING(pose);
+    const float r = TV_FLOAT(h & 0x3fffu) * (CROWD_TWO_PI / 65536.0f); /* [0, pi/2) */
+    const float sq = crowd_sin_half_pi(r), cq = crowd_sin_half_pi(1.57079632679489662f - r);
+    const tv_uint quadrant = h >> 14;
+    return quadrant == 0u   ? TV_VEC2(cq, sq)
+           : quadrant == 1u ? TV_VEC2(-sq, cq)
+           : quadrant == 2u ? TV_VEC2(-cq, -sq)
+                            : TV_VEC2(sq, -cq);
 }
 TV_INLINE vec3 crowd_to_world(vec2 cs, vec3 m) { return TV_VEC3(m.x * cs.x + m.z * cs.y, m.y, -m.x * cs.y + m.z * cs.x); }
 TV_INLINE vec3 crowd_to_model(vec2 cs, vec3 w) { return TV_VEC3(w.x * cs.x - w.z * cs.y, w.y, w.x * cs.y + w.z * cs.x); }
@@ -43,11 +65,14 @@ TV_INLINE ivec2 crowd_view_of(int slices, int stacks, float elevation_min, float
                               float horizontal, float height)
 {
     const float slice_angle = CROWD_TWO_PI / TV_FLOAT(slices);
-    int slice = TV_FLOOR_INT(a / slice_angle + 0.5f);
-    const float da = a - TV_FLOAT(slice) * slice_angle;
-    /* Wrapped into [0, slices) by a floored quotient: GLSL leaves % of negatives undefined. */
-    slice -= slices * TV_FLOOR_INT(TV_FLOAT(slice) / TV_FLOAT(slices));
-    const float peak = crowd_atan2(height, horizontal * cos(da));
+    int slice = TV_FLOOR_INT(a * (TV_FLOAT(slices) / CROWD_TWO_PI) + 0.5f);
+    const float da = a - TV_FLOAT(slice) * slice_angle; /* |da| <= pi */
+    /* a is in (-3 pi, pi]: wrapped into [0, slices) by whole turns (GLSL leaves % of
+     * negatives undefined). */
+    if (slice < 0) slice += slices;
+    if (slice < 0) slice += slices;
+    if (slice >= slices) slice -= slices;
+    const float peak = crowd_atan2(height, horizontal * crowd_cos_pi(da));
     const int stack = clamp(TV_FLOOR_INT((peak - elevation_min) / elevation_step), 0, stacks - 1);
     return TV_IVEC2(slice, stack);
 }
