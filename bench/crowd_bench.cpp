@@ -41,6 +41,7 @@ Scene crowd_bench_scene(long long count, const CrowdBenchOptions& options) {
   crowd.area_max = glm::vec2(side / 2);
   crowd.behavior = CrowdBehavior::spin;
   crowd.model = options.model;
+  crowd.magnification = options.magnification;
   scene.crowd = crowd;
   scene.camera.width = options.width;
   scene.camera.height = options.height;
@@ -92,8 +93,9 @@ int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostrea
   CsvTable csv({"count", "path", "width", "height", "frames", "min_fps", "median_fps", "max_fps", "median_ms",
                 "impostors", "geometry", "bytes_per_character"});
   char line[256];
-  std::snprintf(line, sizeof line, "crowd bench on %s, %dx%d, %d frames along the path after a warm-up\n",
-                cl.info().name.c_str(), options.width, options.height, options.frames);
+  std::snprintf(line, sizeof line,
+                "crowd bench on %s, %dx%d, %d frames along the path after a warm-up, lod magnification %g\n",
+                cl.info().name.c_str(), options.width, options.height, options.frames, options.magnification);
   out << line;
   out << "      count  path      min fps  median fps   max fps  median ms  impostors  geometry  target\n";
   // One atlas for every N: it depends on the model only.

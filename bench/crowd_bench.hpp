@@ -19,6 +19,7 @@ struct CrowdBenchOptions {
   int width = 1280, height = 1024;
   int frames = 8;  // timed frames along the path, after one warm-up
   std::string model = "builtin:walker";
+  float magnification = CrowdSpec{}.magnification;  // 0: the paper's LOD threshold alone
   std::filesystem::path csv;
 };
 

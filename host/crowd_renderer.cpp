@@ -307,10 +307,16 @@ CrowdFrame CrowdRenderer::frame_params() const {
   f.cell = atlas.parameters.cell;
   f.atlas_width = atlas.width();
   f.half_width = atlas.half_width;
+  // The camera depth at which the character stands `pixels` tall on screen.
+  auto depth_for_pixels = [&](float pixels) {
+    return atlas.model_height * float(camera.height) / (2 * pixels * f.tan_half_fov_y);
+  };
   // Taller than about 16 pixels, a billboard's pixels are cheaper shaded by walking it again
   // than by working it out once per pixel.
-  f.walk_depth = atlas.model_height * float(scene_.camera.height) /
-                 (2 * 16 * std::tan(glm::radians(scene_.camera.fov_y_deg) / 2));
+  f.walk_depth = depth_for_pixels(16);
+  // Taller than its cell's texels (times magnification), an impostor would show them.
+  f.geometry_depth =
+      crowd_.magnification > 0 ? depth_for_pixels(float(f.cell) * crowd_.magnification) : INFINITY;
   f.elevation_min = atlas.elevation_min();
   f.elevation_step = atlas.elevation_step();
   f.vertices = vertices_;
@@ -488,8 +494,8 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     };
     auto walk_billboards = [&](cl::Kernel& kernel, bool shade) {
       start = Clock::now();
-      set_args(kernel, frame_buffer, state_[current_], list_, stack_v_, atlas_, opaque_, visibility, tv_int(shade),
-               color, depth, normal, instance);
+      set_args(kernel, frame_buffer, state_[current_], list_, stack_v_, atlas_, opaque_, visibility,
+               tv_int(shade), color, depth, normal, instance);
       run_1d(queue, kernel, counts.impostors, group);
       queue.finish();
       billboards_ms += ms_since(start);

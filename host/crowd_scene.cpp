@@ -52,10 +52,11 @@ CrowdSpec read_crowd(const Field& f, const std::filesystem::path& base) {
   if (f.has("fps")) c.fps = float(f["fps"].number_in(0, 1e4, true));
   if (f.has("lod")) {
     const Field lod = f["lod"];
-    lod.expect_object({"tiers", "threshold", "visibility", "map_size"});
+    lod.expect_object({"tiers", "threshold", "visibility", "magnification", "map_size"});
     if (lod.has("tiers")) c.tiers = lod["tiers"].integer_in(1, 2);
     if (lod.has("threshold")) c.threshold = float(lod["threshold"].number_in(0, 1));
     if (lod.has("visibility")) c.visibility = float(lod["visibility"].number_in(0, 1));
+    if (lod.has("magnification")) c.magnification = float(lod["magnification"].number_in(0, 1e6));
     if (lod.has("map_size")) c.lod_size = lod["map_size"].integer_in(1, 8192);
     if (c.visibility > c.threshold) lod.fail("visibility must not exceed threshold");
   }

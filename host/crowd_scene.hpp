@@ -35,7 +35,8 @@ struct CrowdSpec {
   int tiers = 2;                         // 1: impostors only; 2: impostors and near geometry
   float threshold = 0.95f;               // LOD weight above which a character is geometry
   float visibility = 0;                  // LOD weight at or below which it is culled
-  int lod_size = 512;                    // LOD map texels per side
+  float magnification = 1;  // geometry only where an impostor texel would cover more pixels; 0: off
+  int lod_size = 512;       // LOD map texels per side
   bool ground = true;
   glm::vec3 ground_color{0.35f, 0.36f, 0.33f};
   CrowdAtlasSettings atlas;

@@ -260,7 +260,8 @@ int run(int argc, char** argv) {
       bench->add_subcommand("crowd", "N characters at 1280x1024 along a camera path: min / median / max fps");
   bench::CrowdBenchOptions crowd_options;
   std::string crowd_csv;
-  bench_crowd->add_option("--counts", crowd_options.counts, "Crowd sizes")
+  bench_crowd->add_option("--counts", crowd_options.counts, "Crowd sizes (space- or comma-separated)")
+      ->delimiter(',')
       ->capture_default_str()
       ->check(CLI::Range(0ll, 1ll << 31));
   bench_crowd->add_option("--width", crowd_options.width, "Frame width")
@@ -274,6 +275,12 @@ int run(int argc, char** argv) {
       ->check(CLI::Range(1, 10000));
   bench_crowd->add_option("--model", crowd_options.model, "Character model (a glTF file or builtin:walker)")
       ->capture_default_str();
+  bench_crowd
+      ->add_option("--magnification", crowd_options.magnification,
+                   "crowd.lod.magnification: geometry only where impostors would be magnified this much (0: "
+                   "the paper's threshold alone)")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 1e6f));
   bench_crowd->add_option("--csv", crowd_csv, "Also write the results as CSV to this file");
 
   try {

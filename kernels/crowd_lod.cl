@@ -62,7 +62,13 @@ __kernel void crowd_detail(__constant CrowdFrame* f, __global const CrowdCharact
     const int tx = lod_texel(c.x, f->area_min[0], f->area_max[0], f->lod_size);
     const int tz = lod_texel(c.z, f->area_min[1], f->area_max[1], f->lod_size);
     const float w = map[tz * f->lod_size + tx];
-    tier[i] = w > f->threshold ? CROWD_TIER_GEOMETRY : w > f->visibility ? CROWD_TIER_IMPOSTOR : CROWD_TIER_CULLED;
+    /* Geometry where the map says near and an impostor would show its texels (the metric the
+     * crowd paper proposes beyond its threshold): else the impostor looks the same for less. */
+    const float3 cam = (float3)(f->position[0], f->position[1], f->position[2]);
+    const float depth = dot((float3)(c.x, f->center_y, c.z) - cam, (float3)(f->forward[0], f->forward[1], f->forward[2]));
+    tier[i] = w > f->threshold && depth < f->geometry_depth ? CROWD_TIER_GEOMETRY
+              : w > f->visibility                           ? CROWD_TIER_IMPOSTOR
+                                                            : CROWD_TIER_CULLED;
 #else
     tier[i] = sphere_in_frustum(f, (float3)(c.x, f->center_y, c.z), f->radius) ? CROWD_TIER_IMPOSTOR
                                                                                 : CROWD_TIER_CULLED;

@@ -76,6 +76,7 @@ typedef struct {
     tv_float area_max[2];
     tv_int lod_size;
     tv_float threshold;  /* geometry above this weight */
+    tv_float geometry_depth; /* and nearer than this (camera z of the centre): its impostor magnified */
     tv_float visibility; /* culled at or below this weight */
     tv_int count;
     /* The character: model height range, its bounding sphere about (0, center_y, 0). */

@@ -136,10 +136,14 @@ TEST(CrowdLodMap, LookingStraightDown) {
 
 // ---- detail selection and compaction --------------------------------------------------------
 
+// The paper's rule (magnification 0): geometry above the threshold. With magnification m > 0
+// only where the impostor would be magnified too: taller on screen than m times its cell (or
+// at or behind the camera's plane, nearer than any such depth).
 TEST(CrowdDetail, ThresholdsAtAndAroundTheirValues) {
-  for (float visibility : {0.0f, 0.2f}) {
-    const Scene scene = crowd_scene(std::string(R"("count": 3000, "lod": {"map_size": 4, "visibility": )") +
-                                    std::to_string(visibility) + "}, " + kSmallAtlas);
+  for (const auto& [visibility, magnification] : {std::pair{0.0f, 0.0f}, {0.2f, 0.0f}, {0.0f, 0.5f}}) {
+    const Scene scene = crowd_scene(
+        std::string(R"("count": 3000, "lod": {"map_size": 4, "visibility": )") + std::to_string(visibility) +
+        ", \"magnification\": " + std::to_string(magnification) + "}, " + kSmallAtlas);
     CrowdRenderer renderer = make_renderer(scene);
     const float t = 0.95f;
     ASSERT_EQ(scene.crowd->threshold, t);
@@ -163,16 +167,28 @@ TEST(CrowdDetail, ThresholdsAtAndAroundTheirValues) {
     const std::vector<std::uint8_t> tiers = renderer.tiers();
     const std::vector<CrowdCharacter> characters = renderer.characters();
     const CrowdFrame f = renderer.frame_params();
-    std::uint32_t impostors = 0, geometry = 0;
+    std::uint32_t impostors = 0, geometry = 0, magnified_geometry = 0;
     for (std::size_t i = 0; i < characters.size(); ++i) {
       auto texel = [&](float v, int axis) {
         return std::clamp(int(std::floor((v - f.area_min[axis]) / (f.area_max[axis] - f.area_min[axis]) * 4)),
                           0, 3);
       };
       const float w = map[std::size_t(texel(characters[i].z, 1)) * 4 + texel(characters[i].x, 0)];
-      const int expected = w > t            ? CROWD_TIER_GEOMETRY
-                           : w > visibility ? CROWD_TIER_IMPOSTOR
-                                            : CROWD_TIER_CULLED;
+      const Camera& camera = scene.camera;
+      const glm::vec3 forward = glm::normalize(camera.target - camera.position);
+      const float depth =
+          glm::dot(glm::vec3(characters[i].x, f.center_y, characters[i].z) - camera.position, forward);
+      const float pixels = renderer.assets().atlas.model_height * float(camera.height) / 2 /
+                           (std::tan(glm::radians(camera.fov_y_deg) / 2) * depth);
+      const float limit = float(f.cell) * magnification;
+      // On the edge (to rounding) either tier is right.
+      const bool edge = magnification > 0 && w > t && std::abs(pixels - limit) < 1e-3f * limit;
+      const bool magnified =
+          magnification == 0 || depth <= 0 || pixels > limit || (edge && tiers[i] == CROWD_TIER_GEOMETRY);
+      magnified_geometry += magnification > 0 && w > t && magnified;
+      const int expected = w > t && magnified ? CROWD_TIER_GEOMETRY
+                           : w > visibility   ? CROWD_TIER_IMPOSTOR
+                                              : CROWD_TIER_CULLED;
       ASSERT_EQ(int(tiers[i]), expected) << "character " << i << " at weight " << w;
       impostors += expected == CROWD_TIER_IMPOSTOR;
       geometry += expected == CROWD_TIER_GEOMETRY;
@@ -181,6 +197,9 @@ TEST(CrowdDetail, ThresholdsAtAndAroundTheirValues) {
     EXPECT_EQ(counts.geometry, geometry);
     EXPECT_GT(impostors, 0u);
     EXPECT_GT(geometry, 0u);
+    if (magnification > 0) {
+      EXPECT_GT(magnified_geometry, 0u);
+    }
   }
 }
 
@@ -406,7 +425,8 @@ double silhouette_mismatch(const std::string& model, int slice, int stack, float
     "animate": false, "color": false, "ground": false, "model": ")" +
       model + R"(", "atlas": {"cell": 128})";
   const std::string head = R"({"effects": {"outputs": ["instance_id"]}, "crowd": {)" + crowd;
-  const Scene near_scene = parse_scene(head + R"(, "lod": {"threshold": 0}}})", "one.json");
+  const Scene near_scene =
+      parse_scene(head + R"(, "lod": {"threshold": 0, "magnification": 0}}})", "one.json");
   const Scene far_scene = parse_scene(head + R"(, "lod": {"tiers": 1}}})", "one.json");
   CrowdRenderer geometry = make_renderer(near_scene), billboard = make_renderer(far_scene);
   const CrowdCharacter c = geometry.characters()[0];

@@ -95,7 +95,8 @@ TEST(CrowdRaster, WalkersWalkingUntintedOneTier) {
 TEST(CrowdRaster, NearGeometryOnlyAgrees) {
   // Every visible character above the threshold 0: the whole picture is posed meshes.
   const Scene scene = crowd_scene(std::string(R"("count": 40, "area": {"min": [-4, -6], "max": [4, 4]},
-      "lod": {"threshold": 0.0}, )") + kSmallAtlas,
+      "lod": {"threshold": 0.0, "magnification": 0}, )") +
+                                      kSmallAtlas,
                                   R"({"position": [0, 3, 10], "target": [0, 0.8, 0], "width": 160,
       "height": 120, "far": 60})");
   const Agreement g = agreement(scene, {0, 3});
