@@ -195,6 +195,18 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
   std::vector<std::uint32_t> opaque_bits((atlas.color.size() + 31) / 32, 0);
   for (std::size_t t = 0; t < atlas.color.size(); ++t)
     if ((atlas_texels[2 * t] >> 24) >= 128) opaque_bits[t >> 5] |= 1u << (t & 31);
+  // Per cell the columns and rows its opaque texels span (tx0, tx1, ty0, ty1); an empty cell
+  // has tx0 > tx1.
+  const int cell = atlas.parameters.cell, cells_per_row = atlas.parameters.slices;
+  std::vector<glm::ivec4> cell_bounds(atlas.color.size() / std::size_t(cell * cell),
+                                      glm::ivec4(cell, -1, cell, -1));
+  for (std::size_t t = 0; t < atlas.color.size(); ++t) {
+    if (!((opaque_bits[t >> 5] >> (t & 31)) & 1)) continue;
+    const int x = int(t % std::size_t(atlas.width())), y = int(t / std::size_t(atlas.width()));
+    glm::ivec4& b = cell_bounds[std::size_t((y / cell) * cells_per_row + x / cell)];
+    b = glm::ivec4(std::min(b.x, x % cell), std::max(b.y, x % cell), std::min(b.z, y % cell),
+                   std::max(b.w, y % cell));
+  }
   std::vector<glm::vec4> positions, normals;
   for (const Mesh& m : assets_.poses)
     for (std::size_t v = 0; v < m.vertex_count(); ++v)
@@ -237,6 +249,7 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
     stack_v_ = upload(context, atlas.stack_v);
     atlas_ = upload(context, atlas_texels);
     opaque_ = upload(context, opaque_bits);
+    cell_bounds_ = upload(context, cell_bounds);
     positions_ = upload(context, positions);
     normals_ = upload(context, normals);
     colors_ = upload(context, colors);
@@ -494,8 +507,8 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     };
     auto walk_billboards = [&](cl::Kernel& kernel, bool shade) {
       start = Clock::now();
-      set_args(kernel, frame_buffer, state_[current_], list_, stack_v_, atlas_, opaque_, visibility,
-               tv_int(shade), color, depth, normal, instance);
+      set_args(kernel, frame_buffer, state_[current_], list_, stack_v_, atlas_, opaque_, cell_bounds_,
+               visibility, tv_int(shade), color, depth, normal, instance);
       run_1d(queue, kernel, counts.impostors, group);
       queue.finish();
       billboards_ms += ms_since(start);

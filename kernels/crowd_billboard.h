@@ -37,6 +37,7 @@ typedef struct {
     float3 normal; /* unit, horizontal, towards the camera */
     float v0, v1;  /* heights of the quad's bottom and top (the stack's rows) */
     int cell_x, cell_y; /* the cell's first texel in the atlas */
+    int cell;           /* the cell's index, (frame * stacks + stack) * slices + slice */
 } CrowdBillboard;
 
 inline CrowdBillboard crowd_billboard(__constant CrowdFrame* f, __global const float2* stack_v, CrowdCharacter ch)
@@ -60,8 +61,10 @@ inline CrowdBillboard crowd_billboard(__constant CrowdFrame* f, __global const f
     const float2 v = stack_v[view.y];
     b.v0 = v.x;
     b.v1 = v.y;
+    const int row = crowd_frame_of(f, ch.pose) * f->stacks + view.y;
     b.cell_x = view.x * f->cell;
-    b.cell_y = (crowd_frame_of(f, ch.pose) * f->stacks + view.y) * f->cell;
+    b.cell_y = row * f->cell;
+    b.cell = row * f->slices + view.x;
     return b;
 }
 

@@ -47,6 +47,10 @@
 inline void visibility_write(__global uint* visibility, int pixel, float depth, uint id)
 {
     const uint d = as_uint(depth); /* depth > 0: its bits order as the floats do */
+    /* A pixel's depth only ever falls, so a fragment behind the depth read here (however
+     * stale) is behind the final one too: it skips the locked read-modify-write, most of an
+     * occluded fragment's cost on a CPU. One 32-bit read, which cannot tear. */
+    if (d > visibility[2 * pixel + 1]) return;
 #if DEPTH_PASS == 0
     atom_min((volatile __global ulong*)visibility + pixel, ((ulong)d << 32) | (ulong)id);
 #elif DEPTH_PASS == 1
@@ -72,14 +76,22 @@ inline int2 pixel_span(float lo, float hi, int size)
     return (int2)(first, last);
 }
 
-/* The billboard's screen rectangle (x0, x1, y0, y1); empty when it reaches behind the near
- * plane (too close to draw). */
-inline int4 billboard_rect(__constant CrowdFrame* f, const CrowdBillboard* b)
+/* The screen rectangle (x0, x1, y0, y1) of the part of the billboard its cell's opaque texels
+ * cover (bounds: their columns tx0..tx1 and rows ty0..ty1, widened by half a texel against
+ * rounding), so the walk skips the transparent margins around the figure; empty when the
+ * cell is or when the billboard reaches behind the near plane (too close to draw). */
+inline int4 billboard_rect(__constant CrowdFrame* f, const CrowdBillboard* b, int4 bounds)
 {
+    if (bounds.x > bounds.y) return (int4)(0, -1, 0, -1);
+    const float texel = 1.0f / (float)f->cell;
+    const float2 u = clamp(((float2)((float)bounds.x, (float)bounds.y + 1.0f) + (float2)(-0.5f, 0.5f)) * texel, 0.0f, 1.0f);
+    const float2 v = clamp(((float2)((float)bounds.z, (float)bounds.w + 1.0f) + (float2)(-0.5f, 0.5f)) * texel, 0.0f, 1.0f);
+    const float2 along = (2.0f * u - 1.0f) * f->half_width; /* offsets along qx */
+    const float2 rise = b->v1 - v * (b->v1 - b->v0);          /* heights, v from the top */
     float2 lo = (float2)(INFINITY), hi = (float2)(-INFINITY);
     for (int corner = 0; corner < 4; ++corner) {
-        const float3 p = b->base + ((corner & 1) ? f->half_width : -f->half_width) * b->qx +
-                         (float3)(0.0f, (corner & 2) ? b->v1 : b->v0, 0.0f);
+        const float3 p = b->base + ((corner & 1) ? along.y : along.x) * b->qx +
+                         (float3)(0.0f, (corner & 2) ? rise.y : rise.x, 0.0f);
         const float3 s = crowd_project(f, p);
         if (s.z <= f->near_plane) return (int4)(0, -1, 0, -1);
         lo = min(lo, s.xy);
@@ -159,8 +171,8 @@ inline void write_billboard_pixel(__constant CrowdFrame* f, int pixel, float3 d,
  * others' pixels. */
 __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
                                __global const int* list, __global const float2* stack_v, __global const uint2* atlas,
-                               __global const uint* opaque, __global uint* visibility, const int shade,
-                               CROWD_OUTPUTS)
+                               __global const uint* opaque, __global const int4* cell_bounds,
+                               __global uint* visibility, const int shade, CROWD_OUTPUTS)
 {
     const int k = get_global_id(0);
     if (k >= f->impostor_count) return;
@@ -168,7 +180,7 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     const CrowdCharacter ch = characters[id];
     if (shade && !crowd_billboard_walked(f, ch)) return;
     const CrowdBillboard b = crowd_billboard(f, stack_v, ch);
-    const int4 rect = billboard_rect(f, &b);
+    const int4 rect = billboard_rect(f, &b, cell_bounds[b.cell]);
     if (rect.x > rect.y || rect.z > rect.w) return; /* covers no pixel centre */
     const float3 o = crowd_camera(f);
     const float3 tint = shade ? billboard_tint(f, (uint)id) : (float3)(1.0f);
