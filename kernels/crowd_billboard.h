@@ -40,15 +40,13 @@ typedef struct {
     int cell;           /* the cell's index, (frame * stacks + stack) * slices + slice */
 } CrowdBillboard;
 
-inline CrowdBillboard crowd_billboard(__constant CrowdFrame* f, __global const float2* stack_v, CrowdCharacter ch)
+/* The quad's placement, which needs no view: its base and camera-facing axes. */
+inline CrowdBillboard crowd_billboard_place(__constant CrowdFrame* f, CrowdCharacter ch)
 {
     CrowdBillboard b;
     b.base = (float3)(ch.x, 0.0f, ch.z);
-    const float3 to_camera = crowd_camera(f) - (float3)(ch.x, f->center_y, ch.z);
-    const float2 flat = (float2)(to_camera.x, to_camera.z);
+    const float2 flat = (float2)(f->position[0] - ch.x, f->position[2] - ch.z);
     const float horizontal = length(flat);
-    const int2 view =
-        crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, ch.pose, to_camera);
     if (horizontal > 1e-6f) {
         const float2 n = flat / horizontal;
         b.normal = (float3)(n.x, 0.0f, n.y);
@@ -58,13 +56,30 @@ inline CrowdBillboard crowd_billboard(__constant CrowdFrame* f, __global const f
         b.normal = crowd_to_world(cs, (float3)(0.0f, 0.0f, 1.0f));
         b.qx = crowd_to_world(cs, (float3)(1.0f, 0.0f, 0.0f));
     }
+    return b;
+}
+
+/* The atlas view and frame the character shows: the cell, and the stack's rows as the quad's
+ * bottom and top. */
+inline void crowd_billboard_view(__constant CrowdFrame* f, __global const float2* stack_v, CrowdCharacter ch,
+                                 CrowdBillboard* b)
+{
+    const float3 to_camera = crowd_camera(f) - (float3)(ch.x, f->center_y, ch.z);
+    const int2 view =
+        crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, ch.pose, to_camera);
     const float2 v = stack_v[view.y];
-    b.v0 = v.x;
-    b.v1 = v.y;
+    b->v0 = v.x;
+    b->v1 = v.y;
     const int row = crowd_frame_of(f, ch.pose) * f->stacks + view.y;
-    b.cell_x = view.x * f->cell;
-    b.cell_y = row * f->cell;
-    b.cell = row * f->slices + view.x;
+    b->cell_x = view.x * f->cell;
+    b->cell_y = row * f->cell;
+    b->cell = row * f->slices + view.x;
+}
+
+inline CrowdBillboard crowd_billboard(__constant CrowdFrame* f, __global const float2* stack_v, CrowdCharacter ch)
+{
+    CrowdBillboard b = crowd_billboard_place(f, ch);
+    crowd_billboard_view(f, stack_v, ch, &b);
     return b;
 }
 

@@ -76,29 +76,56 @@ inline int2 pixel_span(float lo, float hi, int size)
     return (int2)(first, last);
 }
 
-/* The screen rectangle (x0, x1, y0, y1) of the part of the billboard its cell's opaque texels
- * cover (bounds: their columns tx0..tx1 and rows ty0..ty1, widened by half a texel against
- * rounding), so the walk skips the transparent margins around the figure; empty when the
- * cell is or when the billboard reaches behind the near plane (too close to draw). */
-inline int4 billboard_rect(__constant CrowdFrame* f, const CrowdBillboard* b, int4 bounds)
+/* A billboard's points base + a qx + h up in camera space (right, up, forward) as linear forms
+ * in (a, h): a corner then costs three multiply-adds and one division. */
+typedef struct {
+    float3 base, along, rise;
+} CrowdQuadForms;
+
+inline CrowdQuadForms quad_forms(__constant CrowdFrame* f, const CrowdBillboard* b)
 {
-    if (bounds.x > bounds.y) return (int4)(0, -1, 0, -1);
-    const float texel = 1.0f / (float)f->cell;
-    const float2 u = clamp(((float2)((float)bounds.x, (float)bounds.y + 1.0f) + (float2)(-0.5f, 0.5f)) * texel, 0.0f, 1.0f);
-    const float2 v = clamp(((float2)((float)bounds.z, (float)bounds.w + 1.0f) + (float2)(-0.5f, 0.5f)) * texel, 0.0f, 1.0f);
-    const float2 along = (2.0f * u - 1.0f) * f->half_width; /* offsets along qx */
-    const float2 rise = b->v1 - v * (b->v1 - b->v0);          /* heights, v from the top */
+    const float3 right = (float3)(f->right[0], f->right[1], f->right[2]);
+    const float3 up = (float3)(f->up[0], f->up[1], f->up[2]);
+    const float3 forward = crowd_forward(f);
+    const float3 rel = b->base - crowd_camera(f);
+    CrowdQuadForms q;
+    q.base = (float3)(dot(rel, right), dot(rel, up), dot(rel, forward));
+    q.along = (float3)(dot(b->qx, right), dot(b->qx, up), dot(b->qx, forward));
+    q.rise = (float3)(right.y, up.y, forward.y);
+    return q;
+}
+
+/* The screen rectangle (x0, x1, y0, y1) of the part a in [a.x, a.y], h in [h.x, h.y] of the
+ * billboard; empty when it reaches behind the near plane (too close to draw). */
+inline int4 quad_rect(__constant CrowdFrame* f, const CrowdQuadForms* q, float2 a, float2 h)
+{
     float2 lo = (float2)(INFINITY), hi = (float2)(-INFINITY);
     for (int corner = 0; corner < 4; ++corner) {
-        const float3 p = b->base + ((corner & 1) ? along.y : along.x) * b->qx +
-                         (float3)(0.0f, (corner & 2) ? rise.y : rise.x, 0.0f);
-        const float3 s = crowd_project(f, p);
-        if (s.z <= f->near_plane) return (int4)(0, -1, 0, -1);
-        lo = min(lo, s.xy);
-        hi = max(hi, s.xy);
+        const float3 c = q->base + ((corner & 1) ? a.y : a.x) * q->along + ((corner & 2) ? h.y : h.x) * q->rise;
+        if (c.z <= f->near_plane) return (int4)(0, -1, 0, -1);
+        const float iz = 1.0f / c.z;
+        const float2 p = (float2)(0.5f * f->width + c.x * iz * f->focal[0], 0.5f * f->height - c.y * iz * f->focal[1]);
+        lo = min(lo, p);
+        hi = max(hi, p);
     }
     const int2 xs = pixel_span(lo.x, hi.x, f->width), ys = pixel_span(lo.y, hi.y, f->height);
     return (int4)(xs, ys);
+}
+
+/* The screen rectangle of the part of the billboard its cell's opaque texels cover (bounds:
+ * their columns tx0..tx1 and rows ty0..ty1, widened by half a texel against rounding), so the
+ * walk skips the transparent margins around the figure; empty for an empty cell, and when the
+ * whole quad reaches to or behind the near plane (too close to draw; the raster path drops
+ * the same quads). */
+inline int4 billboard_rect(__constant CrowdFrame* f, const CrowdBillboard* b, const CrowdQuadForms* q, int4 bounds)
+{
+    const float nearest = q->base.z - f->half_width * fabs(q->along.z) + min(b->v0 * q->rise.z, b->v1 * q->rise.z);
+    if (bounds.x > bounds.y || nearest <= f->near_plane) return (int4)(0, -1, 0, -1);
+    const float texel = 1.0f / (float)f->cell;
+    const float2 u = clamp(((float2)((float)bounds.x, (float)bounds.y + 1.0f) + (float2)(-0.5f, 0.5f)) * texel, 0.0f, 1.0f);
+    const float2 v = clamp(((float2)((float)bounds.z, (float)bounds.w + 1.0f) + (float2)(-0.5f, 0.5f)) * texel, 0.0f, 1.0f);
+    const float2 rise = b->v1 - v * (b->v1 - b->v0); /* v from the top */
+    return quad_rect(f, q, (2.0f * u - 1.0f) * f->half_width, (float2)(rise.y, rise.x));
 }
 
 /* The ground's depth at a pixel's ray, infinite when it does not see the ground. */
@@ -179,8 +206,10 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     const int id = list[k];
     const CrowdCharacter ch = characters[id];
     if (shade && !crowd_billboard_walked(f, ch)) return;
-    const CrowdBillboard b = crowd_billboard(f, stack_v, ch);
-    const int4 rect = billboard_rect(f, &b, cell_bounds[b.cell]);
+    CrowdBillboard b = crowd_billboard_place(f, ch);
+    const CrowdQuadForms q = quad_forms(f, &b);
+    crowd_billboard_view(f, stack_v, ch, &b);
+    const int4 rect = billboard_rect(f, &b, &q, cell_bounds[b.cell]);
     if (rect.x > rect.y || rect.z > rect.w) return; /* covers no pixel centre */
     const float3 o = crowd_camera(f);
     const float3 tint = shade ? billboard_tint(f, (uint)id) : (float3)(1.0f);
