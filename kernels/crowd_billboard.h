@@ -59,28 +59,28 @@ inline CrowdBillboard crowd_billboard_place(__constant CrowdFrame* f, CrowdChara
     return b;
 }
 
-/* The atlas view and frame the character shows: the cell, and the stack's rows as the quad's
+/* The billboard shows atlas cell `cell`: its first texel, and the stack's rows as the quad's
  * bottom and top. */
+inline void crowd_billboard_cell(__constant CrowdFrame* f, __global const float2* stack_v, int cell,
+                                 CrowdBillboard* b)
+{
+    const int row = cell / f->slices, slice = cell - row * f->slices;
+    const float2 v = stack_v[row % f->stacks];
+    b->v0 = v.x;
+    b->v1 = v.y;
+    b->cell_x = slice * f->cell;
+    b->cell_y = row * f->cell;
+    b->cell = cell;
+}
+
+/* The atlas view and frame the character shows. */
 inline void crowd_billboard_view(__constant CrowdFrame* f, __global const float2* stack_v, CrowdCharacter ch,
                                  CrowdBillboard* b)
 {
     const float3 to_camera = crowd_camera(f) - (float3)(ch.x, f->center_y, ch.z);
     const int2 view =
         crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, ch.pose, to_camera);
-    const float2 v = stack_v[view.y];
-    b->v0 = v.x;
-    b->v1 = v.y;
-    const int row = crowd_frame_of(f, ch.pose) * f->stacks + view.y;
-    b->cell_x = view.x * f->cell;
-    b->cell_y = row * f->cell;
-    b->cell = row * f->slices + view.x;
-}
-
-inline CrowdBillboard crowd_billboard(__constant CrowdFrame* f, __global const float2* stack_v, CrowdCharacter ch)
-{
-    CrowdBillboard b = crowd_billboard_place(f, ch);
-    crowd_billboard_view(f, stack_v, ch, &b);
-    return b;
+    crowd_billboard_cell(f, stack_v, (crowd_frame_of(f, ch.pose) * f->stacks + view.y) * f->slices + view.x, b);
 }
 
 /* The billboard's plane crossing as linear forms in pixel coordinates: with the pixel ray
