@@ -168,7 +168,6 @@ Framebuffer ComputeRenderer::render(PassTimes* times) {
   fb.width = width;
   fb.height = height;
   fb.outputs = outputs_;
-  fb.color.resize(pixels);
   try {
     const cl::Context& context = cl_.context();
     cl::CommandQueue& queue = cl_.queue();

@@ -451,7 +451,6 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
   fb.height = height;
   fb.outputs = outputs;
   fb.outputs.iterations = false;  // nothing is marched
-  fb.color.resize(pixels);
   try {
     const cl::Context& context = cl_.context();
     cl::CommandQueue& queue = cl_.queue();
