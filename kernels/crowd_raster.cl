@@ -149,7 +149,8 @@ inline void write_pixel(__constant CrowdFrame* f, int pixel, float3 d, int hit, 
         float3 lit = albedo;
 #else
         float3 lit = albedo * (float3)(f->ambient[0], f->ambient[1], f->ambient[2]);
-        const float3 to_eye = -normalize(d);
+        /* Lambert needs only which side the eye is on: no square root per pixel. */
+        const float3 to_eye = SHADING == 2 ? -normalize(d) : -d;
         const float3 nf = tv_facing(n, to_eye);
         for (int l = 0; l < f->light_count; ++l)
             lit += tv_light_term(albedo, nf, to_eye,
