@@ -320,6 +320,7 @@ CrowdFrame CrowdRenderer::frame_params() const {
   f.cell = atlas.parameters.cell;
   f.atlas_width = atlas.width();
   f.half_width = atlas.half_width;
+  f.u_scale = 1 / (2 * atlas.half_width);
   // The camera depth at which the character stands `pixels` tall on screen.
   auto depth_for_pixels = [&](float pixels) {
     return atlas.model_height * float(camera.height) / (2 * pixels * f.tan_half_fov_y);

@@ -48,7 +48,7 @@ inline CrowdBillboard crowd_billboard_place(__constant CrowdFrame* f, CrowdChara
     const float2 flat = (float2)(f->position[0] - ch.x, f->position[2] - ch.z);
     const float horizontal = length(flat);
     if (horizontal > 1e-6f) {
-        const float2 n = flat / horizontal;
+        const float2 n = flat * (1.0f / horizontal);
         b.normal = (float3)(n.x, 0.0f, n.y);
         b.qx = (float3)(n.y, 0.0f, -n.x); /* up x n */
     } else { /* straight above: face along the heading */
@@ -92,6 +92,7 @@ typedef struct {
     float3 rise;   /* d.y */
     float k;       /* dot(base - o, normal) */
     float u0, h0;  /* the camera's own offset along qx and height, from the base */
+    float v_scale; /* 1 / (v1 - v0): multiplications per pixel, not divisions */
 } CrowdBillboardSpan;
 
 inline float3 crowd_linear_form(__constant CrowdFrame* f, float3 n)
@@ -110,6 +111,7 @@ inline CrowdBillboardSpan crowd_billboard_span(__constant CrowdFrame* f, const C
     s.k = dot(b->base - o, b->normal);
     s.u0 = dot(o - b->base, b->qx);
     s.h0 = o.y - b->base.y;
+    s.v_scale = 1.0f / (b->v1 - b->v0);
     return s;
 }
 
@@ -122,9 +124,8 @@ inline int crowd_billboard_texel(__constant CrowdFrame* f, const CrowdBillboard*
     const float den = s->den.x + fx * s->den.y + fy * s->den.z;
     if (fabs(den) < 1e-12f) return -1;
     *t = s->k / den;
-    const float u = (s->u0 + *t * (s->along.x + fx * s->along.y + fy * s->along.z) + f->half_width) /
-                    (2.0f * f->half_width);
-    const float v = (b->v1 - (s->h0 + *t * (s->rise.x + fx * s->rise.y + fy * s->rise.z))) / (b->v1 - b->v0);
+    const float u = (s->u0 + *t * (s->along.x + fx * s->along.y + fy * s->along.z) + f->half_width) * f->u_scale;
+    const float v = (b->v1 - (s->h0 + *t * (s->rise.x + fx * s->rise.y + fy * s->rise.z))) * s->v_scale;
     if (!(u >= 0.0f && u < 1.0f && v >= 0.0f && v < 1.0f)) return -1;
     const int tx = min((int)(u * f->cell), f->cell - 1), ty = min((int)(v * f->cell), f->cell - 1);
     return (b->cell_y + ty) * f->atlas_width + b->cell_x + tx;

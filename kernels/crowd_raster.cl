@@ -95,20 +95,21 @@ inline CrowdQuadForms quad_forms(__constant CrowdFrame* f, const CrowdBillboard*
     return q;
 }
 
-/* The screen rectangle (x0, x1, y0, y1) of the part a in [a.x, a.y], h in [h.x, h.y] of the
- * billboard; empty when it reaches behind the near plane (too close to draw). */
+/* A screen rectangle (x0, x1, y0, y1) holding the part a in [a.x, a.y], h in [h.x, h.y] of the
+ * billboard: each camera-space coordinate is linear in (a, h), so its range over the part is
+ * found from the forms' ends, and x / z and y / z over that box are extreme at its corners:
+ * two divisions in all. Empty when the part reaches the near plane. */
 inline int4 quad_rect(__constant CrowdFrame* f, const CrowdQuadForms* q, float2 a, float2 h)
 {
-    float2 lo = (float2)(INFINITY), hi = (float2)(-INFINITY);
-    for (int corner = 0; corner < 4; ++corner) {
-        const float3 c = q->base + ((corner & 1) ? a.y : a.x) * q->along + ((corner & 2) ? h.y : h.x) * q->rise;
-        if (c.z <= f->near_plane) return (int4)(0, -1, 0, -1);
-        const float iz = 1.0f / c.z;
-        const float2 p = (float2)(0.5f * f->width + c.x * iz * f->focal[0], 0.5f * f->height - c.y * iz * f->focal[1]);
-        lo = min(lo, p);
-        hi = max(hi, p);
-    }
-    const int2 xs = pixel_span(lo.x, hi.x, f->width), ys = pixel_span(lo.y, hi.y, f->height);
+    const float3 a0 = a.x * q->along, a1 = a.y * q->along, h0 = h.x * q->rise, h1 = h.y * q->rise;
+    const float3 lo = q->base + min(a0, a1) + min(h0, h1), hi = q->base + max(a0, a1) + max(h0, h1);
+    if (lo.z <= f->near_plane) return (int4)(0, -1, 0, -1);
+    const float nearer = 1.0f / lo.z, farther = 1.0f / hi.z;
+    const float x0 = lo.x * (lo.x < 0.0f ? nearer : farther), x1 = hi.x * (hi.x > 0.0f ? nearer : farther);
+    const float y0 = lo.y * (lo.y < 0.0f ? nearer : farther), y1 = hi.y * (hi.y > 0.0f ? nearer : farther);
+    const float cx = 0.5f * f->width, cy = 0.5f * f->height;
+    const int2 xs = pixel_span(cx + x0 * f->focal[0], cx + x1 * f->focal[0], f->width);
+    const int2 ys = pixel_span(cy - y1 * f->focal[1], cy - y0 * f->focal[1], f->height);
     return (int4)(xs, ys);
 }
 

@@ -89,6 +89,7 @@ typedef struct {
     tv_int cell;
     tv_int atlas_width; /* texels */
     tv_float half_width;
+    tv_float u_scale;    /* 1 / (2 half_width) */
     tv_float walk_depth; /* billboards nearer (camera z of the centre) are walked again to shade */
     tv_float elevation_min; /* radians: stack j is centred at elevation_min + (j + 0.5) elevation_step */
     tv_float elevation_step;
