@@ -94,6 +94,9 @@ TV_INLINE int crowd_frame_index(tv_uint phase, int frames) { return TV_INT((phas
 TV_INLINE vec3 crowd_tint(tv_uint seed, tv_uint id)
 {
     const float h = TV_FLOAT(crowd_variation(seed, id, CROWD_VARY_COLOR) & 0xffffu) / 65536.0f;
-    return 0.55f + 0.45f * cos(CROWD_TWO_PI * (h + TV_VEC3(0.0f, 0.333333f, 0.666667f)));
+    /* cos(2 pi t) of each channel's t = h + k / 3, from t less its nearest whole turn. */
+    const vec3 t = h + TV_VEC3(0.0f, 0.333333f, 0.666667f);
+    const vec3 r = CROWD_TWO_PI * (t - floor(t + 0.5f));
+    return 0.55f + 0.45f * TV_VEC3(crowd_cos_pi(r.x), crowd_cos_pi(r.y), crowd_cos_pi(r.z));
 }
 #endif
