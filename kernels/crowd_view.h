@@ -15,10 +15,11 @@ TV_INLINE float crowd_heading_angle(tv_uint pose) { return TV_FLOAT(CROWD_HEADIN
  * reduction, which cost more than the rest of a far billboard's setup. */
 TV_INLINE float crowd_sin_half_pi(float x)
 {
-    const float x2 = x * x;
-    return x * (1.0f - x2 / 6.0f * (1.0f - x2 / 20.0f * (1.0f - x2 / 42.0f * (1.0f - x2 / 72.0f *
-                                                                                   (1.0f - x2 / 110.0f * (1.0f - x2 / 156.0f))))));
+    const float x2 = x * x; /* coefficients +-1 / n! as multiplications: strict IEEE keeps divisions */
+    return x * (1.0f + x2 * (-1.66666667e-1f + x2 * (8.33333333e-3f + x2 * (-1.98412698e-4f + x2 * (2.75573192e-6f +
+                                                     x2 * (-2.50521084e-8f + x2 * 1.60590438e-10f))))));
 }
+
 TV_INLINE float crowd_cos_pi(float x)
 {
     const float s = crowd_sin_half_pi(0.5f * x);
