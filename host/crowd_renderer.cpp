@@ -465,10 +465,11 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     }
     cl::Buffer &visibility = visibility_, &color = color_, &depth = depth_, &normal = normal_,
                &instance = instance_;
-    // The billboard pass leaves each impostor's atlas cell for the resolve pass in the state
-    // buffer this frame's update did not write: nothing reads it until the next update
-    // overwrites it, and 4 of its 12 bytes per character suffice.
-    cl::Buffer& cells = state_[1 - current_];
+    // The billboard pass leaves each impostor's view (slice, stack, cell row: 12 bytes) for
+    // the resolve pass in the state buffer this frame's update did not write: nothing reads
+    // it until the next update overwrites it.
+    static_assert(sizeof(CrowdCharacter) == 3 * sizeof(tv_int));
+    cl::Buffer& views = state_[1 - current_];
     cl::Buffer frame_buffer = upload(context, std::vector<CrowdFrame>{f});
     const std::uint32_t clear = CROWD_NO_HIT;
     queue.enqueueFillBuffer(visibility, clear, 0, pixels * 8);
@@ -511,7 +512,7 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     };
     auto walk_billboards = [&](cl::Kernel& kernel, bool shade) {
       start = Clock::now();
-      set_args(kernel, frame_buffer, state_[current_], list_, stack_v_, atlas_, opaque_, cell_bounds_, cells,
+      set_args(kernel, frame_buffer, state_[current_], list_, stack_v_, atlas_, opaque_, cell_bounds_, views,
                visibility, tv_int(shade), color, depth, normal, instance);
       run_1d(queue, kernel, counts.impostors, group);
       queue.finish();
@@ -531,7 +532,7 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     start = Clock::now();
     set_args(resolve_, frame_buffer, visibility, tv_int(all_at_once), state_[current_], list_, normals_,
              colors_, uvs_, texture_table_, texels_, triangles_buffer_, screen_vertices_, stack_v_, atlas_,
-             cells, color, depth, normal, instance);
+             views, color, depth, normal, instance);
     queue.enqueueNDRangeKernel(resolve_, cl::NullRange, cl::NDRange(round_up(width, 8), round_up(height, 8)),
                                cl::NDRange(8, 8));
     queue.finish();

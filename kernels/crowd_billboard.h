@@ -59,28 +59,27 @@ inline CrowdBillboard crowd_billboard_place(__constant CrowdFrame* f, CrowdChara
     return b;
 }
 
-/* The billboard shows atlas cell `cell`: its first texel, and the stack's rows as the quad's
- * bottom and top. */
-inline void crowd_billboard_cell(__constant CrowdFrame* f, __global const float2* stack_v, int cell,
-                                 CrowdBillboard* b)
+/* The billboard shows the atlas cell of view (slice, stack) in the cell row `row` (frame *
+ * stacks + stack): its first texel, and the stack's rows as the quad's bottom and top. */
+inline void crowd_billboard_cell(__constant CrowdFrame* f, __global const float2* stack_v, int slice, int stack,
+                                 int row, CrowdBillboard* b)
 {
-    const int row = cell / f->slices, slice = cell - row * f->slices;
-    const float2 v = stack_v[row % f->stacks];
+    const float2 v = stack_v[stack];
     b->v0 = v.x;
     b->v1 = v.y;
     b->cell_x = slice * f->cell;
     b->cell_y = row * f->cell;
-    b->cell = cell;
+    b->cell = row * f->slices + slice;
 }
 
-/* The atlas view and frame the character shows. */
+/* The atlas view and frame the character shows; the view (slice, stack, row) in *view. */
 inline void crowd_billboard_view(__constant CrowdFrame* f, __global const float2* stack_v, CrowdCharacter ch,
-                                 CrowdBillboard* b)
+                                 CrowdBillboard* b, int3* view)
 {
     const float3 to_camera = crowd_camera(f) - (float3)(ch.x, f->center_y, ch.z);
-    const int2 view =
-        crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, ch.pose, to_camera);
-    crowd_billboard_cell(f, stack_v, (crowd_frame_of(f, ch.pose) * f->stacks + view.y) * f->slices + view.x, b);
+    const int2 v = crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, ch.pose, to_camera);
+    *view = (int3)(v.x, v.y, crowd_frame_of(f, ch.pose) * f->stacks + v.y);
+    crowd_billboard_cell(f, stack_v, view->x, view->y, view->z, b);
 }
 
 /* The billboard's plane crossing as linear forms in pixel coordinates: with the pixel ray

@@ -201,7 +201,7 @@ inline void write_billboard_pixel(__constant CrowdFrame* f, int pixel, float3 d,
 __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
                                __global const int* list, __global const float2* stack_v, __global const uint2* atlas,
                                __global const uint* opaque, __global const int4* cell_bounds,
-                               __global int* cells, __global uint* visibility, const int shade, CROWD_OUTPUTS)
+                               __global int* views, __global uint* visibility, const int shade, CROWD_OUTPUTS)
 {
     const int k = get_global_id(0);
     if (k >= f->impostor_count) return;
@@ -210,8 +210,9 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     if (shade && !crowd_billboard_walked(f, ch)) return;
     CrowdBillboard b = crowd_billboard_place(f, ch);
     const CrowdQuadForms q = quad_forms(f, &b);
-    crowd_billboard_view(f, stack_v, ch, &b);
-    if (!shade) cells[id] = b.cell; /* for the resolve pass */
+    int3 view;
+    crowd_billboard_view(f, stack_v, ch, &b, &view);
+    if (!shade) vstore3(view, id, views); /* for the resolve pass */
     const int4 rect = billboard_rect(f, &b, &q, cell_bounds[b.cell]);
     if (rect.x > rect.y || rect.z > rect.w) return; /* covers no pixel centre */
     const float3 o = crowd_camera(f);
@@ -352,7 +353,7 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
 }
 
 /* Every pixel: the billboard that won it, unless a walked one (shaded from its character and
- * the cell the billboard pass chose for it, the quad worked out again for this pixel), or
+ * the view the billboard pass chose for it, the quad worked out again for this pixel), or
  * ground or background (a walked
  * billboard's pixels too, until its shade walk). With shade_geometry (every near character's
  * projected vertices are in `screen`), a pixel won by a near triangle is shaded here from its
@@ -360,7 +361,7 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
 __kernel void crowd_resolve(__constant CrowdFrame* f, __global const uint* visibility, const int shade_geometry,
                             CROWD_MESH_DECL, __global const int4* triangles, __global const float4* screen,
                             __global const float2* stack_v, __global const uint2* atlas,
-                            __global const int* cells, CROWD_OUTPUTS)
+                            __global const int* views, CROWD_OUTPUTS)
 {
     const int x = get_global_id(0), y = get_global_id(1);
     if (x >= f->width || y >= f->height) return;
@@ -373,7 +374,8 @@ __kernel void crowd_resolve(__constant CrowdFrame* f, __global const uint* visib
         const float z = as_float(visibility[2 * pixel + 1]);
         if (!crowd_billboard_walked(f, ch) && !(zg < z)) {
             CrowdBillboard b = crowd_billboard_place(f, ch);
-            crowd_billboard_cell(f, stack_v, cells[id], &b);
+            const int3 view = vload3(id, views);
+            crowd_billboard_cell(f, stack_v, view.x, view.y, view.z, &b);
             const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
             float t;
             const int texel = crowd_billboard_texel(f, &b, &span, x, y, &t); /* as the fragment found it */
