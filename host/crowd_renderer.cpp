@@ -501,7 +501,9 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
       set_args(kernel, frame_buffer, state_[current_], list_, normals_, colors_, uvs_, texture_table_,
                texels_, triangles_buffer_, screen_vertices_, tv_int(first), tv_int(batch), visibility,
                tv_int(shade), color, depth, normal, instance);
-      run_1d(queue, kernel, std::size_t(batch) * triangles_, group);
+      if (batch && triangles_)
+        queue.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(round_up(triangles_, group), batch),
+                                   cl::NDRange(group, 1));
     };
     auto walk_batches = [&](cl::Kernel& kernel, bool shade) {
       for (std::uint32_t first = 0; first < counts.geometry; first += geometry_batch) {

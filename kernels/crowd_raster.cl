@@ -310,17 +310,16 @@ inline void shade_geometry_fragment(__constant CrowdFrame* f, int g, int4 t, flo
     write_pixel(f, y * f->width + x, crowd_pixel_ray(f, x, y), 1, z, albedo, n, character, CROWD_OUTPUT_ARGS);
 }
 
-/* One work-item per (near character, triangle) of the batch: pixel centres inside the
- * projected triangle (edge functions), depth from 1/z interpolated in screen space. A
+/* One work-item per (triangle, near character) of the batch, on two axes: pixel centres
+ * inside the projected triangle (edge functions), depth from 1/z interpolated in screen space. A
  * triangle's w names its texture in texture_table (offset, width, height), or is -1. In shade
  * mode it shades the pixels it won (when the background pass cannot: see below). */
 __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
                              __global const float4* screen, const int first, const int batch,
                              __global uint* visibility, const int shade, CROWD_OUTPUTS)
 {
-    const int item = get_global_id(0);
-    if (item >= batch * f->triangles) return;
-    const int local_g = item / f->triangles, tri = item % f->triangles;
+    const int tri = get_global_id(0), local_g = get_global_id(1); /* two axes: no division */
+    if (tri >= f->triangles || local_g >= batch) return;
     const int4 t = triangles[tri];
     const int vbase = local_g * f->vertices;
     const float3 s0 = screen[vbase + t.x].xyz, s1 = screen[vbase + t.y].xyz, s2 = screen[vbase + t.z].xyz;
