@@ -1,6 +1,7 @@
 #include "bake/billboard_atlas.hpp"
 
 #include <OpenImageIO/imageio.h>
+#include <OpenImageIO/strutil.h>
 
 #include <algorithm>
 #include <cmath>
@@ -9,6 +10,7 @@
 
 #include "host/atomic_file.hpp"
 #include "host/errors.hpp"
+#include "host/srgb.hpp"
 
 namespace triview {
 namespace {
@@ -150,10 +152,52 @@ const std::vector<std::string>& atlas_channels() {
   return names;
 }
 
-}  // namespace
+bool is_png(const std::filesystem::path& path) {
+  std::string e = path.extension().string();
+  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  return e == ".png";
+}
 
-void write_billboard_atlas(const std::filesystem::path& path, const BillboardAtlas& atlas) {
-  AtomicOutput file(path);
+// The metadata, one list for both formats: typed attributes in OpenEXR, text in PNG (whose
+// text chunks hold strings only). The reader accepts either form of each.
+void set_metadata(OIIO::ImageSpec& spec, const BillboardAtlas& atlas, bool as_text) {
+  const AtlasParameters& p = atlas.parameters;
+  auto set_int = [&](const char* name, int v) {
+    if (as_text)
+      spec.attribute(name, std::to_string(v));
+    else
+      spec.attribute(name, v);
+  };
+  auto set_float = [&](const char* name, float v) {
+    if (as_text)
+      spec.attribute(name, OIIO::Strutil::fmt::format("{:.9g}", v));
+    else
+      spec.attribute(name, v);
+  };
+  set_int("triview:atlas_version", atlas.version);
+  set_int("triview:slices", p.slices);
+  set_int("triview:stacks", p.stacks);
+  set_int("triview:frames", p.frames);
+  set_int("triview:cell", p.cell);
+  set_int("triview:hemisphere", int(p.hemisphere));
+  set_float("triview:half_width", atlas.half_width);
+  set_float("triview:model_height", atlas.model_height);
+  set_float("triview:cycle_seconds", atlas.cycle_seconds);
+  if (as_text) {
+    std::string rows;
+    for (const glm::vec2& v : atlas.stack_v)
+      rows += OIIO::Strutil::fmt::format("{}{:.9g} {:.9g}", rows.empty() ? "" : " ", v.x, v.y);
+    spec.attribute("triview:stack_v", rows);
+  } else {
+    spec.attribute("triview:stack_v", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, int(2 * atlas.stack_v.size())),
+                   atlas.stack_v.data());
+  }
+  spec.attribute("triview:source", atlas.source);
+}
+
+// OpenEXR: float channels R G B A N.X N.Y N.Z.
+void write_exr_atlas(const std::filesystem::path& temp, const std::string& name,
+                     const BillboardAtlas& atlas) {
   auto out = OIIO::ImageOutput::create("openexr");
   if (!out) throw RuntimeError("OpenImageIO has no OpenEXR writer");
   OIIO::ImageSpec spec(atlas.width(), atlas.height(), int(atlas_channels().size()), OIIO::TypeDesc::FLOAT);
@@ -161,27 +205,58 @@ void write_billboard_atlas(const std::filesystem::path& path, const BillboardAtl
   spec.alpha_channel = 3;
   spec.attribute("compression", "zip");
   spec.attribute("DateTime", "");  // same input, same bytes
-  const AtlasParameters& p = atlas.parameters;
-  spec.attribute("triview:atlas_version", atlas.version);
-  spec.attribute("triview:slices", p.slices);
-  spec.attribute("triview:stacks", p.stacks);
-  spec.attribute("triview:frames", p.frames);
-  spec.attribute("triview:cell", p.cell);
-  spec.attribute("triview:hemisphere", int(p.hemisphere));
-  spec.attribute("triview:half_width", atlas.half_width);
-  spec.attribute("triview:model_height", atlas.model_height);
-  spec.attribute("triview:cycle_seconds", atlas.cycle_seconds);
-  spec.attribute("triview:stack_v", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, int(2 * atlas.stack_v.size())),
-                 atlas.stack_v.data());
-  spec.attribute("triview:source", atlas.source);
+  set_metadata(spec, atlas, false);
   std::vector<float> pixels(std::size_t(atlas.width()) * atlas.height() * 7);
   for (std::size_t t = 0; t < atlas.color.size(); ++t) {
     for (int k = 0; k < 4; ++k) pixels[7 * t + k] = atlas.color[t][k];
     for (int k = 0; k < 3; ++k) pixels[7 * t + 4 + k] = atlas.normal[t][k];
   }
-  if (!out->open(file.temp_path().string(), spec) ||
-      !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) || !out->close())
-    throw RuntimeError(path.string() + ": cannot write the atlas: " + out->geterror());
+  if (!out->open(temp.string(), spec) || !out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()) ||
+      !out->close())
+    throw RuntimeError(name + ": cannot write the atlas: " + out->geterror());
+}
+
+// PNG, 16-bit RGBA, twice the atlas's width: the colour on the left (sRGB, alpha the
+// coverage), the normals on the right (n * 0.5 + 0.5, the same alpha), so the file shows as
+// it renders in any viewer.
+constexpr float kPngMax = 65535;
+
+void write_png_atlas(const std::filesystem::path& temp, const std::string& name,
+                     const BillboardAtlas& atlas) {
+  auto out = OIIO::ImageOutput::create("png");
+  if (!out) throw RuntimeError("OpenImageIO has no PNG writer");
+  const int w = atlas.width(), h = atlas.height();
+  OIIO::ImageSpec spec(2 * w, h, 4, OIIO::TypeDesc::UINT16);
+  spec.attribute("DateTime", "");
+  spec.attribute("triview:layout", "color | normal");
+  spec.attribute("oiio:UnassociatedAlpha", 1);  // colour as it is, not divided by alpha
+  set_metadata(spec, atlas, true);
+  std::vector<std::uint16_t> pixels(std::size_t(2 * w) * h * 4);
+  auto quantize = [](float v) { return std::uint16_t(std::lround(std::clamp(v, 0.0f, 1.0f) * kPngMax)); };
+  for (int y = 0; y < h; ++y)
+    for (int x = 0; x < w; ++x) {
+      const std::size_t t = std::size_t(y) * w + x;
+      std::uint16_t* color = &pixels[(std::size_t(y) * 2 * w + x) * 4];
+      std::uint16_t* normal = color + std::size_t(w) * 4;
+      for (int k = 0; k < 3; ++k) {
+        color[k] = quantize(srgb_encode(atlas.color[t][k]));
+        normal[k] = quantize(atlas.normal[t][k] * 0.5f + 0.5f);
+      }
+      color[3] = normal[3] = quantize(atlas.color[t].a);
+    }
+  if (!out->open(temp.string(), spec) || !out->write_image(OIIO::TypeDesc::UINT16, pixels.data()) ||
+      !out->close())
+    throw RuntimeError(name + ": cannot write the atlas: " + out->geterror());
+}
+
+}  // namespace
+
+void write_billboard_atlas(const std::filesystem::path& path, const BillboardAtlas& atlas) {
+  AtomicOutput file(path);
+  if (is_png(path))
+    write_png_atlas(file.temp_path(), path.string(), atlas);
+  else
+    write_exr_atlas(file.temp_path(), path.string(), atlas);
   file.commit();
 }
 
@@ -189,9 +264,12 @@ BillboardAtlas read_billboard_atlas(const std::filesystem::path& path) {
   const std::string file = path.string();
   auto fail = [&](const std::string& what) -> void { throw InputError(file + ": " + what); };
   if (!std::filesystem::is_regular_file(path)) fail("cannot read (missing or not a file)");
-  auto in = OIIO::ImageInput::open(file);
+  OIIO::ImageSpec config;
+  config.attribute("oiio:UnassociatedAlpha", 1);  // PNG colour as written, not multiplied by alpha
+  auto in = OIIO::ImageInput::open(file, &config);
   if (!in) fail("not a readable image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
+  const bool png = std::string(in->format_name()) == "png";
   BillboardAtlas atlas;
   atlas.version = spec.get_int_attribute("triview:atlas_version", -1);
   if (atlas.version == -1) fail("not a triview billboard atlas (no triview:atlas_version)");
@@ -219,19 +297,43 @@ BillboardAtlas read_billboard_atlas(const std::filesystem::path& path) {
     fail("triview:model_height must be positive");
   if (!(atlas.cycle_seconds >= 0) || !std::isfinite(atlas.cycle_seconds))
     fail("triview:cycle_seconds must not be negative");
-  const OIIO::ParamValue* v = spec.find_attribute("triview:stack_v");
-  if (!v || v->type().basetype != OIIO::TypeDesc::FLOAT ||
-      v->type().numelements() * v->type().aggregate != 2u * p.stacks)
-    fail("triview:stack_v must hold two floats per stack");
-  const float* f = static_cast<const float*>(v->data());
+  std::vector<float> rows;
+  if (const OIIO::ParamValue* v = spec.find_attribute("triview:stack_v")) {
+    if (v->type() == OIIO::TypeDesc::STRING)
+      rows = OIIO::Strutil::extract_from_list_string<float>(v->get_string(), 0, 0.0f, " ");
+    else if (v->type().basetype == OIIO::TypeDesc::FLOAT)
+      rows.assign(static_cast<const float*>(v->data()),
+                  static_cast<const float*>(v->data()) + v->type().numelements() * v->type().aggregate);
+  }
+  if (rows.size() != 2u * p.stacks) fail("triview:stack_v must hold two floats per stack");
   for (int j = 0; j < p.stacks; ++j) {
-    atlas.stack_v.emplace_back(f[2 * j], f[2 * j + 1]);
+    atlas.stack_v.emplace_back(rows[2 * j], rows[2 * j + 1]);
     if (!(atlas.stack_v.back().x < atlas.stack_v.back().y))
       fail("triview:stack_v: stack " + std::to_string(j) + " is empty");
   }
-  if (spec.width != atlas.width() || spec.height != atlas.height())
+  const int file_width = png ? 2 * atlas.width() : atlas.width();
+  if (spec.width != file_width || spec.height != atlas.height())
     fail("is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + ", the metadata says " +
-         std::to_string(atlas.width()) + "x" + std::to_string(atlas.height()));
+         std::to_string(file_width) + "x" + std::to_string(atlas.height()));
+  const std::size_t n = std::size_t(atlas.width()) * atlas.height();
+  atlas.color.resize(n);
+  atlas.normal.resize(n);
+  if (png) {
+    if (spec.nchannels != 4) fail("a PNG atlas has 4 channels (colour | normal side by side)");
+    std::vector<float> pixels(std::size_t(spec.width) * spec.height * 4);
+    if (!in->read_image(0, 0, 0, 4, OIIO::TypeDesc::FLOAT, pixels.data())) fail(in->geterror());
+    const int w = atlas.width();
+    for (std::size_t t = 0; t < n; ++t) {
+      const std::size_t y = t / std::size_t(w), x = t % std::size_t(w);
+      const float* color = &pixels[(y * 2 * w + x) * 4];
+      const float* normal = color + std::size_t(w) * 4;
+      atlas.color[t] =
+          glm::vec4(srgb_decode(color[0]), srgb_decode(color[1]), srgb_decode(color[2]), color[3]);
+      const glm::vec3 m = glm::vec3(normal[0], normal[1], normal[2]) * 2.0f - 1.0f;
+      atlas.normal[t] = color[3] > 0 && glm::length(m) > 0 ? glm::normalize(m) : glm::vec3(0);
+    }
+    return atlas;
+  }
   std::vector<int> index;
   for (const std::string& name : atlas_channels()) {
     const int c = spec.channelindex(name);
@@ -240,9 +342,6 @@ BillboardAtlas read_billboard_atlas(const std::filesystem::path& path) {
   }
   std::vector<float> pixels(std::size_t(spec.width) * spec.height * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data())) fail(in->geterror());
-  const std::size_t n = std::size_t(spec.width) * spec.height;
-  atlas.color.resize(n);
-  atlas.normal.resize(n);
   for (std::size_t t = 0; t < n; ++t) {
     const float* px = &pixels[t * spec.nchannels];
     for (int k = 0; k < 7; ++k)

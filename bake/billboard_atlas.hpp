@@ -54,8 +54,9 @@ struct BillboardAtlas {
 BillboardAtlas bake_billboard_atlas(const std::vector<Mesh>& poses, const AtlasParameters& parameters,
                                     float cycle_seconds, const std::string& source);
 
-// OpenEXR, float channels R G B A N.X N.Y N.Z, metadata triview:* (README.md, "The billboard
-// atlas file"); written atomically, read with every field checked (InputError naming the file).
+// OpenEXR (float channels R G B A N.X N.Y N.Z) or, for a .png path, 16-bit PNG (colour and
+// normals side by side), metadata triview:* (README.md, "The billboard atlas file"); written
+// atomically, read with every field checked (InputError naming the file).
 void write_billboard_atlas(const std::filesystem::path& path, const BillboardAtlas& atlas);
 BillboardAtlas read_billboard_atlas(const std::filesystem::path& path);
 

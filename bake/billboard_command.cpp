@@ -12,8 +12,9 @@
 namespace triview {
 
 int run_bake_billboard(const BillboardBakeCommand& command) {
-  if (command.output.extension() != ".exr")
-    throw InputError(command.output.string() + ": the atlas file must end in .exr");
+  const std::string extension = command.output.extension().string();
+  if (extension != ".exr" && extension != ".png")
+    throw InputError(command.output.string() + ": the atlas file must end in .exr or .png");
   check_atlas_parameters(command.parameters);
   if (!(command.height > 0)) throw InputError("--height: must be positive");
   const auto start = std::chrono::steady_clock::now();

@@ -9,15 +9,12 @@
 #include "host/atomic_file.hpp"
 #include "host/errors.hpp"
 #include "host/image_io.hpp"
+#include "host/srgb.hpp"
 
 namespace triview {
 namespace {
 
-std::uint8_t to_srgb8(float linear) {
-  const float c = std::clamp(linear, 0.0f, 1.0f);
-  const float encoded = c <= 0.0031308f ? 12.92f * c : 1.055f * std::pow(c, 1 / 2.4f) - 0.055f;
-  return std::uint8_t(std::lround(encoded * 255));
-}
+std::uint8_t to_srgb8(float linear) { return std::uint8_t(std::lround(srgb_encode(linear) * 255)); }
 
 std::string lower_extension(const std::filesystem::path& path) {
   std::string e = path.extension().string();

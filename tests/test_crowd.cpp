@@ -14,6 +14,7 @@
 #include "bake/skinned_model.hpp"
 #include "host/crowd_renderer.hpp"
 #include "host/errors.hpp"
+#include "host/frame_compare.hpp"
 #include "host/scene.hpp"
 #include "tests/test_support.hpp"
 #include "tests/trace_support.hpp"
@@ -693,6 +694,73 @@ TEST(CrowdAtlas, FileRoundTripsAndRejectsBadMetadata) {
     FAIL() << "a plain EXR was accepted";
   } catch (const InputError& e) {
     EXPECT_TRUE(contains(e.what(), "not a triview billboard atlas")) << e.what();
+  }
+}
+
+// The PNG form: 16-bit, so colour (sRGB-coded), coverage and normals come back within a step
+// of 1/65535 of their code; metadata exactly; a PNG without the metadata is no atlas.
+TEST(CrowdAtlas, PngRoundTripsWithinItsPrecision) {
+  const std::string dir = temp_dir("atlas-png");
+  AtlasParameters p;
+  p.slices = 4;
+  p.stacks = 3;
+  p.frames = 2;
+  p.cell = 12;
+  const SkinnedModel walker = walker_model();
+  const BillboardAtlas atlas =
+      bake_billboard_atlas(pose_cycle(walker, 2, 1.8f), p, walker.duration, "builtin:walker");
+  write_billboard_atlas(dir + "/a.png", atlas);
+  const BillboardAtlas back = read_billboard_atlas(dir + "/a.png");
+  EXPECT_EQ(back.parameters.slices, 4);
+  EXPECT_EQ(back.parameters.stacks, 3);
+  EXPECT_EQ(back.parameters.frames, 2);
+  EXPECT_EQ(back.parameters.cell, 12);
+  EXPECT_EQ(back.half_width, atlas.half_width);
+  EXPECT_EQ(back.model_height, atlas.model_height);
+  EXPECT_EQ(back.cycle_seconds, atlas.cycle_seconds);
+  EXPECT_EQ(back.source, "builtin:walker");
+  ASSERT_EQ(back.stack_v.size(), 3u);
+  for (int j = 0; j < 3; ++j) EXPECT_EQ(back.stack_v[std::size_t(j)], atlas.stack_v[std::size_t(j)]);
+  ASSERT_EQ(back.color.size(), atlas.color.size());
+  std::size_t covered = 0;
+  for (std::size_t t = 0; t < back.color.size(); ++t) {
+    ASSERT_NEAR(back.color[t].a, atlas.color[t].a, 0.6 / 65535) << "texel " << t;
+    if (atlas.color[t].a == 0) continue;
+    ++covered;
+    for (int k = 0; k < 3; ++k) {
+      // One code of sRGB is at most 1/65535 / (12.92 in the linear segment) and less above.
+      ASSERT_NEAR(back.color[t][k], atlas.color[t][k], 1e-4) << "texel " << t;
+      ASSERT_NEAR(back.normal[t][k], atlas.normal[t][k], 1e-4) << "texel " << t;
+    }
+  }
+  EXPECT_GT(covered, 100u);
+  write_billboard_atlas(dir + "/b.png", atlas);
+  EXPECT_EQ(read_file(dir + "/a.png"), read_file(dir + "/b.png"));
+  // A crowd drawn from either file: the same silhouettes, colours to an 8-bit step.
+  write_billboard_atlas(dir + "/a.exr", atlas);
+  std::vector<Framebuffer> frames;
+  for (const char* file : {"a.exr", "a.png"}) {
+    const Scene scene = parse_scene(std::string(
+                                        R"({"effects": {"outputs": ["depth", "instance_id"]},
+        "camera": {"position": [0, 4, 14], "target": [0, 0.8, 0], "width": 160, "height": 120},
+        "crowd": {"count": 120, "area": {"min": [-5, -5], "max": [5, 5]}, "lod": {"tiers": 1}, "atlas": {"file": ")") +
+                                        file + R"("}}})",
+                                    dir + "/crowd.json");
+    frames.push_back(make_renderer(scene).render(0));
+  }
+  const FrameComparison c = compare_frames(frames[0], frames[1]);
+  EXPECT_GT(c.both, 1000u);
+  EXPECT_EQ(c.silhouette_mismatch_percent, 0.0);
+  EXPECT_GT(c.color_psnr, 45.0);
+  Framebuffer fb;
+  fb.width = fb.height = 4;
+  fb.color.assign(16, glm::vec4(1));
+  write_framebuffer(dir + "/plain.png", fb);
+  try {
+    read_billboard_atlas(dir + "/plain.png");
+    FAIL() << "a plain PNG was accepted";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "plain.png: not a triview billboard atlas")) << e.what();
   }
 }
 

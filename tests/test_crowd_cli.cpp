@@ -63,6 +63,18 @@ TEST(CrowdCli, BakeBillboardWritesAnAtlas) {
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
   EXPECT_TRUE(contains(bad.output, "--slices")) << bad.output;
   EXPECT_FALSE(std::filesystem::exists(dir + "/x.exr"));
+  const Process jpeg = run_triview("bake --billboard builtin:walker -o " + dir + "/x.jpg");
+  EXPECT_EQ(jpeg.exit_code, 2) << jpeg.output;
+  EXPECT_TRUE(contains(jpeg.output, "x.jpg: the atlas file must end in .exr or .png")) << jpeg.output;
+  // The PNG form bakes and renders too.
+  const Process png = run_triview("bake --billboard builtin:walker -o " + dir + "/walker.png --frames 2");
+  ASSERT_EQ(png.exit_code, 0) << png.output;
+  write_file(
+      scene,
+      R"({"crowd": {"count": 50, "area": {"min": [-3, -3], "max": [3, 3]}, "atlas": {"file": "walker.png"}},
+    "camera": {"position": [0, 3, 12], "width": 64, "height": 64}})");
+  const Process from_png = run_triview("render " + scene + " -o " + dir + "/p.png");
+  EXPECT_EQ(from_png.exit_code, 0) << from_png.output;
 }
 
 TEST(CrowdCli, StatsShowPassesSkipsAndBytes) {
