@@ -366,10 +366,15 @@ void CrowdRenderer::advance_to(int frame) {
       frame_ = 0;
     }
     const std::size_t group = crowd_group(cl_);
-    for (; frame_ < frame; ++frame_) {
-      set_args(update_, update_params_, state_[current_], state_[1 - current_]);
+    // Many frames at once: one pass advances up to kStepsPerPass of them (walkers loop over
+    // them, so a pass stays short enough for a display driver's watchdog).
+    constexpr int kStepsPerPass = 256;
+    while (frame_ < frame) {
+      const int steps = std::min(frame - frame_, kStepsPerPass);
+      set_args(update_, update_params_, state_[current_], state_[1 - current_], tv_int(steps));
       run_1d(queue, update_, count_, group);
       current_ = 1 - current_;
+      frame_ += steps;
     }
     queue.finish();
   } catch (const cl::Error& error) {

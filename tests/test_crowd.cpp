@@ -344,6 +344,15 @@ void check_update(const std::string& behavior) {
     }
   }
   EXPECT_GT(turns, 1000) << "the behaviour should turn characters many times over 400 frames";
+  // Far ahead in one call (more frames than one update pass takes): the same as single steps.
+  for (int frame = 401; frame <= 1000; ++frame) reference_step(p, expected);
+  CrowdRenderer fresh = make_renderer(scene);
+  fresh.advance_to(1000);
+  const std::vector<CrowdCharacter> far = fresh.characters();
+  for (std::size_t i = 0; i < far.size(); ++i) {
+    ASSERT_EQ(far[i].x, expected[i].x) << behavior << " frame 1000 character " << i;
+    ASSERT_EQ(far[i].pose, expected[i].pose) << behavior << " frame 1000 character " << i;
+  }
   // Back in time: the state is rebuilt from frame 0.
   renderer.advance_to(3);
   std::vector<CrowdCharacter> three = CrowdRenderer::initial_characters(*scene.crowd);
