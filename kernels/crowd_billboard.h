@@ -147,14 +147,26 @@ inline int crowd_billboard_walked(__constant CrowdFrame* f, CrowdCharacter ch)
     return dot(rel, crowd_forward(f)) < f->walk_depth;
 }
 
-/* A world point on the screen: pixel coordinates and z along the camera axis. */
-inline float3 crowd_project(__constant CrowdFrame* f, float3 p)
+/* A world point in camera space: along right, up and forward (z, the depth). */
+inline float3 crowd_view_space(__constant CrowdFrame* f, float3 p)
 {
     const float3 rel = p - crowd_camera(f);
-    const float z = dot(rel, crowd_forward(f));
-    const float iz = 1.0f / z; /* one division per point: the projection is paid per vertex and corner */
-    return (float3)(0.5f * f->width + dot(rel, (float3)(f->right[0], f->right[1], f->right[2])) * iz * f->focal[0],
-                    0.5f * f->height - dot(rel, (float3)(f->up[0], f->up[1], f->up[2])) * iz * f->focal[1], z);
+    return (float3)(dot(rel, (float3)(f->right[0], f->right[1], f->right[2])),
+                    dot(rel, (float3)(f->up[0], f->up[1], f->up[2])), dot(rel, crowd_forward(f)));
+}
+
+/* A camera-space point in front of the camera on the screen: pixel coordinates and z. */
+inline float3 crowd_project_view(__constant CrowdFrame* f, float3 c)
+{
+    const float iz = 1.0f / c.z; /* one division per point: paid per vertex */
+    return (float3)(0.5f * f->width + c.x * iz * f->focal[0], 0.5f * f->height - c.y * iz * f->focal[1], c.z);
+}
+
+/* A vertex as the triangle pass reads it: on the screen with w = 0, or, nearer than the near
+ * plane (where it has no usable screen position), its camera-space position with w = 1. */
+inline float4 crowd_screen_vertex(__constant CrowdFrame* f, float3 c)
+{
+    return c.z < f->near_plane ? (float4)(c, 1.0f) : (float4)(crowd_project_view(f, c), 0.0f);
 }
 
 #endif

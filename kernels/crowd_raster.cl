@@ -255,8 +255,29 @@ __kernel void crowd_geometry_vertices(__constant CrowdFrame* f, __global const C
     const float3 at = (float3)(ch.x, 0.0f, ch.z);
     __global const float4* posed = positions + crowd_frame_of(f, ch.pose) * f->vertices;
     const int v1 = min(v0 + CROWD_VERTEX_RUN, f->vertices);
-    for (int v = v0; v < v1; ++v)
-        screen[local_g * f->vertices + v] = (float4)(crowd_project(f, at + crowd_to_world(cs, posed[v].xyz)), 0.0f);
+    for (int v = v0; v < v1; ++v) {
+        const float3 c = crowd_view_space(f, at + crowd_to_world(cs, posed[v].xyz));
+        screen[local_g * f->vertices + v] = crowd_screen_vertex(f, c);
+    }
+}
+
+/* A vertex's camera-space position from its screen form (see crowd_screen_vertex). */
+inline float3 vertex_view(__constant CrowdFrame* f, float4 s)
+{
+    if (s.w != 0.0f) return s.xyz;
+    return (float3)((s.x - 0.5f * f->width) * s.z / f->focal[0], (0.5f * f->height - s.y) * s.z / f->focal[1], s.z);
+}
+
+/* The barycentric weights (of vertices 0 and 1) of the point a triangle, given by its
+ * camera-space vertices, shows at pixel (x, y): the pixel's ray met with the triangle's plane
+ * (Moller-Trumbore). For triangles cut by the near plane, whose screen forms do not span it. */
+inline float2 ray_triangle_weights(__constant CrowdFrame* f, float3 v0, float3 v1, float3 v2, int x, int y)
+{
+    const float3 d = (float3)((x + 0.5f - 0.5f * f->width) / f->focal[0], (0.5f * f->height - (y + 0.5f)) / f->focal[1], 1.0f);
+    const float3 e1 = v1 - v0, e2 = v2 - v0, p = cross(d, e2), q = cross(-v0, e1);
+    const float inv = 1.0f / dot(e1, p);
+    const float b1 = dot(-v0, p) * inv, b2 = dot(d, q) * inv;
+    return (float2)(1.0f - b1 - b2, b1);
 }
 
 /* A projected triangle's barycentrics as linear forms in pixel centres, w0 = a0 px + b0 py + c0
@@ -285,15 +306,15 @@ inline CrowdTriangleSetup crowd_triangle_setup(float3 s0, float3 s1, float3 s2, 
         __global const uint *texels
 #define CROWD_MESH_ARGS characters, list, normals, vertex_colors, vertex_uvs, texture_table, texels
 
-/* Shades pixel (x, y) of geometry list entry g's triangle t at depth z, with screen-space
- * barycentrics w0, w1 (perspective-corrected here). */
-inline void shade_geometry_fragment(__constant CrowdFrame* f, int g, int4 t, float w0, float w1, float z, float3 iz,
-                                    int x, int y, CROWD_MESH_DECL, CROWD_OUTPUTS)
+/* Shades pixel (x, y) of geometry list entry g's triangle t at depth z, with the weights q of
+ * its vertices 0 and 1 at the surface point (perspective-correct). */
+inline void shade_geometry_fragment(__constant CrowdFrame* f, int g, int4 t, float2 q, float z, int x, int y,
+                                    CROWD_MESH_DECL, CROWD_OUTPUTS)
 {
     const int character = list[f->list_capacity - 1 - g];
     const CrowdCharacter ch = characters[character];
     const int base = crowd_frame_of(f, ch.pose) * f->vertices;
-    const float q0 = w0 * iz.x * z, q1 = w1 * iz.y * z, q2 = 1.0f - q0 - q1;
+    const float q0 = q.x, q1 = q.y, q2 = 1.0f - q0 - q1;
     float3 albedo = q0 * unpack_rgb8(vertex_colors[t.x]) + q1 * unpack_rgb8(vertex_colors[t.y]) +
                     q2 * unpack_rgb8(vertex_colors[t.z]);
     if (t.w >= 0) { /* the triangle's texture, nearest texel, wrapping */
@@ -310,28 +331,20 @@ inline void shade_geometry_fragment(__constant CrowdFrame* f, int g, int4 t, flo
     write_pixel(f, y * f->width + x, crowd_pixel_ray(f, x, y), 1, z, albedo, n, character, CROWD_OUTPUT_ARGS);
 }
 
-/* One work-item per (triangle, near character) of the batch, on two axes: pixel centres
- * inside the projected triangle (edge functions), depth from 1/z interpolated in screen space. A
- * triangle's w names its texture in texture_table (offset, width, height), or is -1. In shade
- * mode it shades the pixels it won (when the background pass cannot: see below). */
-__kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
-                             __global const float4* screen, const int first, const int batch,
-                             __global uint* visibility, const int shade, CROWD_OUTPUTS)
+/* Pixel centres inside one screen triangle s0 s1 s2 (x, y, z; edge functions), depth from
+ * 1/z interpolated in screen space, into the visibility buffer as `id`; in shade mode the
+ * pixels it won are shaded (the weights from the screen triangle, or for a piece of a
+ * triangle cut by the near plane from the whole triangle's camera-space vertices v). */
+inline void raster_triangle(__constant CrowdFrame* f, float3 s0, float3 s1, float3 s2, uint id, int g, int4 t,
+                            int cut, float3 v0, float3 v1, float3 v2, __global uint* visibility, int shade,
+                            CROWD_MESH_DECL, CROWD_OUTPUTS)
 {
-    const int tri = get_global_id(0), local_g = get_global_id(1); /* two axes: no division */
-    if (tri >= f->triangles || local_g >= batch) return;
-    const int4 t = triangles[tri];
-    const int vbase = local_g * f->vertices;
-    const float3 s0 = screen[vbase + t.x].xyz, s1 = screen[vbase + t.y].xyz, s2 = screen[vbase + t.z].xyz;
-    if (s0.z <= f->near_plane || s1.z <= f->near_plane || s2.z <= f->near_plane) return;
     const int2 xs = pixel_span(min(s0.x, min(s1.x, s2.x)), max(s0.x, max(s1.x, s2.x)), f->width);
     const int2 ys = pixel_span(min(s0.y, min(s1.y, s2.y)), max(s0.y, max(s1.y, s2.y)), f->height);
     if (xs.x > xs.y || ys.x > ys.y) return;
     const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
     if (area == 0.0f) return;
     const CrowdTriangleSetup e = crowd_triangle_setup(s0, s1, s2, 1.0f / area);
-    const int g = first + local_g;
-    const uint id = CROWD_GEOMETRY_BIT | (uint)(g * f->triangles + tri);
     const float3 o = crowd_camera(f);
     for (int y = ys.x; y <= ys.y; ++y)
         for (int x = xs.x; x <= xs.y; ++x) {
@@ -347,8 +360,53 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
                 continue;
             }
             if (visibility[2 * pixel] != id || ground_depth(f, o, crowd_pixel_ray(f, x, y)) < z) continue;
-            shade_geometry_fragment(f, g, t, w0, w1, z, e.iz, x, y, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+            const float2 q = cut ? ray_triangle_weights(f, v0, v1, v2, x, y)
+                                 : (float2)(w0 * e.iz.x * z, w1 * e.iz.y * z);
+            shade_geometry_fragment(f, g, t, q, z, x, y, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
         }
+}
+
+/* One work-item per (triangle, near character) of the batch, on two axes. A triangle's w
+ * names its texture in texture_table (offset, width, height), or is -1. A triangle the near
+ * plane cuts is clipped to it (one or two pieces, as a raster path clips); one wholly at or
+ * behind it is not drawn. In shade mode it shades the pixels it won (when the resolve pass
+ * cannot: see below). */
+__kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
+                             __global const float4* screen, const int first, const int batch,
+                             __global uint* visibility, const int shade, CROWD_OUTPUTS)
+{
+    const int tri = get_global_id(0), local_g = get_global_id(1); /* two axes: no division */
+    if (tri >= f->triangles || local_g >= batch) return;
+    const int4 t = triangles[tri];
+    const int vbase = local_g * f->vertices;
+    const float4 s0 = screen[vbase + t.x], s1 = screen[vbase + t.y], s2 = screen[vbase + t.z];
+    const int g = first + local_g;
+    const uint id = CROWD_GEOMETRY_BIT | (uint)(g * f->triangles + tri);
+    if (s0.w == 0.0f && s1.w == 0.0f && s2.w == 0.0f) {
+        raster_triangle(f, s0.xyz, s1.xyz, s2.xyz, id, g, t, 0, (float3)(0.0f), (float3)(0.0f), (float3)(0.0f),
+                        visibility, shade, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+        return;
+    }
+    if (s0.w != 0.0f && s1.w != 0.0f && s2.w != 0.0f) return; /* wholly nearer than the near plane */
+    /* Sutherland-Hodgman against z >= near: three or four corners, a fan of one or two pieces. */
+    const float3 v[3] = {vertex_view(f, s0), vertex_view(f, s1), vertex_view(f, s2)};
+    float3 corner[4];
+    int n = 0;
+    for (int k = 0; k < 3; ++k) {
+        const float3 a = v[k], b = v[k == 2 ? 0 : k + 1];
+        const int in_a = a.z >= f->near_plane, in_b = b.z >= f->near_plane;
+        if (in_a) corner[n++] = a;
+        if (in_a != in_b) {
+            float3 c = a + (b - a) * ((f->near_plane - a.z) / (b.z - a.z));
+            c.z = f->near_plane;
+            corner[n++] = c;
+        }
+    }
+    float3 p[4];
+    for (int k = 0; k < n; ++k) p[k] = crowd_project_view(f, corner[k]);
+    for (int k = 1; k + 1 < n; ++k)
+        raster_triangle(f, p[0], p[k], p[k + 1], id, g, t, 1, v[0], v[1], v[2], visibility, shade, CROWD_MESH_ARGS,
+                        CROWD_OUTPUT_ARGS);
 }
 
 /* Every pixel: the billboard that won it, unless a walked one (shaded from its character and
@@ -392,12 +450,17 @@ __kernel void crowd_resolve(__constant CrowdFrame* f, __global const uint* visib
             const int g = item / f->triangles;
             const int4 t = triangles[item % f->triangles];
             const int vbase = g * f->vertices;
-            const float3 s0 = screen[vbase + t.x].xyz, s1 = screen[vbase + t.y].xyz, s2 = screen[vbase + t.z].xyz;
-            const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
-            const CrowdTriangleSetup e = crowd_triangle_setup(s0, s1, s2, 1.0f / area);
-            const float px = x + 0.5f, py = y + 0.5f;
-            shade_geometry_fragment(f, g, t, e.a0 * px + e.b0 * py + e.c0, e.a1 * px + e.b1 * py + e.c1, z, e.iz, x, y,
-                                    CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+            const float4 s0 = screen[vbase + t.x], s1 = screen[vbase + t.y], s2 = screen[vbase + t.z];
+            float2 q;
+            if (s0.w == 0.0f && s1.w == 0.0f && s2.w == 0.0f) {
+                const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
+                const CrowdTriangleSetup e = crowd_triangle_setup(s0.xyz, s1.xyz, s2.xyz, 1.0f / area);
+                const float px = x + 0.5f, py = y + 0.5f;
+                q = (float2)((e.a0 * px + e.b0 * py + e.c0) * e.iz.x * z, (e.a1 * px + e.b1 * py + e.c1) * e.iz.y * z);
+            } else { /* cut by the near plane */
+                q = ray_triangle_weights(f, vertex_view(f, s0), vertex_view(f, s1), vertex_view(f, s2), x, y);
+            }
+            shade_geometry_fragment(f, g, t, q, z, x, y, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
             return;
         }
     }

@@ -394,12 +394,10 @@ TEST(CrowdUpdate, StaticCrowdRunsNoUpdate) {
 const char* kCloseCamera =
     R"({"position": [0, 2.5, 14], "target": [0, 1, 0], "width": 200, "height": 150, "far": 100})";
 
-TEST(CrowdRender, SameImageEveryRunWithTheFallbackDepthTestAndInBatches) {
-  const Scene scene = parse_scene(std::string(R"({"camera": )") + kCloseCamera +
-                                      R"(, "effects": {"outputs": ["instance_id", "depth"]},
-    "crowd": {"count": 3000, "area": {"min": [-15, -40], "max": [15, 12]}, )" +
-                                      kSmallAtlas + "}}",
-                                  "crowd.json");
+// The same image twice, with the two-pass depth test, and with the near geometry in batches
+// (walked again to shade instead of shaded by the resolve pass).
+void expect_same_image_every_way(const Scene& scene, std::uint32_t min_geometry,
+                                 std::uint32_t min_impostors) {
   CrowdRenderer a = make_renderer(scene);
   CrowdRenderer::Options fallback;
   fallback.force_depth_fallback = true;
@@ -411,8 +409,8 @@ TEST(CrowdRender, SameImageEveryRunWithTheFallbackDepthTestAndInBatches) {
   CrowdRenderer c = make_renderer(scene, batched);
   const Framebuffer fa = a.render(5), fa2 = a.render(5), fb = b.render(5), fc = c.render(5);
   const CrowdCounts counts = a.select();
-  EXPECT_GT(counts.geometry, 10u);
-  EXPECT_GT(counts.impostors, 100u);
+  EXPECT_GE(counts.geometry, min_geometry);
+  EXPECT_GE(counts.impostors, min_impostors);
   expect_finite(fa);
   ASSERT_EQ(fa.color.size(), fb.color.size());
   for (std::size_t i = 0; i < fa.color.size(); ++i) {
@@ -422,6 +420,28 @@ TEST(CrowdRender, SameImageEveryRunWithTheFallbackDepthTestAndInBatches) {
     ASSERT_EQ(fa.color[i], fc.color[i]) << "pixel " << i << ": batched near geometry differs";
     ASSERT_EQ(fa.depth[i], fc.depth[i]) << "pixel " << i;
   }
+}
+
+TEST(CrowdRender, SameImageEveryRunWithTheFallbackDepthTestAndInBatches) {
+  expect_same_image_every_way(parse_scene(std::string(R"({"camera": )") + kCloseCamera +
+                                              R"(, "effects": {"outputs": ["instance_id", "depth"]},
+    "crowd": {"count": 3000, "area": {"min": [-15, -40], "max": [15, 12]}, )" +
+                                              kSmallAtlas + "}}",
+                                          "crowd.json"),
+                              10, 100);
+}
+
+TEST(CrowdRender, GeometryCutByTheNearPlaneIsTheSameEveryWay) {
+  // Standing among characters drawn as geometry: the nearest are clipped to the near plane,
+  // and their pixels shaded from the whole triangle on every path through the passes.
+  expect_same_image_every_way(
+      parse_scene(std::string(R"({"camera": {"position": [0, 1.1, 0.2], "target": [0, 1.0, -10], "width": 160,
+      "height": 120, "near": 0.25, "far": 40}, "effects": {"outputs": ["instance_id", "depth"]},
+      "crowd": {"count": 60, "behavior": "stand", "area": {"min": [-1.5, -6], "max": [1.5, 0.6]},
+      "lod": {"threshold": 0.0, "magnification": 0}, )") +
+                      kSmallAtlas + "}}",
+                  "crowd.json"),
+      10, 0);
 }
 
 // One character drawn as geometry and as a billboard. Seen from far along one of the atlas's

@@ -107,6 +107,24 @@ TEST(CrowdRaster, NearGeometryOnlyAgrees) {
   EXPECT_GT(g.comparison.color_psnr, 30.0);
 }
 
+TEST(CrowdRaster, NearGeometryCutByTheNearPlaneIsClippedAsGlClipsIt) {
+  // A camera at chest height among standing characters drawn as geometry: the nearest ones
+  // reach through the near plane and are drawn clipped to it on both paths.
+  const Scene scene = crowd_scene(
+      std::string(R"("count": 60, "behavior": "stand", "area": {"min": [-1.5, -6], "max": [1.5, 0.6]},
+      "lod": {"threshold": 0.0, "magnification": 0}, )") +
+          kSmallAtlas,
+      R"({"position": [0, 1.1, 0.2], "target": [0, 1.0, -10], "width": 160,
+      "height": 120, "near": 0.25, "far": 40})");
+  const Agreement g = agreement(scene, {0});
+  EXPECT_GT(g.counts.geometry, 10u);
+  EXPECT_GT(g.comparison.both, 5000u) << "the near characters should fill much of the frame";
+  // Dropping the cut triangles instead, as this path once did, leaves 26.5 dB here.
+  EXPECT_LE(g.comparison.silhouette_mismatch_percent, 0.1);
+  EXPECT_GT(g.same_id_fraction, 0.99);
+  EXPECT_GT(g.comparison.color_psnr, 45.0);
+}
+
 TEST(CrowdRaster, CameraAmongTheCrowdDropsBillboardsAtTheNearPlane) {
   // Characters beside and behind the camera reach through the near plane: both paths leave
   // them out (the compute path's rule), none is drawn clipped.
