@@ -11,15 +11,19 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <memory>
 #include <optional>
 
 #include "bake/procedural.hpp"
 #include "display/hud_text.hpp"
 #include "display/presenter.hpp"
+#include "display/raster_crowd.hpp"
 #include "display/raster_geometry.hpp"
 #include "display/raster_threeview.hpp"
 #include "host/compute_renderer.hpp"
+#include "host/crowd_assets.hpp"
+#include "host/crowd_renderer.hpp"
 #include "host/errors.hpp"
 #include "host/image_io.hpp"
 #include "host/scene.hpp"
@@ -74,20 +78,78 @@ struct Window {
 
 void* glfw_lookup(const char* name) { return reinterpret_cast<void*>(glfwGetProcAddress(name)); }
 
+// One path the window can show: its name and how it renders frame n from a camera. Built
+// once the window's GL context is current.
+struct ViewPath {
+  std::string name;
+  std::function<Framebuffer(const Camera& camera, int frame)> render;
+};
+
+// A 3-view scene: the compute tracer (rebuilt when the camera moves: it takes its camera when
+// built), the raster 3-view path and, when every object has a mesh, the real geometry.
+std::vector<ViewPath> threeview_paths(ClContext& cl, const Scene& scene, bool have_meshes) {
+  auto assets = std::make_shared<TraceAssets>(load_scene_assets(cl, scene));
+  std::vector<ViewPath> paths;
+  struct Tracer {
+    Scene scene;
+    std::optional<ComputeRenderer> renderer;
+  };
+  auto tracer = std::make_shared<Tracer>(Tracer{scene, std::nullopt});
+  paths.push_back({"compute 3-view", [&cl, tracer, assets](const Camera& c, int) {
+                     if (!tracer->renderer || !(tracer->scene.camera == c)) {
+                       tracer->scene.camera = c;
+                       tracer->renderer.reset();
+                       tracer->renderer.emplace(cl, tracer->scene, *assets);
+                     }
+                     return tracer->renderer->render();
+                   }});
+  auto raster = std::make_shared<RasterThreeView>(scene, *assets);
+  paths.push_back({"raster 3-view", [raster, assets](const Camera& c, int) {
+                     raster->set_camera(c);
+                     return raster->render();
+                   }});
+  if (have_meshes) {
+    std::vector<Mesh> meshes;
+    for (const SceneObject& object : scene.objects) meshes.push_back(load_mesh_or_builtin(object.mesh));
+    auto geometry = std::make_shared<RasterGeometry>(scene, meshes);
+    paths.push_back({"geometry", [geometry](const Camera& c, int) {
+                       geometry->set_camera(c);
+                       return geometry->render();
+                     }});
+  }
+  return paths;
+}
+
+// A crowd: its compute path and its raster path, frame n of the scene's time on frame n of
+// the window, so the crowd moves as it plays.
+std::vector<ViewPath> crowd_paths(ClContext& cl, const Scene& scene) {
+  auto assets = std::make_shared<CrowdAssets>(load_crowd_assets(*scene.crowd, scene.file.string()));
+  auto compute = std::make_shared<CrowdRenderer>(cl, scene, *assets);
+  auto passes = std::make_shared<CrowdRenderer>(cl, scene, *assets);
+  auto raster = std::make_shared<RasterCrowd>(*passes, scene);
+  return {{"compute crowd",
+           [compute](const Camera& c, int frame) {
+             compute->set_camera(c);
+             return compute->render(frame);
+           }},
+          {"raster crowd", [passes, raster](const Camera& c, int frame) {
+             raster->set_camera(c);
+             return raster->render(frame);
+           }}};
+}
+
 }  // namespace
 
 int run_view(ClContext& cl, const ViewCommand& command) {
   Scene scene = read_scene(command.scene);
   scene.effects.outputs = Outputs{};  // colour is all a window shows
-  bool have_meshes = true;
+  bool have_meshes = !scene.crowd;
   for (const SceneObject& object : scene.objects) have_meshes = have_meshes && !object.mesh.empty();
   if (command.path == "geometry" && !have_meshes)
-    throw InputError(command.scene.string() + ": --path geometry needs a mesh on every object");
-  require_threeview(scene);
-  const TraceAssets assets = load_scene_assets(cl, scene);
-  std::vector<Mesh> meshes;
-  if (have_meshes)
-    for (const SceneObject& object : scene.objects) meshes.push_back(load_mesh_or_builtin(object.mesh));
+    throw InputError(command.scene.string() + (scene.crowd
+                                                   ? ": --path geometry: a crowd has no geometry path"
+                                                   : ": --path geometry needs a mesh on every object"));
+  if (!scene.crowd) require_threeview(scene);
 
   glfwSetErrorCallback(on_glfw_error);
   if (!glfwInit()) throw RuntimeError("view: no display to open a window on (" + glfw_error + ")");
@@ -104,31 +166,26 @@ int run_view(ClContext& cl, const ViewCommand& command) {
   gl::load_functions(glfw_lookup);
 
   Presenter presenter;
-  std::optional<ComputeRenderer> compute;
-  RasterThreeView raster(scene, assets);
-  std::optional<RasterGeometry> geometry;
-  if (have_meshes) geometry.emplace(scene, meshes);
-  const char* names[] = {"compute 3-view", "raster 3-view", "geometry"};
+  const std::vector<ViewPath> paths =
+      scene.crowd ? crowd_paths(cl, scene) : threeview_paths(cl, scene, have_meshes);
   int path = command.path == "raster" ? 1 : command.path == "geometry" ? 2 : 0;
   Orbit orbit(scene.camera);
-  bool camera_moved = true;
+  bool camera_moved = false;  // the scene's own camera until the view is moved
   double last_x = 0, last_y = 0;
   glfwGetCursorPos(window.handle, &last_x, &last_y);
 
   struct Input {
     int* path;
-    bool have_meshes;
+    int paths;
     Orbit* orbit;
     bool* moved;
-  } input{&path, have_meshes, &orbit, &camera_moved};
+  } input{&path, int(paths.size()), &orbit, &camera_moved};
   glfwSetWindowUserPointer(window.handle, &input);
   glfwSetKeyCallback(window.handle, [](GLFWwindow* w, int key, int, int action, int) {
     Input& in = *static_cast<Input*>(glfwGetWindowUserPointer(w));
     if (action != GLFW_PRESS) return;
     if (key == GLFW_KEY_ESCAPE) glfwSetWindowShouldClose(w, GLFW_TRUE);
-    if (key == GLFW_KEY_1) *in.path = 0;
-    if (key == GLFW_KEY_2) *in.path = 1;
-    if (key == GLFW_KEY_3 && in.have_meshes) *in.path = 2;
+    if (key >= GLFW_KEY_1 && key < GLFW_KEY_1 + in.paths) *in.path = key - GLFW_KEY_1;
   });
   glfwSetScrollCallback(window.handle, [](GLFWwindow* w, double, double dy) {
     Input& in = *static_cast<Input*>(glfwGetWindowUserPointer(w));
@@ -155,32 +212,24 @@ int run_view(ClContext& cl, const ViewCommand& command) {
     }
     if (camera_moved) {
       orbit.apply(scene.camera);
-      compute.reset();  // the compute path takes its camera when built
-      raster.set_camera(scene.camera);
-      if (geometry) geometry->set_camera(scene.camera);
       camera_moved = false;
     }
     const auto start = std::chrono::steady_clock::now();
-    if (path == 0) {
-      if (!compute) compute.emplace(cl, scene, assets);
-      frame = compute->render();
-    } else if (path == 1) {
-      frame = raster.render();
-    } else {
-      frame = geometry->render();
-    }
+    frame = paths[std::size_t(path)].render(scene.camera, n);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (command.hud) {
       char hud[64];
-      std::snprintf(hud, sizeof hud, "%s %.1f ms", names[path], ms);
+      std::snprintf(hud, sizeof hud, "%s %.1f ms", paths[std::size_t(path)].name.c_str(), ms);
       stamp_text(frame, hud, 4, 4, frame.width >= 400 ? 2 : 1);
     }
     presenter.draw(frame, 0, true);
-    char title[160];
-    std::snprintf(title, sizeof title,
-                  "triview: %s %.1f ms  (1 compute, 2 raster%s; drag to orbit, wheel to zoom)", names[path],
-                  ms, have_meshes ? ", 3 geometry" : "");
+    std::string keys;
+    for (std::size_t k = 0; k < paths.size(); ++k)
+      keys += (k ? ", " : "") + std::to_string(k + 1) + " " + paths[k].name;
+    char title[256];
+    std::snprintf(title, sizeof title, "triview: %s %.1f ms  (%s; drag to orbit, wheel to zoom)",
+                  paths[std::size_t(path)].name.c_str(), ms, keys.c_str());
     glfwSetWindowTitle(window.handle, title);
     const bool last = command.frames != 0 && n + 1 == command.frames;
     if (last && !command.screenshot.empty()) {
@@ -195,7 +244,8 @@ int run_view(ClContext& cl, const ViewCommand& command) {
         std::copy_n(rgba.begin() + std::ptrdiff_t(row * (frame.height - 1 - r)), row,
                     flipped.begin() + std::ptrdiff_t(row * r));
       write_rgba8(command.screenshot, frame.width, frame.height, flipped);
-      std::printf("wrote %s (%s, %.1f ms)\n", command.screenshot.c_str(), names[path], ms);
+      std::printf("wrote %s (%s, %.1f ms)\n", command.screenshot.c_str(),
+                  paths[std::size_t(path)].name.c_str(), ms);
     }
     glfwSwapBuffers(window.handle);
   }

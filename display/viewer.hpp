@@ -1,7 +1,8 @@
 #pragma once
 // `triview view`: a window for people (GLFW). Orbit the camera with the left mouse button,
 // zoom with the wheel; keys 1, 2, 3 switch between the compute path, the raster 3-view path
-// and the real geometry; the top-left corner and the title show the path and its frame time.
+// and the real geometry (a crowd: 1 compute, 2 raster, playing one scene frame per window
+// frame); the top-left corner and the title show the path and its frame time.
 #include <filesystem>
 #include <string>
 

@@ -158,8 +158,10 @@ int run(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(1, 100000));
 
-  CLI::App* view = app.add_subcommand(
-      "view", "Open a window on a scene: orbit, switch compute / raster / geometry (keys 1 2 3), timings");
+  CLI::App* view = app.add_subcommand("view",
+                                      "Open a window on a scene (or a playing crowd): orbit, switch compute "
+                                      "/ raster / geometry (keys 1 2 3), "
+                                      "timings");
   ViewCommand view_command;
   std::string view_scene, view_screenshot;
   view->add_option("scene", view_scene, "Scene file (.json)")->required();

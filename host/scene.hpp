@@ -23,6 +23,7 @@ struct Camera {
   int height = 512;
   float near_plane = 0.01f;
   float far_plane = 1000;
+  bool operator==(const Camera&) const = default;
 };
 
 struct DirectionalLight {

@@ -79,6 +79,36 @@ TEST(View, WindowShowsWhatRenderWritesOnEachPath) {
   EXPECT_GT(max_difference(turned, dir + "/direct_compute.png"), 40);
 }
 
+TEST(View, CrowdPlaysOnBothPaths) {
+  if (!have_xvfb())
+    GTEST_SKIP()
+        << "xvfb-run/Xvfb are not installed (Debian: xvfb xauth): the window test needs a virtual display";
+  const std::string dir = temp_dir("view-crowd");
+  const std::string scene = dir + "/crowd.json";
+  write_file(scene, R"({"camera": {"position": [0, 4, 12], "target": [0, 0.8, 0], "width": 120, "height": 90},
+    "crowd": {"count": 200, "area": {"min": [-6, -6], "max": [6, 6]},
+              "atlas": {"slices": 8, "stacks": 4, "frames": 4, "cell": 16}}})");
+  const std::string env = "TRIVIEW_CACHE_DIR=" + dir + "/cache ";
+  for (const char* path : {"compute", "raster"}) {
+    // Window frame n shows scene frame n: the third is frame 2.
+    const std::string shot = dir + "/shot_" + path + ".png", direct = dir + "/direct_" + path + ".png",
+                      first = dir + "/first_" + path + ".png";
+    Process p = run_command(
+        env + xvfb("view " + scene + " --path " + path + " --frames 3 --no-hud --screenshot " + shot));
+    ASSERT_EQ(p.exit_code, 0) << p.output;
+    p = run_triview("render " + scene + " --frame 2 -o " + direct + " --path " + path, env);
+    ASSERT_EQ(p.exit_code, 0) << p.output;
+    EXPECT_LE(max_difference(shot, direct), 1) << path;
+    EXPECT_GE(max_difference(shot, direct), 0) << path;
+    p = run_triview("render " + scene + " -o " + first + " --path " + path, env);
+    ASSERT_EQ(p.exit_code, 0) << p.output;
+    EXPECT_GT(max_difference(shot, first), 20) << path << ": the crowd should move between frames 0 and 2";
+  }
+  const Process geometry = run_command(env + xvfb("view " + scene + " --path geometry --frames 1"));
+  EXPECT_EQ(geometry.exit_code, 2) << geometry.output;
+  EXPECT_TRUE(contains(geometry.output, "a crowd has no geometry path")) << geometry.output;
+}
+
 TEST(View, HeadsUpLineShowsThePathAndTimeInTheCornerOnly) {
   if (!have_xvfb())
     GTEST_SKIP()
