@@ -198,6 +198,15 @@ TEST(CrowdRasterCli, RenderStatsAndBatch) {
                                   "POCL_MAX_PTHREAD_COUNT=1 LP_NUM_THREADS=1");
   ASSERT_EQ(one.exit_code, 0) << one.output;
   EXPECT_EQ(read_file(dir + "/h_0001.png"), read_file(dir + "/f_0001.png"));
+  // Two shards of the range: together the same files as the one run, byte for byte.
+  for (int shard = 0; shard < 2; ++shard) {
+    const Process part = run_triview("render " + scene + " --path raster --frames 0-2 --shard " +
+                                     std::to_string(shard) + "/2 -o " + dir + "/s_%04d.png");
+    ASSERT_EQ(part.exit_code, 0) << part.output;
+  }
+  for (const char* f : {"_0000.png", "_0001.png", "_0002.png"})
+    EXPECT_EQ(read_file(dir + "/s" + f), read_file(dir + "/f" + f)) << f;
+  EXPECT_NE(read_file(dir + "/f_0000.png"), read_file(dir + "/f_0002.png")) << "the crowd should move";
 }
 
 TEST(CrowdRasterCli, CompareReportsTheCrowdPair) {
