@@ -18,7 +18,7 @@ int run_bake_billboard(const BillboardBakeCommand& command) {
   check_atlas_parameters(command.parameters);
   if (!(command.height > 0)) throw InputError("--height: must be positive");
   const auto start = std::chrono::steady_clock::now();
-  const SkinnedModel model = load_skinned_model(command.input);
+  const SkinnedModel model = load_skinned_model(command.input, command.animation, "--animation");
   AtlasParameters p = command.parameters;
   if (!model.animated()) p.frames = 1;  // nothing moves: one frame says it all
   const std::vector<Mesh> poses = pose_cycle(model, p.frames, command.height);

@@ -11,7 +11,8 @@ struct BillboardBakeCommand {
   std::string input;  // .gltf/.glb (skinned and animated, or not), any mesh, or builtin:walker
   std::filesystem::path output;
   AtlasParameters parameters;
-  float height = 1.8f;  // the model is scaled to this height, as a crowd does
+  float height = 1.8f;    // the model is scaled to this height, as a crowd does
+  std::string animation;  // the model's animation: a name or index; empty: the first
 };
 
 int run_bake_billboard(const BillboardBakeCommand& command);

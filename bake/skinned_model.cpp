@@ -55,9 +55,28 @@ std::vector<glm::uvec4> read_joints(const tinygltf::Model& model, int index, con
   return out;
 }
 
-SkinnedModel load_gltf_skinned(const std::string& file) {
+// The animation `wanted` names (its name, or its index as digits; empty: the first), or -1
+// when the model has none. InputError listing the animations when none matches.
+int find_animation(const tinygltf::Model& model, const std::string& file, const std::string& wanted,
+                   const std::string& field) {
+  if (wanted.empty()) return model.animations.empty() ? -1 : 0;
+  for (std::size_t a = 0; a < model.animations.size(); ++a)
+    if (model.animations[a].name == wanted) return int(a);
+  if (wanted.find_first_not_of("0123456789") == std::string::npos && wanted.size() < 9 &&
+      std::stoul(wanted) < model.animations.size())
+    return int(std::stoul(wanted));
+  std::string names;
+  for (std::size_t a = 0; a < model.animations.size(); ++a)
+    names += (a ? ", " : "") + std::to_string(a) + " '" + model.animations[a].name + "'";
+  throw InputError(field + ": " + file + " has no animation '" + wanted + "' (" +
+                   (names.empty() ? std::string("it has none") : "it has " + names) + ")");
+}
+
+SkinnedModel load_gltf_skinned(const std::string& file, const std::string& animation_wanted,
+                               const std::string& field) {
   const bool binary = file.size() > 4 && (file.ends_with(".glb") || file.ends_with(".GLB"));
   const tinygltf::Model model = read_gltf_model(file, binary);
+  const int animation_index = find_animation(model, file, animation_wanted, field);
   if (model.skins.empty()) {
     SkinnedModel rigid;
     rigid.mesh = load_mesh_or_builtin(file);
@@ -103,25 +122,29 @@ SkinnedModel load_gltf_skinned(const std::string& file) {
     }
     out.nodes.push_back(node);
   }
-  const tinygltf::Skin& skin = model.skins[0];
-  for (int j : skin.joints) {
-    if (j < 0 || std::size_t(j) >= model.nodes.size()) throw InputError(file + ": skin joint out of range");
-    out.joint_nodes.push_back(new_index[j]);
-  }
-  if (skin.inverseBindMatrices >= 0) {
-    const auto& accessor = model.accessors.at(skin.inverseBindMatrices);
-    const tinygltf::BufferView& view = model.bufferViews.at(accessor.bufferView);
-    const tinygltf::Buffer& buffer = model.buffers.at(view.buffer);
-    const std::size_t start = view.byteOffset + accessor.byteOffset;
-    if (accessor.count < skin.joints.size() || start + 64 * skin.joints.size() > buffer.data.size())
-      throw InputError(file + ": inverseBindMatrices is shorter than the skin's joints");
-    for (std::size_t j = 0; j < skin.joints.size(); ++j) {
-      float m[16];
-      std::memcpy(m, buffer.data.data() + start + 64 * j, 64);
-      out.inverse_bind.push_back(glm::make_mat4(m));
+  // Every skin's joints in one list: skin s's joint j is joint skin_base[s] + j.
+  std::vector<std::size_t> skin_base;
+  for (const tinygltf::Skin& skin : model.skins) {
+    skin_base.push_back(out.joint_nodes.size());
+    for (int j : skin.joints) {
+      if (j < 0 || std::size_t(j) >= model.nodes.size()) throw InputError(file + ": skin joint out of range");
+      out.joint_nodes.push_back(new_index[j]);
     }
-  } else {
-    out.inverse_bind.assign(skin.joints.size(), glm::mat4(1));
+    if (skin.inverseBindMatrices >= 0) {
+      const auto& accessor = model.accessors.at(skin.inverseBindMatrices);
+      const tinygltf::BufferView& view = model.bufferViews.at(accessor.bufferView);
+      const tinygltf::Buffer& buffer = model.buffers.at(view.buffer);
+      const std::size_t start = view.byteOffset + accessor.byteOffset;
+      if (accessor.count < skin.joints.size() || start + 64 * skin.joints.size() > buffer.data.size())
+        throw InputError(file + ": inverseBindMatrices is shorter than the skin's joints");
+      for (std::size_t j = 0; j < skin.joints.size(); ++j) {
+        float m[16];
+        std::memcpy(m, buffer.data.data() + start + 64 * j, 64);
+        out.inverse_bind.push_back(glm::make_mat4(m));
+      }
+    } else {
+      out.inverse_bind.insert(out.inverse_bind.end(), skin.joints.size(), glm::mat4(1));
+    }
   }
 
   // The skinned primitives, in mesh space (a skinned mesh's node transform is ignored).
@@ -129,7 +152,9 @@ SkinnedModel load_gltf_skinned(const std::string& file) {
   mesh.source = std::filesystem::path(file).filename().string();
   read_materials(model, mesh);
   for (const tinygltf::Node& node : model.nodes) {
-    if (node.mesh < 0 || node.skin != 0) continue;
+    if (node.mesh < 0 || node.skin < 0 || std::size_t(node.skin) >= model.skins.size()) continue;
+    const std::size_t joint_base = skin_base[std::size_t(node.skin)],
+                      skin_joints = model.skins[std::size_t(node.skin)].joints.size();
     for (const tinygltf::Primitive& primitive : model.meshes.at(node.mesh).primitives) {
       if (primitive.mode != -1 && primitive.mode != TINYGLTF_MODE_TRIANGLES) continue;
       auto attribute = [&](const char* name) {
@@ -165,12 +190,13 @@ SkinnedModel load_gltf_skinned(const std::string& file) {
                          " has attributes of different lengths");
       for (std::size_t v = 0; v < n; ++v) {
         for (int k = 0; k < 4; ++k)
-          if (w[v][k] > 0 && j[v][k] >= out.joint_nodes.size())
+          if (w[v][k] > 0 && j[v][k] >= skin_joints)
             throw InputError(file + ": mesh " + std::to_string(node.mesh) + " vertex " + std::to_string(v) +
                              " names joint " + std::to_string(j[v][k]) + " of " +
-                             std::to_string(out.joint_nodes.size()));
+                             std::to_string(skin_joints));
         const float sum = w[v].x + w[v].y + w[v].z + w[v].w;
-        out.joints.push_back(glm::min(j[v], glm::uvec4(unsigned(out.joint_nodes.size() - 1))));
+        out.joints.push_back(glm::min(j[v], glm::uvec4(unsigned(std::max<std::size_t>(skin_joints, 1) - 1))) +
+                             glm::uvec4(unsigned(joint_base)));
         out.weights.push_back(sum > 0 ? w[v] / sum : glm::vec4(1, 0, 0, 0));
       }
       std::vector<std::uint32_t> indices;
@@ -190,8 +216,8 @@ SkinnedModel load_gltf_skinned(const std::string& file) {
   if (mesh.triangles.empty()) throw InputError(file + ": the skin's mesh has no triangles");
   finish_and_validate(mesh);
 
-  if (!model.animations.empty()) {
-    const tinygltf::Animation& animation = model.animations[0];
+  if (animation_index >= 0) {
+    const tinygltf::Animation& animation = model.animations[std::size_t(animation_index)];
     float lo = INFINITY, hi = -INFINITY;
     for (const tinygltf::AnimationChannel& ch : animation.channels) {
       if (ch.target_node < 0 || std::size_t(ch.target_node) >= model.nodes.size()) continue;
@@ -263,8 +289,13 @@ Mesh SkinnedModel::pose(float time) const {
   return posed;
 }
 
-SkinnedModel load_skinned_model(const std::string& source) {
-  if (source == "builtin:walker") return walker_model();
+SkinnedModel load_skinned_model(const std::string& source, const std::string& animation,
+                                const std::string& field) {
+  if (source == "builtin:walker") {
+    if (!animation.empty() && animation != "0" && animation != "walk")
+      throw InputError(field + ": " + source + " has no animation '" + animation + "' (it has 0 'walk')");
+    return walker_model();
+  }
   const std::filesystem::path path(source);
   std::string extension = path.extension().string();
   std::ranges::transform(extension, extension.begin(), [](unsigned char c) { return char(std::tolower(c)); });
@@ -272,11 +303,13 @@ SkinnedModel load_skinned_model(const std::string& source) {
     if (!std::filesystem::is_regular_file(path))
       throw InputError(source + ": cannot read (missing or not a file)");
     try {
-      return load_gltf_skinned(source);
+      return load_gltf_skinned(source, animation, field);
     } catch (const std::out_of_range&) {
       throw InputError(source + ": a node, accessor or buffer index is out of range");
     }
   }
+  if (!animation.empty())
+    throw InputError(field + ": " + source + " has no animation '" + animation + "' (it has none)");
   SkinnedModel rigid;
   rigid.mesh = load_mesh_or_builtin(source);
   return rigid;

@@ -43,9 +43,12 @@ struct SkinnedModel {
   Mesh pose(float time) const;
 };
 
-// builtin:walker, a .gltf or .glb with a skin and an animation, or any other mesh (static).
-// Throws InputError naming the file.
-SkinnedModel load_skinned_model(const std::string& source);
+// builtin:walker, a .gltf or .glb with skins and animations, or any other mesh (static). Every
+// skin's meshes are posed together; `animation` names the one to play (its name or its index
+// as digits; empty: the first; an unknown one is an InputError naming `field` and listing
+// them). Throws InputError naming the file.
+SkinnedModel load_skinned_model(const std::string& source, const std::string& animation = "",
+                                const std::string& field = "animation");
 
 // The project's procedural walking figure: eleven bones and a one-second walk cycle.
 SkinnedModel walker_model();

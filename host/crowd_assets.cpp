@@ -6,7 +6,8 @@
 namespace triview {
 
 CrowdAssets load_crowd_assets(const CrowdSpec& crowd, const std::string& scene_file) {
-  const SkinnedModel model = load_skinned_model(crowd.model);
+  const SkinnedModel model =
+      load_skinned_model(crowd.model, crowd.animation, scene_file + ": crowd.animation");
   if (crowd.animate && !model.animated() && crowd.behavior == CrowdBehavior::walk)
     throw InputError(scene_file + ": crowd.model: " + crowd.model +
                      " has no animation to walk with (set crowd.animate to false to draw it static)");

@@ -27,8 +27,8 @@ CrowdAtlasSettings read_atlas(const Field& f, const std::filesystem::path& base)
 }  // namespace
 
 CrowdSpec read_crowd(const Field& f, const std::filesystem::path& base) {
-  f.expect_object({"count", "area", "seed", "color", "behavior", "model", "animate", "height", "speed", "fps",
-                   "lod", "ground", "atlas"});
+  f.expect_object({"count", "area", "seed", "color", "behavior", "model", "animate", "animation", "height",
+                   "speed", "fps", "lod", "ground", "atlas"});
   CrowdSpec c;
   if (f.has("count")) c.count = f["count"].integer_in(0, 0x7fffffff);
   if (f.has("area")) {
@@ -47,6 +47,11 @@ CrowdSpec read_crowd(const Field& f, const std::filesystem::path& base) {
     if (!is_builtin(c.model)) c.model = (base / c.model).string();
   }
   if (f.has("animate")) c.animate = f["animate"].boolean();
+  if (f.has("animation")) {
+    const Field a = f["animation"];
+    c.animation = a.json().is_number_integer() ? std::to_string(a.integer_in(0, 1 << 20)) : a.string();
+    if (c.animation.empty()) a.fail("must name an animation (or give its index)");
+  }
   if (f.has("height")) c.height = float(f["height"].number_in(0, 1e6, true));
   if (f.has("speed")) c.speed = float(f["speed"].number_in(0, 1e6));
   if (f.has("fps")) c.fps = float(f["fps"].number_in(0, 1e4, true));

@@ -29,6 +29,7 @@ struct CrowdSpec {
   CrowdBehavior behavior = CrowdBehavior::spin;
   std::string model = "builtin:walker";  // a file (resolved against the scene) or builtin:walker
   bool animate = true;                   // false: every character holds the first frame
+  std::string animation;                 // the model's animation to play: a name or index; empty: the first
   float height = 1.8f;                   // the model is scaled to this height
   float speed = 1.4f;                    // walk: units per second
   float fps = 30;                        // frames per second of scene time

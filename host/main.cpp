@@ -117,6 +117,8 @@ int run(int argc, char** argv) {
                  "--billboard: stacks over the upper hemisphere only");
   bake->add_option("--height", billboard_command.height, "--billboard: the model is scaled to this height")
       ->capture_default_str();
+  bake->add_option("--animation", billboard_command.animation,
+                   "--billboard: the glTF animation to bake, by name or index (default: the first)");
 
   CLI::App* render = app.add_subcommand("render", "Render a scene file on the compute path");
   RenderCommand render_command;

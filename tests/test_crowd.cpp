@@ -2,6 +2,7 @@
 // projection matrix, detail thresholds, compaction, billboard view selection against brute
 // force, the update pass over many frames, the depth test, tiers against each other, the
 // skinning and the atlas against analytic geometry; N = 0, 1 and 2^20.
+#include <OpenImageIO/strutil.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
@@ -618,6 +619,79 @@ TEST(CrowdSkinning, CesiumManRestPoseIsItsBindPose) {
     ASSERT_NEAR(glm::distance(rest.positions[v], glm::vec3(root_matrix * glm::vec4(m.mesh.positions[v], 1))),
                 0.0f, 2e-3f)
         << "vertex " << v;
+}
+
+// Two triangles, each bound to its own skin of one joint, and two animations: "still" (joint
+// A keeps its rotation for 1 s) and "lift" (joint B rises 2 units over 2 s).
+std::string two_skins_gltf() {
+  std::string bin;
+  auto floats = [&bin](std::initializer_list<float> values) {
+    for (float v : values) bin.append(reinterpret_cast<const char*>(&v), 4);
+  };
+  floats({0, 0, 0, 1, 0, 0, 0, 1, 0, 2, 0, 0, 3, 0, 0, 2, 1, 0});  // 0: positions, two triangles
+  bin.append(24, '\0');                                            // 72: joints, all joint 0
+  for (int v = 0; v < 6; ++v) floats({1, 0, 0, 0});                // 96: weights
+  floats({0, 1, 0, 0, 0, 1, 0, 0, 0, 1});                          // 192: still's times, rotations
+  floats({0, 2, 0, 0, 0, 0, 2, 0});                                // 232: lift's times, translations
+  const std::string uri = "data:application/octet-stream;base64," + OIIO::Strutil::base64_encode(bin);
+  return R"({"asset": {"version": "2.0"}, "scene": 0, "scenes": [{"nodes": [0, 1, 2, 3]}],
+    "nodes": [{"name": "A"}, {"name": "B"}, {"mesh": 0, "skin": 0}, {"mesh": 1, "skin": 1}],
+    "skins": [{"joints": [0]}, {"joints": [1]}],
+    "meshes": [{"primitives": [{"attributes": {"POSITION": 0, "JOINTS_0": 1, "WEIGHTS_0": 2}}]},
+               {"primitives": [{"attributes": {"POSITION": 3, "JOINTS_0": 4, "WEIGHTS_0": 5}}]}],
+    "animations": [
+      {"name": "still", "samplers": [{"input": 6, "output": 7}],
+       "channels": [{"sampler": 0, "target": {"node": 0, "path": "rotation"}}]},
+      {"name": "lift", "samplers": [{"input": 8, "output": 9}],
+       "channels": [{"sampler": 0, "target": {"node": 1, "path": "translation"}}]}],
+    "buffers": [{"uri": ")" +
+         uri + R"(", "byteLength": 264}],
+    "bufferViews": [{"buffer": 0, "byteOffset": 0, "byteLength": 264}],
+    "accessors": [
+      {"bufferView": 0, "byteOffset": 0, "componentType": 5126, "count": 3, "type": "VEC3", "min": [0, 0, 0], "max": [1, 1, 0]},
+      {"bufferView": 0, "byteOffset": 72, "componentType": 5121, "count": 3, "type": "VEC4"},
+      {"bufferView": 0, "byteOffset": 96, "componentType": 5126, "count": 3, "type": "VEC4"},
+      {"bufferView": 0, "byteOffset": 36, "componentType": 5126, "count": 3, "type": "VEC3", "min": [2, 0, 0], "max": [3, 1, 0]},
+      {"bufferView": 0, "byteOffset": 84, "componentType": 5121, "count": 3, "type": "VEC4"},
+      {"bufferView": 0, "byteOffset": 144, "componentType": 5126, "count": 3, "type": "VEC4"},
+      {"bufferView": 0, "byteOffset": 192, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [1]},
+      {"bufferView": 0, "byteOffset": 200, "componentType": 5126, "count": 2, "type": "VEC4"},
+      {"bufferView": 0, "byteOffset": 232, "componentType": 5126, "count": 2, "type": "SCALAR", "min": [0], "max": [2]},
+      {"bufferView": 0, "byteOffset": 240, "componentType": 5126, "count": 2, "type": "VEC3"}]})";
+}
+
+TEST(CrowdSkinning, EverySkinIsPosedAndTheAnimationIsChosenByNameOrIndex) {
+  const std::string dir = temp_dir("two-skins");
+  const std::string file = dir + "/two.gltf";
+  write_file(file, two_skins_gltf());
+  const SkinnedModel first = load_skinned_model(file);
+  EXPECT_EQ(first.mesh.triangle_count(), 2u) << "both skins' meshes";
+  EXPECT_EQ(first.duration, 1.0f) << "the first animation by default";
+  for (const std::string& wanted : {std::string("lift"), std::string("1")}) {
+    const SkinnedModel lift = load_skinned_model(file, wanted);
+    EXPECT_EQ(lift.duration, 2.0f) << wanted;
+    // Halfway through, joint B (skin 1, the second triangle) is 1 unit up; A's is where it was.
+    const Mesh posed = lift.pose(1.0f);
+    const std::size_t b = posed.triangles[1].x, a = posed.triangles[0].x;
+    EXPECT_NEAR(posed.positions[b].y - lift.mesh.positions[b].y, 1.0f, 1e-5f) << wanted;
+    EXPECT_NEAR(glm::length(posed.positions[a] - lift.mesh.positions[a]), 0.0f, 1e-6f) << wanted;
+  }
+  try {
+    load_skinned_model(file, "run", "crowd.json: crowd.animation");
+    FAIL() << "an unknown animation was accepted";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "crowd.json: crowd.animation: " + file +
+                                       " has no animation 'run' (it has 0 'still', 1 'lift')"))
+        << e.what();
+  }
+  // The scene field reaches the bake.
+  const Scene scene = parse_scene(R"({"crowd": {"count": 4, "model": "two.gltf", "animation": "lift",
+      "atlas": {"slices": 4, "stacks": 2, "frames": 2, "cell": 8}}})",
+                                  dir + "/crowd.json");
+  EXPECT_EQ(load_crowd_assets(*scene.crowd, "crowd.json").atlas.cycle_seconds, 2.0f);
+  const Scene by_index =
+      parse_scene(R"({"crowd": {"model": "two.gltf", "animation": 0}})", dir + "/crowd.json");
+  EXPECT_EQ(by_index.crowd->animation, "0");
 }
 
 TEST(CrowdSkinning, WalkerLimbsKeepTheirLengthsAndTheCycleLoops) {
