@@ -55,6 +55,7 @@ add_library(triview_core STATIC
   bake/gltf_read.cpp
   bake/impostor_file.cpp
   bake/mesh.cpp
+  bake/mesh_closure.cpp
   bake/mesh_loader.cpp
   bake/mesh_normals.cpp
   bake/procedural.cpp

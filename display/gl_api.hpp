@@ -14,7 +14,7 @@
 // clang-format off
 #define TRIVIEW_GL_FUNCTIONS(X) \
   X(glGetString) X(glGetIntegerv) X(glGetError) X(glViewport) \
-  X(glEnable) X(glDisable) X(glCullFace) X(glDepthFunc) \
+  X(glEnable) X(glDisable) X(glCullFace) X(glFrontFace) X(glDepthFunc) \
   X(glDepthMask) X(glFinish) X(glReadPixels) X(glPixelStorei) \
   X(glClearBufferfv) X(glClearBufferiv) X(glCreateShader) X(glShaderSource) \
   X(glCompileShader) X(glGetShaderiv) X(glGetShaderInfoLog) X(glDeleteShader) \

@@ -184,7 +184,7 @@ Framebuffer RasterCrowd::render(int frame, RasterCrowdTimes* times) {
   target_.bind_and_clear(scene_.render.background, scene_.camera.far_plane);
   gl::glEnable(GL_DEPTH_TEST);
   gl::glDepthFunc(GL_LESS);
-  gl::glDisable(GL_CULL_FACE);  // two-sided, as on the compute path
+  gl::glDisable(GL_CULL_FACE);  // ground and billboards: two-sided
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, characters_.get());
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, list_.get());
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, stack_v_.get());
@@ -202,6 +202,12 @@ Framebuffer RasterCrowd::render(int frame, RasterCrowdTimes* times) {
     gl::glDrawArraysInstanced(GL_TRIANGLE_STRIP, 0, 4, GLsizei(counts_.impostors));
   }
   if (counts_.geometry) {
+    // A closed mesh's back faces are skipped, as on the compute path.
+    if (passes_.assets().closed) {
+      gl::glEnable(GL_CULL_FACE);
+      gl::glFrontFace(passes_.assets().closed > 0 ? GL_CCW : GL_CW);
+      gl::glCullFace(GL_BACK);
+    }
     gl::glUseProgram(mesh_.get());
     gl::glBindVertexArray(mesh_vao_.get());
     const GLint textured = gl::glGetUniformLocation(mesh_.get(), "textured");
@@ -213,6 +219,7 @@ Framebuffer RasterCrowd::render(int frame, RasterCrowdTimes* times) {
           reinterpret_cast<const void*>(std::uintptr_t(batch.first_index) * sizeof(GLuint)),
           GLsizei(counts_.geometry));
     }
+    gl::glDisable(GL_CULL_FACE);
   }
   gl::glFinish();
   gl::check_errors("drawing the crowd");

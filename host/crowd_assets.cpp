@@ -1,5 +1,6 @@
 #include "host/crowd_assets.hpp"
 
+#include "bake/mesh_closure.hpp"
 #include "bake/skinned_model.hpp"
 #include "host/errors.hpp"
 
@@ -29,6 +30,7 @@ CrowdAssets load_crowd_assets(const CrowdSpec& crowd, const std::string& scene_f
   const int frames = crowd.animate ? assets.atlas.parameters.frames : 1;
   assets.poses = pose_cycle(model, frames, crowd.height);
   assets.animated = frames > 1;
+  assets.closed = closed_orientation(assets.poses.front());
   return assets;
 }
 

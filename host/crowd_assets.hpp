@@ -13,6 +13,7 @@ struct CrowdAssets {
   std::vector<Mesh> poses;  // one per atlas frame, all with the same vertices and triangles
   BillboardAtlas atlas;
   bool animated = false;  // more than one frame
+  int closed = 0;         // closed_orientation of the mesh: nonzero, its back faces are skipped
 };
 
 // `scene_file` names the file in messages. InputError for a model without animation under

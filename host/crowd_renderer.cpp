@@ -155,6 +155,8 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
   if (!crowd_.color) skipped_.push_back("tint: colour off");
   if (!crowd_.ground) skipped_.push_back("ground: off");
   if (!atomics64_) skipped_.push_back("64-bit atomic depth test: two 32-bit depth passes instead");
+  if (two_tiers && !assets_.closed)
+    skipped_.push_back("back-face culling: the mesh is not closed (both sides of every triangle drawn)");
 
   const Outputs& out = scene_.effects.outputs;
   BuildOptions raster;
@@ -335,6 +337,8 @@ CrowdFrame CrowdRenderer::frame_params() const {
   f.elevation_step = atlas.elevation_step();
   f.vertices = vertices_;
   f.triangles = triangles_;
+  // Counter-clockwise seen from outside (GL's front faces) is negative area with y down.
+  f.cull = assets_.closed;
   f.list_capacity = tv_int(std::max<std::size_t>(count_, 1));
   f.tint = crowd_.color;
   f.seed = crowd_.seed;

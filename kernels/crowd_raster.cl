@@ -339,11 +339,12 @@ inline void raster_triangle(__constant CrowdFrame* f, float3 s0, float3 s1, floa
                             int cut, float3 v0, float3 v1, float3 v2, __global uint* visibility, int shade,
                             CROWD_MESH_DECL, CROWD_OUTPUTS)
 {
+    const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
+    /* Edge-on, or a back face of a closed mesh (a front face is always nearer). */
+    if (area == 0.0f || (float)f->cull * area > 0.0f) return;
     const int2 xs = pixel_span(min(s0.x, min(s1.x, s2.x)), max(s0.x, max(s1.x, s2.x)), f->width);
     const int2 ys = pixel_span(min(s0.y, min(s1.y, s2.y)), max(s0.y, max(s1.y, s2.y)), f->height);
     if (xs.x > xs.y || ys.x > ys.y) return;
-    const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
-    if (area == 0.0f) return;
     const CrowdTriangleSetup e = crowd_triangle_setup(s0, s1, s2, 1.0f / area);
     const float3 o = crowd_camera(f);
     for (int y = ys.x; y <= ys.y; ++y)

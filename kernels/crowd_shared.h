@@ -96,6 +96,7 @@ typedef struct {
     /* Geometry: posed frames of one mesh. */
     tv_int vertices;  /* per frame */
     tv_int triangles;
+    tv_int cull;      /* the mesh is closed: 1 skips triangles of positive screen area (y down), -1 negative */
     tv_int impostor_count;
     tv_int geometry_count;
     tv_int list_capacity; /* the geometry list fills the shared list from this end down */

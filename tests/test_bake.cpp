@@ -9,8 +9,10 @@
 
 #include "bake/bake.hpp"
 #include "bake/impostor_file.hpp"
+#include "bake/mesh_closure.hpp"
 #include "bake/mesh_loader.hpp"
 #include "bake/procedural.hpp"
+#include "bake/skinned_model.hpp"
 #include "host/errors.hpp"
 #include "tests/test_support.hpp"
 
@@ -428,6 +430,24 @@ TEST(BakeInput, AbsurdResolutionIsRefusedWithTheMemory) {
   }
   EXPECT_THROW(check_bake_parameters(at_resolution(0)), InputError);
   EXPECT_THROW(check_bake_parameters(at_resolution(100000)), InputError);
+}
+
+// Closed and outward-facing: every built-in mesh and the walking figure. Reversed triangles
+// face inward; a missing triangle opens the mesh; a flipped one breaks the orientation.
+TEST(MeshClosure, ClosedMeshesAndTheirOrientation) {
+  for (const std::string& name : procedural_names())
+    EXPECT_EQ(closed_orientation(procedural_mesh(name)), 1) << name;
+  const Mesh walker = load_skinned_model("builtin:walker").mesh;
+  EXPECT_EQ(closed_orientation(walker), 1) << "the walker is closed ellipsoids";
+  Mesh inward = walker;
+  for (glm::uvec3& t : inward.triangles) std::swap(t.y, t.z);
+  EXPECT_EQ(closed_orientation(inward), -1);
+  Mesh open = walker;
+  open.triangles.erase(open.triangles.begin() + 7);  // not a collapsed one at a pole
+  EXPECT_EQ(closed_orientation(open), 0);
+  Mesh flipped = walker;
+  std::swap(flipped.triangles[7].y, flipped.triangles[7].z);
+  EXPECT_EQ(closed_orientation(flipped), 0);
 }
 
 }  // namespace
