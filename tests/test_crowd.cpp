@@ -760,16 +760,34 @@ TEST(CrowdAtlas, SphereCellsMatchRayCasts) {
   EXPECT_GT(checked, 20000);
 }
 
+// The walker's atlas at a small size, for the file tests.
+BillboardAtlas small_walker_atlas(int slices, int stacks, int frames, int cell) {
+  AtlasParameters p;
+  p.slices = slices;
+  p.stacks = stacks;
+  p.frames = frames;
+  p.cell = cell;
+  const SkinnedModel walker = walker_model();
+  return bake_billboard_atlas(pose_cycle(walker, frames, 1.8f), p, walker.duration, "builtin:walker");
+}
+
+// An ordinary image (no triview metadata) at `path` is refused, naming the file.
+void expect_not_an_atlas(const std::string& path) {
+  Framebuffer fb;
+  fb.width = fb.height = 4;
+  fb.color.assign(16, glm::vec4(1));
+  write_framebuffer(path, fb);
+  try {
+    read_billboard_atlas(path);
+    FAIL() << "a plain image was accepted: " << path;
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), path + ": not a triview billboard atlas")) << e.what();
+  }
+}
+
 TEST(CrowdAtlas, FileRoundTripsAndRejectsBadMetadata) {
   const std::string dir = temp_dir("atlas");
-  AtlasParameters p;
-  p.slices = 4;
-  p.stacks = 2;
-  p.frames = 3;
-  p.cell = 8;
-  const SkinnedModel walker = walker_model();
-  const BillboardAtlas atlas =
-      bake_billboard_atlas(pose_cycle(walker, 3, 1.8f), p, walker.duration, "builtin:walker");
+  const BillboardAtlas atlas = small_walker_atlas(4, 2, 3, 8);
   write_billboard_atlas(dir + "/a.exr", atlas);
   const BillboardAtlas back = read_billboard_atlas(dir + "/a.exr");
   EXPECT_EQ(back.parameters.slices, 4);
@@ -784,34 +802,16 @@ TEST(CrowdAtlas, FileRoundTripsAndRejectsBadMetadata) {
     ASSERT_EQ(back.normal[t], atlas.normal[t]);
   }
   // The same bake twice: the same bytes.
-  write_billboard_atlas(dir + "/b.exr", bake_billboard_atlas(pose_cycle(walker, 3, 1.8f), p, walker.duration,
-                                                             "builtin:walker"));
+  write_billboard_atlas(dir + "/b.exr", small_walker_atlas(4, 2, 3, 8));
   EXPECT_EQ(read_file(dir + "/a.exr"), read_file(dir + "/b.exr"));
-  // A 3-view impostor file or any other EXR is not an atlas.
-  Framebuffer fb;
-  fb.width = fb.height = 4;
-  fb.color.assign(16, glm::vec4(1));
-  write_framebuffer(dir + "/plain.exr", fb);
-  try {
-    read_billboard_atlas(dir + "/plain.exr");
-    FAIL() << "a plain EXR was accepted";
-  } catch (const InputError& e) {
-    EXPECT_TRUE(contains(e.what(), "not a triview billboard atlas")) << e.what();
-  }
+  expect_not_an_atlas(dir + "/plain.exr");  // nor is a 3-view impostor file or any other EXR
 }
 
 // The PNG form: 16-bit, so colour (sRGB-coded), coverage and normals come back within a step
 // of 1/65535 of their code; metadata exactly; a PNG without the metadata is no atlas.
 TEST(CrowdAtlas, PngRoundTripsWithinItsPrecision) {
   const std::string dir = temp_dir("atlas-png");
-  AtlasParameters p;
-  p.slices = 4;
-  p.stacks = 3;
-  p.frames = 2;
-  p.cell = 12;
-  const SkinnedModel walker = walker_model();
-  const BillboardAtlas atlas =
-      bake_billboard_atlas(pose_cycle(walker, 2, 1.8f), p, walker.duration, "builtin:walker");
+  const BillboardAtlas atlas = small_walker_atlas(4, 3, 2, 12);
   write_billboard_atlas(dir + "/a.png", atlas);
   const BillboardAtlas back = read_billboard_atlas(dir + "/a.png");
   EXPECT_EQ(back.parameters.slices, 4);
@@ -855,16 +855,7 @@ TEST(CrowdAtlas, PngRoundTripsWithinItsPrecision) {
   EXPECT_GT(c.both, 1000u);
   EXPECT_EQ(c.silhouette_mismatch_percent, 0.0);
   EXPECT_GT(c.color_psnr, 45.0);
-  Framebuffer fb;
-  fb.width = fb.height = 4;
-  fb.color.assign(16, glm::vec4(1));
-  write_framebuffer(dir + "/plain.png", fb);
-  try {
-    read_billboard_atlas(dir + "/plain.png");
-    FAIL() << "a plain PNG was accepted";
-  } catch (const InputError& e) {
-    EXPECT_TRUE(contains(e.what(), "plain.png: not a triview billboard atlas")) << e.what();
-  }
+  expect_not_an_atlas(dir + "/plain.png");
 }
 
 // ---- scene fields -----------------------------------------------------------------------------------

@@ -51,13 +51,15 @@ TEST(CrowdCli, BakeBillboardWritesAnAtlas) {
   EXPECT_TRUE(contains(info.output, "6 slices x 3 stacks (upper hemisphere), 5 frames over 1 s"))
       << info.output;
   // A scene can use it.
-  const std::string scene = dir + "/s.json";
-  write_file(
-      scene,
-      R"({"crowd": {"count": 50, "area": {"min": [-3, -3], "max": [3, 3]}, "atlas": {"file": "walker.exr"}},
-    "camera": {"position": [0, 3, 12], "width": 64, "height": 64}})");
-  const Process r = run_triview("render " + scene + " -o " + dir + "/s.png");
-  EXPECT_EQ(r.exit_code, 0) << r.output;
+  auto render_with_atlas = [&](const std::string& atlas) {
+    const std::string scene = dir + "/s.json";
+    write_file(scene,
+               R"({"crowd": {"count": 50, "area": {"min": [-3, -3], "max": [3, 3]}, "atlas": {"file": ")" +
+                   atlas + R"("}}, "camera": {"position": [0, 3, 12], "width": 64, "height": 64}})");
+    const Process r = run_triview("render " + scene + " -o " + dir + "/s.png");
+    EXPECT_EQ(r.exit_code, 0) << atlas << ": " << r.output;
+  };
+  render_with_atlas("walker.exr");
   // Bad flags exit 2, naming the flag.
   const Process bad = run_triview("bake --billboard builtin:walker -o " + dir + "/x.exr --slices 0");
   EXPECT_EQ(bad.exit_code, 2) << bad.output;
@@ -69,12 +71,7 @@ TEST(CrowdCli, BakeBillboardWritesAnAtlas) {
   // The PNG form bakes and renders too.
   const Process png = run_triview("bake --billboard builtin:walker -o " + dir + "/walker.png --frames 2");
   ASSERT_EQ(png.exit_code, 0) << png.output;
-  write_file(
-      scene,
-      R"({"crowd": {"count": 50, "area": {"min": [-3, -3], "max": [3, 3]}, "atlas": {"file": "walker.png"}},
-    "camera": {"position": [0, 3, 12], "width": 64, "height": 64}})");
-  const Process from_png = run_triview("render " + scene + " -o " + dir + "/p.png");
-  EXPECT_EQ(from_png.exit_code, 0) << from_png.output;
+  render_with_atlas("walker.png");
 }
 
 TEST(CrowdCli, StatsShowPassesSkipsAndBytes) {
