@@ -275,7 +275,9 @@ inline float2 ray_triangle_weights(__constant CrowdFrame* f, float3 v0, float3 v
 {
     const float3 d = (float3)((x + 0.5f - 0.5f * f->width) / f->focal[0], (0.5f * f->height - (y + 0.5f)) / f->focal[1], 1.0f);
     const float3 e1 = v1 - v0, e2 = v2 - v0, p = cross(d, e2), q = cross(-v0, e1);
-    const float inv = 1.0f / dot(e1, p);
+    const float det = dot(e1, p);
+    if (det == 0.0f) return (float2)(1.0f / 3.0f); /* edge-on to the ray: any point of it */
+    const float inv = 1.0f / det;
     const float b1 = dot(-v0, p) * inv, b2 = dot(d, q) * inv;
     return (float2)(1.0f - b1 - b2, b1);
 }
@@ -412,10 +414,9 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
 
 /* Every pixel: the billboard that won it, unless a walked one (shaded from its character and
  * the view the billboard pass chose for it, the quad worked out again for this pixel), or
- * ground or background (a walked
- * billboard's pixels too, until its shade walk). With shade_geometry (every near character's
- * projected vertices are in `screen`), a pixel won by a near triangle is shaded here from its
- * id too, so no triangle is walked twice. */
+ * ground or background (a walked billboard's pixels too, until its shade walk). With
+ * shade_geometry (every near character's projected vertices are in `screen`), a pixel won by
+ * a near triangle is shaded here from its id too, so no triangle is walked twice. */
 __kernel void crowd_resolve(__constant CrowdFrame* f, __global const uint* visibility, const int shade_geometry,
                             CROWD_MESH_DECL, __global const int4* triangles, __global const float4* screen,
                             __global const float2* stack_v, __global const uint2* atlas,
