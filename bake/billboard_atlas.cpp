@@ -10,6 +10,7 @@
 
 #include "host/atomic_file.hpp"
 #include "host/errors.hpp"
+#include "host/file_extension.hpp"
 #include "host/srgb.hpp"
 
 namespace triview {
@@ -152,12 +153,6 @@ const std::vector<std::string>& atlas_channels() {
   return names;
 }
 
-bool is_png(const std::filesystem::path& path) {
-  std::string e = path.extension().string();
-  std::transform(e.begin(), e.end(), e.begin(), [](unsigned char c) { return char(std::tolower(c)); });
-  return e == ".png";
-}
-
 // The metadata, one list for both formats: typed attributes in OpenEXR, text in PNG (whose
 // text chunks hold strings only). The reader accepts either form of each.
 void set_metadata(OIIO::ImageSpec& spec, const BillboardAtlas& atlas, bool as_text) {
@@ -253,7 +248,7 @@ void write_png_atlas(const std::filesystem::path& temp, const std::string& name,
 
 void write_billboard_atlas(const std::filesystem::path& path, const BillboardAtlas& atlas) {
   AtomicOutput file(path);
-  if (is_png(path))
+  if (lower_extension(path) == ".png")
     write_png_atlas(file.temp_path(), path.string(), atlas);
   else
     write_exr_atlas(file.temp_path(), path.string(), atlas);

@@ -7,12 +7,13 @@
 
 #include "bake/skinned_model.hpp"
 #include "host/errors.hpp"
+#include "host/file_extension.hpp"
 #include "host/units.hpp"
 
 namespace triview {
 
 int run_bake_billboard(const BillboardBakeCommand& command) {
-  const std::string extension = command.output.extension().string();
+  const std::string extension = lower_extension(command.output);
   if (extension != ".exr" && extension != ".png")
     throw InputError(command.output.string() + ": the atlas file must end in .exr or .png");
   check_atlas_parameters(command.parameters);

@@ -15,15 +15,10 @@
 
 #include "bake/gltf_read.hpp"
 #include "host/errors.hpp"
+#include "host/file_extension.hpp"
 
 namespace triview {
 namespace {
-
-std::string lowercase_extension(const std::filesystem::path& path) {
-  std::string extension = path.extension().string();
-  std::ranges::transform(extension, extension.begin(), [](unsigned char c) { return std::tolower(c); });
-  return extension;
-}
 
 // ---- glTF ------------------------------------------------------------------------------
 
@@ -195,7 +190,7 @@ Mesh load_mesh(const std::filesystem::path& path) {
     if (!probe) throw InputError(file + ": cannot read (missing or not readable)");
     if (std::filesystem::is_directory(path)) throw InputError(file + ": is a directory, not a mesh");
   }
-  const std::string extension = lowercase_extension(path);
+  const std::string extension = lower_extension(path);
   Mesh mesh;
   if (extension == ".gltf" || extension == ".glb")
     mesh = load_gltf(path, extension == ".glb");

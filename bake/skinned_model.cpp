@@ -11,6 +11,7 @@
 #include "bake/gltf_read.hpp"
 #include "bake/procedural.hpp"
 #include "host/errors.hpp"
+#include "host/file_extension.hpp"
 
 namespace triview {
 namespace {
@@ -297,8 +298,7 @@ SkinnedModel load_skinned_model(const std::string& source, const std::string& an
     return walker_model();
   }
   const std::filesystem::path path(source);
-  std::string extension = path.extension().string();
-  std::ranges::transform(extension, extension.begin(), [](unsigned char c) { return char(std::tolower(c)); });
+  const std::string extension = lower_extension(path);
   if (extension == ".gltf" || extension == ".glb") {
     if (!std::filesystem::is_regular_file(path))
       throw InputError(source + ": cannot read (missing or not a file)");

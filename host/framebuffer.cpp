@@ -8,6 +8,7 @@
 
 #include "host/atomic_file.hpp"
 #include "host/errors.hpp"
+#include "host/file_extension.hpp"
 #include "host/image_io.hpp"
 #include "host/srgb.hpp"
 
@@ -15,12 +16,6 @@ namespace triview {
 namespace {
 
 std::uint8_t to_srgb8(float linear) { return std::uint8_t(std::lround(srgb_encode(linear) * 255)); }
-
-std::string lower_extension(const std::filesystem::path& path) {
-  std::string e = path.extension().string();
-  for (char& c : e) c = char(std::tolower(static_cast<unsigned char>(c)));
-  return e;
-}
 
 }  // namespace
 
