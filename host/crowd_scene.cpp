@@ -49,6 +49,8 @@ CrowdSpec read_crowd(const Field& f, const std::filesystem::path& base) {
   if (f.has("animate")) c.animate = f["animate"].boolean();
   if (f.has("animation")) {
     const Field a = f["animation"];
+    if (!a.json().is_number_integer() && !a.json().is_string())
+      a.fail("must be an animation's name or index");
     c.animation = a.json().is_number_integer() ? std::to_string(a.integer_in(0, 1 << 20)) : a.string();
     if (c.animation.empty()) a.fail("must name an animation (or give its index)");
   }

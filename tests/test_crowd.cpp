@@ -895,6 +895,10 @@ TEST(CrowdScene, BadFieldsAreNamed) {
       {R"({"crowd": {"atlas": {"file": "a.exr", "slices": 4}}})",
        "crowd.atlas.slices: comes from the atlas file"},
       {R"({"crowd": {"colour": true}})", "crowd.colour: unknown field"},
+      {R"({"crowd": {"animation": true}})", "crowd.animation: must be an animation's name or index"},
+      {R"({"crowd": {"animation": ""}})", "crowd.animation: must name an animation (or give its index)"},
+      {R"({"crowd": {"lod": {"magnification": -1}}})",
+       "crowd.lod.magnification: must be in [0, 1e+06], got -1"},
       {R"({"crowd": {}, "objects": [{"mesh": "builtin:sphere"}]})",
        "objects: a scene has objects or a crowd, not both"},
   };
