@@ -126,6 +126,8 @@ SkinnedModel load_gltf_skinned(const std::string& file, const std::string& anima
   // Every skin's joints in one list: skin s's joint j is joint skin_base[s] + j.
   std::vector<std::size_t> skin_base;
   for (const tinygltf::Skin& skin : model.skins) {
+    if (skin.joints.empty())
+      throw InputError(file + ": skin " + std::to_string(skin_base.size()) + " has no joints");
     skin_base.push_back(out.joint_nodes.size());
     for (int j : skin.joints) {
       if (j < 0 || std::size_t(j) >= model.nodes.size()) throw InputError(file + ": skin joint out of range");
@@ -196,7 +198,7 @@ SkinnedModel load_gltf_skinned(const std::string& file, const std::string& anima
                              " names joint " + std::to_string(j[v][k]) + " of " +
                              std::to_string(skin_joints));
         const float sum = w[v].x + w[v].y + w[v].z + w[v].w;
-        out.joints.push_back(glm::min(j[v], glm::uvec4(unsigned(std::max<std::size_t>(skin_joints, 1) - 1))) +
+        out.joints.push_back(glm::min(j[v], glm::uvec4(unsigned(skin_joints - 1))) +
                              glm::uvec4(unsigned(joint_base)));
         out.weights.push_back(sum > 0 ? w[v] / sum : glm::vec4(1, 0, 0, 0));
       }

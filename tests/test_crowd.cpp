@@ -684,6 +684,16 @@ TEST(CrowdSkinning, EverySkinIsPosedAndTheAnimationIsChosenByNameOrIndex) {
                                        " has no animation 'run' (it has 0 'still', 1 'lift')"))
         << e.what();
   }
+  // A skin without joints is refused, naming the file.
+  std::string jointless = two_skins_gltf();
+  jointless.replace(jointless.find(R"({"joints": [1]})"), 15, R"({"joints": []})");
+  write_file(dir + "/jointless.gltf", jointless);
+  try {
+    load_skinned_model(dir + "/jointless.gltf");
+    FAIL() << "a skin without joints was accepted";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "jointless.gltf: skin 1 has no joints")) << e.what();
+  }
   // The scene field reaches the bake.
   const Scene scene = parse_scene(R"({"crowd": {"count": 4, "model": "two.gltf", "animation": "lift",
       "atlas": {"slices": 4, "stacks": 2, "frames": 2, "cell": 8}}})",
