@@ -474,9 +474,9 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     }
     cl::Buffer &visibility = visibility_, &color = color_, &depth = depth_, &normal = normal_,
                &instance = instance_;
-    // The billboard pass leaves each impostor's view (slice, stack, cell row: 12 bytes) for
-    // the resolve pass in the state buffer this frame's update did not write: nothing reads
-    // it until the next update overwrites it.
+    // The billboard depth pass leaves each impostor's view (slice, stack, cell row: 12 bytes)
+    // for the resolve pass and the shade walk in the state buffer this frame's update did not
+    // write: nothing reads it until the next update overwrites it.
     static_assert(sizeof(CrowdCharacter) == 3 * sizeof(tv_int));
     cl::Buffer& views = state_[1 - current_];
     cl::Buffer frame_buffer = upload(context, std::vector<CrowdFrame>{f});

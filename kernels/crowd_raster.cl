@@ -210,9 +210,14 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     if (shade && !crowd_billboard_walked(f, ch)) return;
     CrowdBillboard b = crowd_billboard_place(f, ch);
     const CrowdQuadForms q = quad_forms(f, &b);
-    int3 view;
-    crowd_billboard_view(f, stack_v, ch, &b, &view);
-    if (!shade) vstore3(view, id, views); /* for the resolve pass */
+    if (shade) { /* the view the depth pass chose */
+        const int3 view = vload3(id, views);
+        crowd_billboard_cell(f, stack_v, view.x, view.y, view.z, &b);
+    } else { /* chosen here, and kept for the shade walk and the resolve pass */
+        int3 view;
+        crowd_billboard_view(f, stack_v, ch, &b, &view);
+        vstore3(view, id, views);
+    }
     const int4 rect = billboard_rect(f, &b, &q, cell_bounds[b.cell]);
     if (rect.x > rect.y || rect.z > rect.w) return; /* covers no pixel centre */
     const float3 o = crowd_camera(f);
