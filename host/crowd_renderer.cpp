@@ -471,6 +471,7 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
       normal_ = device_buffer(context, outputs.normal ? pixels * 16 : 16);
       instance_ = device_buffer(context, outputs.instance_id ? pixels * 4 : 16);
       frame_pixels_ = pixels;
+      visibility_cleared_ = false;
     }
     cl::Buffer &visibility = visibility_, &color = color_, &depth = depth_, &normal = normal_,
                &instance = instance_;
@@ -480,8 +481,10 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     static_assert(sizeof(CrowdCharacter) == 3 * sizeof(tv_int));
     cl::Buffer& views = state_[1 - current_];
     cl::Buffer frame_buffer = upload(context, std::vector<CrowdFrame>{f});
-    const std::uint32_t clear = CROWD_NO_HIT;
-    queue.enqueueFillBuffer(visibility, clear, 0, pixels * 8);
+    // Each frame's shading passes clear the pixels they shade; only a new buffer, or one a
+    // failed frame left behind, is cleared here.
+    if (!visibility_cleared_) queue.enqueueFillBuffer(visibility, CROWD_NO_HIT, 0, pixels * 8);
+    visibility_cleared_ = false;
     // Every rasterizer's depth pass before any id pass (the fallback's two passes), then the
     // resolve pass shades each pixel from what won it.
     // Every near character's projected vertices at once when they fit screen_bytes (then the
@@ -544,8 +547,8 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     set_args(resolve_, frame_buffer, visibility, tv_int(all_at_once), state_[current_], list_, normals_,
              colors_, uvs_, texture_table_, texels_, triangles_buffer_, screen_vertices_, stack_v_, atlas_,
              views, color, depth, normal, instance);
-    queue.enqueueNDRangeKernel(resolve_, cl::NullRange, cl::NDRange(round_up(width, 8), round_up(height, 8)),
-                               cl::NDRange(8, 8));
+    queue.enqueueNDRangeKernel(resolve_, cl::NullRange, cl::NDRange(round_up(width, 64), height),
+                               cl::NDRange(64, 1));
     queue.finish();
     if (times) times->resolve_ms = ms_since(start);
     walk_billboards(billboards_[0], true);  // the near billboards shade the pixels they won
@@ -558,6 +561,7 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     if (times) times->billboards_ms = billboards_ms, times->geometry_ms = geometry_ms;
     start = Clock::now();
     read_frame(queue, DeviceFrame{&color, &depth, &normal, nullptr, &instance}, fb);
+    visibility_cleared_ = true;
     if (times) times->read_ms = ms_since(start), times->total_ms = ms_since(frame_start);
   } catch (const cl::Error& error) {
     throw RuntimeError("rendering the crowd of " + scene_.file.string() + ": " + describe(error));

@@ -92,6 +92,7 @@ class CrowdRenderer {
   std::size_t screen_bytes_ = 0;
   std::size_t frame_pixels_ = 0;
   cl::Buffer visibility_, color_, depth_, normal_, instance_;
+  bool visibility_cleared_ = false;  // every pixel of visibility_ holds no hit
   cl::Kernel geometry_vertices_;
   cl::Buffer screen_vertices_;               // projected vertices of the near characters (or of one batch)
   std::uint32_t screen_capacity_ = 0;        // characters screen_vertices_ holds

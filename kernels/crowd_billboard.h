@@ -114,20 +114,29 @@ inline CrowdBillboardSpan crowd_billboard_span(__constant CrowdFrame* f, const C
     return s;
 }
 
-/* The atlas texel pixel (x, y) sees on the billboard, or -1 outside the quad; *t is the ray
- * parameter (the depth along the camera axis). */
-inline int crowd_billboard_texel(__constant CrowdFrame* f, const CrowdBillboard* b, const CrowdBillboardSpan* s,
-                                 int x, int y, float* t)
+/* Rows y .. y + 7 of the billboard's pixel column x at once (eight lanes: one vector
+ * division and conversion for eight pixels, where a CPU compiler vectorizes none of a walk's
+ * scalar code): the atlas texel each pixel sees, or -1 outside the quad, and in *t the ray
+ * parameter (the depth along the camera axis). The depth pass, the shade walk and the resolve
+ * pass all read texels from here, so a pixel's texel is the same in each; contraction is off
+ * so that no compiler fuses the same expression differently in different callers. */
+inline int8 crowd_billboard_texels(__constant CrowdFrame* f, const CrowdBillboard* b, const CrowdBillboardSpan* s,
+                                   int x, int y, float8* t)
 {
-    const float fx = (float)x, fy = (float)y;
-    const float den = s->den.x + fx * s->den.y + fy * s->den.z;
-    if (fabs(den) < 1e-12f) return -1;
-    *t = s->k / den;
-    const float u = (s->u0 + *t * (s->along.x + fx * s->along.y + fy * s->along.z) + f->half_width) * f->u_scale;
-    const float v = (b->v1 - (s->h0 + *t * (s->rise.x + fx * s->rise.y + fy * s->rise.z))) * s->v_scale;
-    if (!(u >= 0.0f && u < 1.0f && v >= 0.0f && v < 1.0f)) return -1;
-    const int tx = min((int)(u * f->cell), f->cell - 1), ty = min((int)(v * f->cell), f->cell - 1);
-    return (b->cell_y + ty) * f->atlas_width + b->cell_x + tx;
+#pragma OPENCL FP_CONTRACT OFF
+    const float fx = (float)x;
+    const float8 fy = (float8)((float)y) + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
+    const float8 den = (float8)(s->den.x + fx * s->den.y) + fy * s->den.z;
+    *t = (float8)(s->k) / den;
+    const float8 along = (float8)(s->along.x + fx * s->along.y) + fy * s->along.z;
+    const float8 rise = (float8)(s->rise.x + fx * s->rise.y) + fy * s->rise.z;
+    const float8 u = ((float8)(s->u0) + *t * along + f->half_width) * f->u_scale;
+    const float8 v = ((float8)(b->v1) - ((float8)(s->h0) + *t * rise)) * s->v_scale;
+    const int8 inside = fabs(den) >= 1e-12f & u >= 0.0f & u < 1.0f & v >= 0.0f & v < 1.0f;
+    /* Lanes outside are masked below: their conversions may be of anything. */
+    const int8 tx = min(convert_int8(u * (float)f->cell), f->cell - 1);
+    const int8 ty = min(convert_int8(v * (float)f->cell), f->cell - 1);
+    return select((int8)(-1), (b->cell_y + ty) * f->atlas_width + b->cell_x + tx, inside);
 }
 
 /* The camera ray through pixel (x, y)'s centre (y grows downwards), scaled to one unit along

@@ -60,6 +60,14 @@ inline void visibility_write(__global uint* visibility, int pixel, float depth, 
 #endif
 }
 
+/* The pass that shades a pixel (the resolve pass, or the shade walk of what won it) also
+ * clears it for the next frame: its cache line is already at hand, where a separate clear
+ * would stream the whole buffer once more. */
+inline void visibility_clear(__global uint* visibility, int pixel)
+{
+    vstore2((uint2)(CROWD_NO_HIT), pixel, visibility);
+}
+
 /* Inclusive pixel range whose centres may fall in [lo, hi], clamped to [0, size - 1]: ceil and
  * floor by truncation of non-negative values, the same range for a fraction of the cost of
  * the library's rounding (paid per triangle). NaN bounds give an empty range. */
@@ -224,21 +232,30 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     const float3 tint = shade ? billboard_tint(f, (uint)id) : (float3)(1.0f);
     const float2 cs = shade ? crowd_heading_cs(ch.pose) : (float2)(1.0f, 0.0f); /* for normals */
     const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
-    for (int y = rect.z; y <= rect.w; ++y)
-        for (int x = rect.x; x <= rect.y; ++x) {
-            const int pixel = y * f->width + x;
-            if (shade && visibility[2 * pixel] != (uint)id) continue;
-            float z;
-            const int texel = crowd_billboard_texel(f, &b, &span, x, y, &z);
-            if (texel < 0 || !((opaque[texel >> 5] >> (texel & 31)) & 1u)) continue;
-            if (z < f->near_plane || z > f->far_plane) continue;
-            if (!shade) {
-                visibility_write(visibility, pixel, z, (uint)id);
-                continue;
+    /* Column by column, eight rows at a time (billboards are taller than wide). */
+    for (int x = rect.x; x <= rect.y; ++x)
+        for (int y0 = rect.z; y0 <= rect.w; y0 += 8) {
+            float8 z8;
+            const int8 texel8 = crowd_billboard_texels(f, &b, &span, x, y0, &z8);
+            int texels[8];
+            float zs[8];
+            vstore8(select((int8)(-1), texel8, z8 >= f->near_plane & z8 <= f->far_plane), 0, texels);
+            vstore8(z8, 0, zs);
+            const int lanes = min(8, rect.w - y0 + 1);
+            for (int i = 0; i < lanes; ++i) {
+                const int texel = texels[i];
+                if (texel < 0 || !((opaque[texel >> 5] >> (texel & 31)) & 1u)) continue;
+                const int y = y0 + i, pixel = y * f->width + x;
+                if (!shade) {
+                    visibility_write(visibility, pixel, zs[i], (uint)id);
+                    continue;
+                }
+                if (visibility[2 * pixel] != (uint)id) continue;
+                visibility_clear(visibility, pixel);
+                const float3 d = crowd_pixel_ray(f, x, y);
+                if (!(ground_depth(f, o, d) < zs[i]))
+                    write_billboard_pixel(f, pixel, d, zs[i], atlas[texel], tint, cs, id, CROWD_OUTPUT_ARGS);
             }
-            const float3 d = crowd_pixel_ray(f, x, y);
-            if (!(ground_depth(f, o, d) < z))
-                write_billboard_pixel(f, pixel, d, z, atlas[texel], tint, cs, id, CROWD_OUTPUT_ARGS);
         }
 }
 
@@ -367,7 +384,9 @@ inline void raster_triangle(__constant CrowdFrame* f, float3 s0, float3 s1, floa
                 visibility_write(visibility, pixel, z, id);
                 continue;
             }
-            if (visibility[2 * pixel] != id || ground_depth(f, o, crowd_pixel_ray(f, x, y)) < z) continue;
+            if (visibility[2 * pixel] != id) continue;
+            visibility_clear(visibility, pixel);
+            if (ground_depth(f, o, crowd_pixel_ray(f, x, y)) < z) continue;
             const float2 q = cut ? ray_triangle_weights(f, v0, v1, v2, x, y)
                                  : (float2)(w0 * e.iz.x * z, w1 * e.iz.y * z);
             shade_geometry_fragment(f, g, t, q, z, x, y, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
@@ -422,7 +441,7 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
  * ground or background (a walked billboard's pixels too, until its shade walk). With
  * shade_geometry (every near character's projected vertices are in `screen`), a pixel won by
  * a near triangle is shaded here from its id too, so no triangle is walked twice. */
-__kernel void crowd_resolve(__constant CrowdFrame* f, __global const uint* visibility, const int shade_geometry,
+__kernel void crowd_resolve(__constant CrowdFrame* f, __global uint* visibility, const int shade_geometry,
                             CROWD_MESH_DECL, __global const int4* triangles, __global const float4* screen,
                             __global const float2* stack_v, __global const uint2* atlas,
                             __global const int* views, CROWD_OUTPUTS)
@@ -432,17 +451,28 @@ __kernel void crowd_resolve(__constant CrowdFrame* f, __global const uint* visib
     const int pixel = y * f->width + x;
     const float3 o = crowd_camera(f), d = crowd_pixel_ray(f, x, y);
     const float zg = ground_depth(f, o, d);
-    const uint id = visibility[2 * pixel];
-    if (id != CROWD_NO_HIT && !(id & CROWD_GEOMETRY_BIT)) {
-        const CrowdCharacter ch = characters[id];
-        const float z = as_float(visibility[2 * pixel + 1]);
-        if (!crowd_billboard_walked(f, ch) && !(zg < z)) {
+    const uint2 won = vload2(pixel, visibility);
+    const uint id = won.x;
+    const float z = as_float(won.y);
+    const int billboard = id != CROWD_NO_HIT && !(id & CROWD_GEOMETRY_BIT);
+    CrowdCharacter ch;
+    int walked = 0;
+    if (billboard) {
+        ch = characters[id];
+        walked = crowd_billboard_walked(f, ch);
+    }
+    /* A walked billboard's pixels, and near triangles' pixels when shaded by their walk, stay
+     * for those walks to shade and clear. */
+    if (!walked && !(id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT) && !shade_geometry))
+        visibility_clear(visibility, pixel);
+    if (billboard) {
+        if (!walked && !(zg < z)) {
             CrowdBillboard b = crowd_billboard_place(f, ch);
             const int3 view = vload3(id, views);
             crowd_billboard_cell(f, stack_v, view.x, view.y, view.z, &b);
             const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
-            float t;
-            const int texel = crowd_billboard_texel(f, &b, &span, x, y, &t); /* as the fragment found it */
+            float8 t;
+            const int texel = crowd_billboard_texels(f, &b, &span, x, y, &t).s0; /* as the fragment found it */
             if (texel >= 0) {
                 write_billboard_pixel(f, pixel, d, z, atlas[texel], billboard_tint(f, id), crowd_heading_cs(ch.pose),
                                       (int)id, CROWD_OUTPUT_ARGS);
@@ -451,7 +481,6 @@ __kernel void crowd_resolve(__constant CrowdFrame* f, __global const uint* visib
         }
     }
     if (shade_geometry && id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT)) {
-        const float z = as_float(visibility[2 * pixel + 1]);
         if (!(zg < z)) {
             const int item = (int)(id & ~CROWD_GEOMETRY_BIT);
             const int g = item / f->triangles;

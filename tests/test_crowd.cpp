@@ -395,8 +395,19 @@ TEST(CrowdUpdate, StaticCrowdRunsNoUpdate) {
 const char* kCloseCamera =
     R"({"position": [0, 2.5, 14], "target": [0, 1, 0], "width": 200, "height": 150, "far": 100})";
 
+// A renderer's frame 5 after it drew another view first: the passes that shade a frame also
+// clear its visibility buffer for the next, so a pixel they missed would show here.
+Framebuffer render_after_a_detour(CrowdRenderer& renderer, const Scene& scene) {
+  Camera aside = scene.camera;
+  aside.position += glm::vec3(1.5f, 0.5f, 2.0f);
+  renderer.set_camera(aside);
+  renderer.render(9);
+  renderer.set_camera(scene.camera);
+  return renderer.render(5);
+}
+
 // The same image twice, with the two-pass depth test, and with the near geometry in batches
-// (walked again to shade instead of shaded by the resolve pass).
+// (walked again to shade instead of shaded by the resolve pass); each also after another view.
 void expect_same_image_every_way(const Scene& scene, std::uint32_t min_geometry,
                                  std::uint32_t min_impostors) {
   CrowdRenderer a = make_renderer(scene);
@@ -408,7 +419,8 @@ void expect_same_image_every_way(const Scene& scene, std::uint32_t min_geometry,
   CrowdRenderer::Options batched;
   batched.screen_bytes = 5 * 16 * 2000;  // five near walkers per batch
   CrowdRenderer c = make_renderer(scene, batched);
-  const Framebuffer fa = a.render(5), fa2 = a.render(5), fb = b.render(5), fc = c.render(5);
+  const Framebuffer fa = a.render(5), fa2 = render_after_a_detour(a, scene),
+                    fb = render_after_a_detour(b, scene), fc = render_after_a_detour(c, scene);
   const CrowdCounts counts = a.select();
   EXPECT_GE(counts.geometry, min_geometry);
   EXPECT_GE(counts.impostors, min_impostors);
