@@ -329,7 +329,7 @@ CrowdFrame CrowdRenderer::frame_params() const {
   };
   // Taller than about 16 pixels, a billboard's pixels are cheaper shaded by walking it again
   // than by working it out once per pixel.
-  f.walk_depth = depth_for_pixels(16);
+  f.walk_depth = depth_for_pixels(32);
   // Taller than its cell's texels (times magnification), an impostor would show them.
   f.geometry_depth =
       crowd_.magnification > 0 ? depth_for_pixels(float(f.cell) * crowd_.magnification) : INFINITY;
@@ -400,7 +400,7 @@ CrowdCounts CrowdRenderer::select(const std::vector<float>* lod_map, CrowdPassTi
       } else {
         set_args(lod_, frame_buffer, lod_map_);
         queue.enqueueNDRangeKernel(lod_, cl::NullRange,
-                                   cl::NDRange(round_up(f.lod_size, 8), round_up(f.lod_size, 8)),
+                                   cl::NDRange(round_up((f.lod_size + 7) / 8, 8), round_up(f.lod_size, 8)),
                                    cl::NDRange(8, 8));
       }
       queue.finish();

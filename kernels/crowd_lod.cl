@@ -29,22 +29,30 @@ inline int sphere_in_frustum(__constant CrowdFrame* f, float3 p, float r)
     return 1;
 }
 
-inline float lod_weight(__constant CrowdFrame* f, float3 p)
-{
-    if (!sphere_in_frustum(f, p, f->radius)) return 0.0f;
-    const float3 cam = (float3)(f->position[0], f->position[1], f->position[2]);
-    const float3 forward = (float3)(f->forward[0], f->forward[1], f->forward[2]);
-    const float z = dot(p - cam, forward);
-    return clamp((f->far_plane - z) / f->far_plane, 0.0f, 1.0f);
-}
-
+/* Eight texels of a row per work-item, x in lanes: PoCL vectorizes none of a scalar
+ * work-item's code, and a row of eight costs little more than one texel. */
 __kernel void crowd_lod_map(__constant CrowdFrame* f, __global float* map)
 {
-    const int i = get_global_id(0), j = get_global_id(1);
-    if (i >= f->lod_size || j >= f->lod_size) return;
-    const float x = f->area_min[0] + (i + 0.5f) * (f->area_max[0] - f->area_min[0]) / f->lod_size;
+    const int i0 = 8 * get_global_id(0), j = get_global_id(1);
+    if (i0 >= f->lod_size || j >= f->lod_size) return;
+    const float8 i = (float8)((float)i0) + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
+    const float8 x = f->area_min[0] + (i + 0.5f) * (f->area_max[0] - f->area_min[0]) / f->lod_size;
     const float z = f->area_min[1] + (j + 0.5f) * (f->area_max[1] - f->area_min[1]) / f->lod_size;
-    map[j * f->lod_size + i] = lod_weight(f, (float3)(x, f->center_y, z));
+    const float y = f->center_y;
+    int8 inside = (int8)(-1);
+    for (int k = 0; k < 6; ++k)
+        inside &= (f->planes[k][0] * x + f->planes[k][1] * y + f->planes[k][2] * z + f->planes[k][3]) >= -f->radius;
+    const float8 depth = (x - f->position[0]) * f->forward[0] + (y - f->position[1]) * f->forward[1] +
+                         (z - f->position[2]) * f->forward[2];
+    const float8 w = select((float8)(0.0f), clamp((f->far_plane - depth) / f->far_plane, 0.0f, 1.0f), inside);
+    __global float* row = map + j * f->lod_size;
+    if (i0 + 8 <= f->lod_size) {
+        vstore8(w, 0, row + i0);
+    } else {
+        float lanes[8];
+        vstore8(w, 0, lanes);
+        for (int k = 0; i0 + k < f->lod_size; ++k) row[i0 + k] = lanes[k];
+    }
 }
 
 inline int lod_texel(float v, float lo, float hi, int size)

@@ -92,9 +92,9 @@ Polygon frustum_polygon(const Camera& camera, const CrowdFrame& f) {
   return poly;
 }
 
-void check_lod_map(const std::string& camera_json) {
-  const Scene scene =
-      crowd_scene(std::string(R"("count": 64, "lod": {"map_size": 96}, )") + kSmallAtlas, camera_json);
+void check_lod_map(const std::string& camera_json, int map_size = 96) {
+  const Scene scene = crowd_scene(
+      R"("count": 64, "lod": {"map_size": )" + std::to_string(map_size) + "}, " + kSmallAtlas, camera_json);
   CrowdRenderer renderer = make_renderer(scene);
   renderer.select();
   const std::vector<float> map = renderer.lod_map();
@@ -129,8 +129,10 @@ TEST(CrowdLodMap, MatchesClippedFrustumAndEquationOne) {
   check_lod_map(R"({"position": [0, 8, 40], "target": [0, 0, 0], "width": 160, "height": 120, "far": 120})");
 }
 TEST(CrowdLodMap, ObliqueCameraLookingAcross) {
+  // A map size that is no multiple of 8: the texels a row's last work-item holds.
   check_lod_map(
-      R"({"position": [-45, 3, 10], "target": [20, 0, -30], "fov_y": 70, "width": 200, "height": 90, "far": 80})");
+      R"({"position": [-45, 3, 10], "target": [20, 0, -30], "fov_y": 70, "width": 200, "height": 90, "far": 80})",
+      101);
 }
 TEST(CrowdLodMap, LookingStraightDown) {
   check_lod_map(R"({"position": [5, 60, 0], "target": [5, 0, 0.001], "up": [0, 0, -1], "far": 300})");
