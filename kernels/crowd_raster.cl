@@ -103,15 +103,59 @@ inline CrowdQuadForms quad_forms(__constant CrowdFrame* f, const CrowdBillboard*
     return q;
 }
 
+/* The screen rectangle of the points p[0 .. n - 1] in front of the near plane. */
+inline int4 points_rect(__constant CrowdFrame* f, const float3* p, int n)
+{
+    float2 lo = (float2)(INFINITY), hi = (float2)(-INFINITY);
+    for (int k = 0; k < n; ++k) {
+        const float3 s = crowd_project_view(f, p[k]);
+        lo = min(lo, s.xy);
+        hi = max(hi, s.xy);
+    }
+    return (int4)(pixel_span(lo.x, hi.x, f->width), pixel_span(lo.y, hi.y, f->height));
+}
+
+/* The convex polygon v[0 .. n - 1] (camera space) cut to z >= near (Sutherland-Hodgman), as
+ * a raster path clips: its up to n + 1 corners into out; returns how many. */
+inline int cut_to_near_plane(__constant CrowdFrame* f, const float3* v, int n, float3* out)
+{
+    int kept = 0;
+    for (int k = 0; k < n; ++k) {
+        const float3 a = v[k], b = v[k + 1 == n ? 0 : k + 1];
+        const int in_a = a.z >= f->near_plane, in_b = b.z >= f->near_plane;
+        if (in_a) out[kept++] = a;
+        if (in_a != in_b) {
+            float3 c = a + (b - a) * ((f->near_plane - a.z) / (b.z - a.z));
+            c.z = f->near_plane;
+            out[kept++] = c;
+        }
+    }
+    return kept;
+}
+
+/* The screen rectangle of the part of a billboard the near plane cuts: the part's corners
+ * (a, h) cut to it, each projected. Its pixels behind the near plane are then left out one
+ * by one, as the raster path clips. */
+inline int4 cut_quad_rect(__constant CrowdFrame* f, const CrowdQuadForms* q, float2 a, float2 h)
+{
+    const float3 corner[4] = {q->base + a.x * q->along + h.x * q->rise, q->base + a.y * q->along + h.x * q->rise,
+                              q->base + a.y * q->along + h.y * q->rise, q->base + a.x * q->along + h.y * q->rise};
+    float3 kept[5];
+    const int n = cut_to_near_plane(f, corner, 4, kept);
+    return n ? points_rect(f, kept, n) : (int4)(0, -1, 0, -1);
+}
+
 /* A screen rectangle (x0, x1, y0, y1) holding the part a in [a.x, a.y], h in [h.x, h.y] of the
  * billboard: each camera-space coordinate is linear in (a, h), so its range over the part is
  * found from the forms' ends, and x / z and y / z over that box are extreme at its corners:
- * two divisions in all. Empty when the part reaches the near plane. */
+ * two divisions in all. A part the near plane cuts takes the slower way above; one wholly
+ * behind it is empty. */
 inline int4 quad_rect(__constant CrowdFrame* f, const CrowdQuadForms* q, float2 a, float2 h)
 {
     const float3 a0 = a.x * q->along, a1 = a.y * q->along, h0 = h.x * q->rise, h1 = h.y * q->rise;
     const float3 lo = q->base + min(a0, a1) + min(h0, h1), hi = q->base + max(a0, a1) + max(h0, h1);
-    if (lo.z <= f->near_plane) return (int4)(0, -1, 0, -1);
+    if (hi.z < f->near_plane) return (int4)(0, -1, 0, -1);
+    if (lo.z <= f->near_plane) return cut_quad_rect(f, q, a, h);
     const float nearer = 1.0f / lo.z, farther = 1.0f / hi.z;
     const float x0 = lo.x * (lo.x < 0.0f ? nearer : farther), x1 = hi.x * (hi.x > 0.0f ? nearer : farther);
     const float y0 = lo.y * (lo.y < 0.0f ? nearer : farther), y1 = hi.y * (hi.y > 0.0f ? nearer : farther);
@@ -123,13 +167,10 @@ inline int4 quad_rect(__constant CrowdFrame* f, const CrowdQuadForms* q, float2 
 
 /* The screen rectangle of the part of the billboard its cell's opaque texels cover (bounds:
  * their columns tx0..tx1 and rows ty0..ty1, widened by half a texel against rounding), so the
- * walk skips the transparent margins around the figure; empty for an empty cell, and when the
- * whole quad reaches to or behind the near plane (too close to draw; the raster path drops
- * the same quads). */
+ * walk skips the transparent margins around the figure; empty for an empty cell. */
 inline int4 billboard_rect(__constant CrowdFrame* f, const CrowdBillboard* b, const CrowdQuadForms* q, int4 bounds)
 {
-    const float nearest = q->base.z - f->half_width * fabs(q->along.z) + min(b->v0 * q->rise.z, b->v1 * q->rise.z);
-    if (bounds.x > bounds.y || nearest <= f->near_plane) return (int4)(0, -1, 0, -1);
+    if (bounds.x > bounds.y) return (int4)(0, -1, 0, -1);
     const float texel = 1.0f / (float)f->cell;
     const float2 u = clamp(((float2)((float)bounds.x, (float)bounds.y + 1.0f) + (float2)(-0.5f, 0.5f)) * texel, 0.0f, 1.0f);
     const float2 v = clamp(((float2)((float)bounds.z, (float)bounds.w + 1.0f) + (float2)(-0.5f, 0.5f)) * texel, 0.0f, 1.0f);
@@ -415,20 +456,10 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
         return;
     }
     if (s0.w != 0.0f && s1.w != 0.0f && s2.w != 0.0f) return; /* wholly nearer than the near plane */
-    /* Sutherland-Hodgman against z >= near: three or four corners, a fan of one or two pieces. */
+    /* Three or four corners in front of the near plane: a fan of one or two pieces. */
     const float3 v[3] = {vertex_view(f, s0), vertex_view(f, s1), vertex_view(f, s2)};
     float3 corner[4];
-    int n = 0;
-    for (int k = 0; k < 3; ++k) {
-        const float3 a = v[k], b = v[k == 2 ? 0 : k + 1];
-        const int in_a = a.z >= f->near_plane, in_b = b.z >= f->near_plane;
-        if (in_a) corner[n++] = a;
-        if (in_a != in_b) {
-            float3 c = a + (b - a) * ((f->near_plane - a.z) / (b.z - a.z));
-            c.z = f->near_plane;
-            corner[n++] = c;
-        }
-    }
+    const int n = cut_to_near_plane(f, v, 3, corner);
     float3 p[4];
     for (int k = 0; k < n; ++k) p[k] = crowd_project_view(f, corner[k]);
     for (int k = 1; k + 1 < n; ++k)

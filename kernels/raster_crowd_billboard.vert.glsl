@@ -34,17 +34,10 @@ void main()
     }
     vec2 rows = stack_v[view.y];
     cell_origin = ivec2(view.x * crowd_cell, (character_frame(pose) * crowd_stacks + view.y) * crowd_cell);
-    /* The compute path draws no billboard that reaches to or behind the near plane. */
-    bool too_near = false;
-    for (int c = 0; c < 4; ++c) {
-        vec3 p = base + ((c & 1) != 0 ? crowd_half_width : -crowd_half_width) * qx +
-                 vec3(0.0f, (c & 2) != 0 ? rows.y : rows.x, 0.0f);
-        too_near = too_near || dot(p - camera_position, camera_forward) <= near_plane;
-    }
     int corner = gl_VertexID;
     world_position = base + ((corner & 1) != 0 ? crowd_half_width : -crowd_half_width) * qx +
                      vec3(0.0f, (corner & 2) != 0 ? rows.y : rows.x, 0.0f);
     quad_uv = vec2((corner & 1) != 0 ? 1.0f : 0.0f, (corner & 2) != 0 ? 0.0f : 1.0f);
-    /* Outside the clip volume on every side at once: the quad is dropped. */
-    gl_Position = too_near ? vec4(2.0f, 2.0f, 2.0f, 1.0f) : view_projection * vec4(world_position, 1.0f);
+    /* GL clips a quad the near plane cuts; the compute path leaves out the same pixels. */
+    gl_Position = view_projection * vec4(world_position, 1.0f);
 }

@@ -125,14 +125,53 @@ TEST(CrowdRaster, NearGeometryCutByTheNearPlaneIsClippedAsGlClipsIt) {
   EXPECT_GT(g.comparison.color_psnr, 45.0);
 }
 
-TEST(CrowdRaster, CameraAmongTheCrowdDropsBillboardsAtTheNearPlane) {
-  // Characters beside and behind the camera reach through the near plane: both paths leave
-  // them out (the compute path's rule), none is drawn clipped.
+// The characters whose billboards the near plane cuts: some corner of the quad (over every
+// stack's rows) lies nearer than it, some farther.
+std::vector<bool> cut_by_the_near_plane(CrowdRenderer& renderer) {
+  const CrowdFrame f = renderer.frame_params();
+  const BillboardAtlas& atlas = renderer.assets().atlas;
+  float bottom = INFINITY, top = -INFINITY;
+  for (const glm::vec2 rows : atlas.stack_v) bottom = std::min(bottom, rows.x), top = std::max(top, rows.y);
+  const glm::vec3 eye(f.position[0], f.position[1], f.position[2]),
+      forward(f.forward[0], f.forward[1], f.forward[2]);
+  std::vector<bool> cut;
+  for (const CrowdCharacter& c : renderer.characters()) {
+    const glm::vec2 n = glm::normalize(glm::vec2(eye.x - c.x, eye.z - c.z));
+    const glm::vec3 qx(n.y, 0, -n.x);
+    float nearest = INFINITY, farthest = -INFINITY;
+    for (float a : {-atlas.half_width, atlas.half_width})
+      for (float h : {bottom, top}) {
+        const float depth = glm::dot(glm::vec3(c.x, h, c.z) + a * qx - eye, forward);
+        nearest = std::min(nearest, depth), farthest = std::max(farthest, depth);
+      }
+    cut.push_back(nearest < f.near_plane && farthest > f.near_plane + 0.1f);
+  }
+  return cut;
+}
+
+TEST(CrowdRaster, CameraAmongTheCrowdClipsBillboardsAtTheNearPlane) {
+  // Characters beside the camera reach through the near plane: GL clips their quads, and the
+  // compute path draws the same part of them (it once dropped such quads, on both paths).
   const Scene scene = crowd_scene(std::string(R"("count": 800, "area": {"min": [-10, -10], "max": [10, 10]},
       "lod": {"tiers": 1}, )") + kSmallAtlas,
                                   R"({"position": [0, 1.2, 0], "target": [0, 1.0, -10], "width": 160,
       "height": 120, "near": 0.3, "far": 60})");
   expect_agreement(agreement(scene), false);
+  gl_context();
+  const CrowdAssets assets = load_crowd_assets(*scene.crowd, "crowd.json");
+  CrowdRenderer compute(context(), scene, assets), passes(context(), scene, assets);
+  RasterCrowd raster(passes, scene);
+  const Framebuffer a = compute.render(0), b = raster.render(0);
+  const std::vector<bool> cut = cut_by_the_near_plane(compute);
+  std::size_t cut_pixels = 0, cut_same = 0;
+  for (std::size_t i = 0; i < a.instance_id.size(); ++i) {
+    const std::int32_t id = a.instance_id[i];
+    if (id >= 0 && cut[std::size_t(id)]) ++cut_pixels, cut_same += b.instance_id[i] == id;
+  }
+  std::printf("pixels of billboards cut by the near plane: %zu, %zu of them the same on GL\n", cut_pixels,
+              cut_same);
+  EXPECT_GT(cut_pixels, 300u);
+  EXPECT_GT(double(cut_same), 0.97 * double(cut_pixels));
 }
 
 TEST(CrowdRaster, EmptyCrowdIsTheSameGround) {
