@@ -140,12 +140,13 @@ int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostrea
       renderer.set_camera(crowd_bench_camera(scene, options.frames / 2, options.frames));
       counts = renderer.select();
       bytes_per_character = renderer.bytes_per_character();
+      Framebuffer frame;  // one for the whole path, as a viewer or a batch would keep it
       row(
           "compute",
           [&](int k) {
             renderer.set_camera(crowd_bench_camera(scene, k, options.frames));
             const auto start = std::chrono::steady_clock::now();
-            renderer.render(k);
+            renderer.render_into(k, frame);
             return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
                 .count();
           },

@@ -45,10 +45,10 @@ int run_crowd_render(ClContext& cl, const Scene& scene, const RenderCommand& com
       // The warm-up was the requested frame; the timed ones are the frames after it, each one
       // update pass on, then the requested frame is rendered again for the picture.
       CrowdPassTimes t;
-      renderer.render(command.frame + f, &t);
+      renderer.render_into(command.frame + f, frame, &t);
       times.push_back(t);
     }
-  if (command.stats) frame = renderer.render(command.frame);
+  if (command.stats) renderer.render_into(command.frame, frame);
   write_framebuffer(command.output, frame);
   std::printf("wrote %s (%dx%d)\n", command.output.c_str(), frame.width, frame.height);
   if (!command.stats) return kExitOk;

@@ -432,7 +432,7 @@ CrowdCounts CrowdRenderer::select(const std::vector<float>* lod_map, CrowdPassTi
   return last_counts_ = counts;
 }
 
-Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
+void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* times) {
   const Camera& camera = scene_.camera;
   const int width = camera.width, height = camera.height;
   const std::size_t pixels = std::size_t(width) * height;
@@ -456,7 +456,6 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
     throw RuntimeError(std::to_string(counts.geometry) + " near characters of " + std::to_string(triangles_) +
                        " triangles exceed the visibility buffer's ids; raise crowd.lod.threshold");
 
-  Framebuffer fb;
   fb.width = width;
   fb.height = height;
   fb.outputs = outputs;
@@ -566,7 +565,6 @@ Framebuffer CrowdRenderer::render(int frame, CrowdPassTimes* times) {
   } catch (const cl::Error& error) {
     throw RuntimeError("rendering the crowd of " + scene_.file.string() + ": " + describe(error));
   }
-  return fb;
 }
 
 std::vector<CrowdCharacter> CrowdRenderer::characters() {

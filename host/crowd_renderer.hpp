@@ -37,7 +37,14 @@ class CrowdRenderer {
   CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets assets)
       : CrowdRenderer(cl, scene, std::move(assets), Options{}) {}
 
-  Framebuffer render(int frame, CrowdPassTimes* times = nullptr);
+  Framebuffer render(int frame, CrowdPassTimes* times = nullptr) {
+    Framebuffer fb;
+    render_into(frame, fb, times);
+    return fb;
+  }
+  // The same into fb, reusing its storage: a sequence rendered into one Framebuffer
+  // allocates (and the system zeroes) no new frame memory each frame.
+  void render_into(int frame, Framebuffer& fb, CrowdPassTimes* times = nullptr);
   void set_camera(const Camera& camera) { scene_.camera = camera; }
 
   // The passes one at a time, for tests and the timed render.

@@ -1,6 +1,9 @@
 #include "host/frame_readback.hpp"
 
+#include <algorithm>
 #include <functional>
+#include <thread>
+#include <vector>
 
 namespace triview {
 namespace {
@@ -16,12 +19,36 @@ void with_mapped(cl::CommandQueue& queue, const cl::Buffer& buffer, std::size_t 
   queue.enqueueUnmapMemObject(buffer, mapped);
 }
 
+// Copies n elements into v, reusing its storage when it already holds n (a frame rendered
+// into the same Framebuffer again touches no fresh pages), in one slice per core: one thread
+// copies a frame of float colour at about half the memory bandwidth two reach.
+template <class T>
+void copy_pixels(std::vector<T>& v, const T* source, std::size_t n) {
+  v.resize(n);
+  constexpr std::size_t kSliceBytes = std::size_t(1) << 20;  // below this a thread costs more than it saves
+  const std::size_t threads = std::clamp<std::size_t>(n * sizeof(T) / kSliceBytes, 1,
+                                                      std::max(1u, std::thread::hardware_concurrency()));
+  std::vector<std::jthread> helpers;
+  const std::size_t slice = (n + threads - 1) / threads;
+  for (std::size_t t = 1; t < threads; ++t)
+    helpers.emplace_back([&v, source, n, slice, t] {
+      const std::size_t first = std::min(n, t * slice), last = std::min(n, first + slice);
+      std::copy(source + first, source + last, v.begin() + std::ptrdiff_t(first));
+    });
+  std::copy(source, source + std::min(n, slice), v.begin());
+}
+
 }  // namespace
 
 void read_frame(cl::CommandQueue& queue, const DeviceFrame& device, Framebuffer& fb) {
   const std::size_t n = std::size_t(fb.width) * fb.height;
-  with_mapped<glm::vec4>(queue, *device.color, n, [&](const glm::vec4* p) { fb.color.assign(p, p + n); });
-  fb.depth.clear(), fb.gl_depth.clear(), fb.normal.clear();
+  with_mapped<glm::vec4>(queue, *device.color, n, [&](const glm::vec4* p) { copy_pixels(fb.color, p, n); });
+  // Outputs not asked for are left empty; those asked for are resized, not cleared first,
+  // so a reused Framebuffer's storage is overwritten in one pass.
+  if (!fb.outputs.depth) fb.depth.clear(), fb.gl_depth.clear();
+  if (!fb.outputs.normal) fb.normal.clear();
+  if (!fb.outputs.iterations) fb.iterations.clear();
+  if (!fb.outputs.instance_id) fb.instance_id.clear();
   if (fb.outputs.depth)
     with_mapped<glm::vec2>(queue, *device.depth, n, [&](const glm::vec2* p) {
       fb.depth.resize(n), fb.gl_depth.resize(n);
@@ -34,10 +61,10 @@ void read_frame(cl::CommandQueue& queue, const DeviceFrame& device, Framebuffer&
     });
   if (fb.outputs.iterations)
     with_mapped<std::int32_t>(queue, *device.iterations, n,
-                              [&](const std::int32_t* p) { fb.iterations.assign(p, p + n); });
+                              [&](const std::int32_t* p) { copy_pixels(fb.iterations, p, n); });
   if (fb.outputs.instance_id)
     with_mapped<std::int32_t>(queue, *device.instance_id, n,
-                              [&](const std::int32_t* p) { fb.instance_id.assign(p, p + n); });
+                              [&](const std::int32_t* p) { copy_pixels(fb.instance_id, p, n); });
   queue.finish();  // every unmap done before the buffers are written again
 }
 

@@ -16,7 +16,8 @@ struct DeviceFrame {
   const cl::Buffer* instance_id = nullptr;
 };
 
-// Fills fb (width, height and outputs set) from the device; blocks until done.
+// Fills fb (width, height and outputs set) from the device, in the storage fb already has
+// where it is large enough; blocks until done.
 void read_frame(cl::CommandQueue& queue, const DeviceFrame& device, Framebuffer& fb);
 
 }  // namespace triview

@@ -397,15 +397,17 @@ TEST(CrowdUpdate, StaticCrowdRunsNoUpdate) {
 const char* kCloseCamera =
     R"({"position": [0, 2.5, 14], "target": [0, 1, 0], "width": 200, "height": 150, "far": 100})";
 
-// A renderer's frame 5 after it drew another view first: the passes that shade a frame also
-// clear its visibility buffer for the next, so a pixel they missed would show here.
+// A renderer's frame 5 after it drew another view first, into that view's Framebuffer: the
+// passes that shade a frame also clear its visibility buffer for the next, so a pixel they
+// missed would show here, as would any pixel the reused storage kept.
 Framebuffer render_after_a_detour(CrowdRenderer& renderer, const Scene& scene) {
   Camera aside = scene.camera;
   aside.position += glm::vec3(1.5f, 0.5f, 2.0f);
   renderer.set_camera(aside);
-  renderer.render(9);
+  Framebuffer fb = renderer.render(9);
   renderer.set_camera(scene.camera);
-  return renderer.render(5);
+  renderer.render_into(5, fb);
+  return fb;
 }
 
 // The same image twice, with the two-pass depth test, and with the near geometry in batches
