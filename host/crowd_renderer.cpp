@@ -329,7 +329,7 @@ CrowdFrame CrowdRenderer::frame_params() const {
   };
   // Taller than about 16 pixels, a billboard's pixels are cheaper shaded by walking it again
   // than by working it out once per pixel.
-  f.walk_depth = depth_for_pixels(32);
+  f.walk_depth = depth_for_pixels(16);
   // Taller than its cell's texels (times magnification), an impostor would show them.
   f.geometry_depth =
       crowd_.magnification > 0 ? depth_for_pixels(float(f.cell) * crowd_.magnification) : INFINITY;
