@@ -78,17 +78,41 @@ struct Window {
 
 void* glfw_lookup(const char* name) { return reinterpret_cast<void*>(glfwGetProcAddress(name)); }
 
-// One path the window can show: its name and how it renders frame n from a camera. Built
-// once the window's GL context is current.
+// One path the window can show: its name and how it renders frame n from a camera.
 struct ViewPath {
   std::string name;
   std::function<Framebuffer(const Camera& camera, int frame)> render;
 };
 
+// What the paths draw, loaded before a window opens, so that a bad scene, model or crowd is
+// reported as such (exit 2) and not as whatever the display lacks.
+struct ViewAssets {
+  std::shared_ptr<TraceAssets> trace;
+  std::vector<Mesh> meshes;  // a 3-view scene's, when every object has one
+  std::shared_ptr<CrowdAssets> crowd;
+  std::shared_ptr<CrowdRenderer> compute_crowd, crowd_passes;  // the compute path; the raster path's passes
+};
+
+ViewAssets load_view_assets(ClContext& cl, const Scene& scene, bool have_meshes) {
+  ViewAssets assets;
+  if (scene.crowd) {
+    assets.crowd = std::make_shared<CrowdAssets>(load_crowd_assets(*scene.crowd, scene.file.string()));
+    assets.compute_crowd = std::make_shared<CrowdRenderer>(cl, scene, *assets.crowd);
+    assets.crowd_passes = std::make_shared<CrowdRenderer>(cl, scene, *assets.crowd);
+    return assets;
+  }
+  assets.trace = std::make_shared<TraceAssets>(load_scene_assets(cl, scene));
+  if (have_meshes)
+    for (const SceneObject& object : scene.objects)
+      assets.meshes.push_back(load_mesh_or_builtin(object.mesh));
+  return assets;
+}
+
 // A 3-view scene: the compute tracer (rebuilt when the camera moves: it takes its camera when
-// built), the raster 3-view path and, when every object has a mesh, the real geometry.
-std::vector<ViewPath> threeview_paths(ClContext& cl, const Scene& scene, bool have_meshes) {
-  auto assets = std::make_shared<TraceAssets>(load_scene_assets(cl, scene));
+// built), the raster 3-view path and, when every object has a mesh, the real geometry. Built
+// once the window's GL context is current.
+std::vector<ViewPath> threeview_paths(ClContext& cl, const Scene& scene, const ViewAssets& loaded) {
+  const std::shared_ptr<TraceAssets> assets = loaded.trace;
   std::vector<ViewPath> paths;
   struct Tracer {
     Scene scene;
@@ -108,10 +132,8 @@ std::vector<ViewPath> threeview_paths(ClContext& cl, const Scene& scene, bool ha
                      raster->set_camera(c);
                      return raster->render();
                    }});
-  if (have_meshes) {
-    std::vector<Mesh> meshes;
-    for (const SceneObject& object : scene.objects) meshes.push_back(load_mesh_or_builtin(object.mesh));
-    auto geometry = std::make_shared<RasterGeometry>(scene, meshes);
+  if (!loaded.meshes.empty()) {
+    auto geometry = std::make_shared<RasterGeometry>(scene, loaded.meshes);
     paths.push_back({"geometry", [geometry](const Camera& c, int) {
                        geometry->set_camera(c);
                        return geometry->render();
@@ -121,20 +143,18 @@ std::vector<ViewPath> threeview_paths(ClContext& cl, const Scene& scene, bool ha
 }
 
 // A crowd: its compute path and its raster path, frame n of the scene's time on frame n of
-// the window, so the crowd moves as it plays.
-std::vector<ViewPath> crowd_paths(ClContext& cl, const Scene& scene) {
-  auto assets = std::make_shared<CrowdAssets>(load_crowd_assets(*scene.crowd, scene.file.string()));
-  auto compute = std::make_shared<CrowdRenderer>(cl, scene, *assets);
-  auto passes = std::make_shared<CrowdRenderer>(cl, scene, *assets);
+// the window, so the crowd moves as it plays. Built once the window's GL context is current.
+std::vector<ViewPath> crowd_paths(const Scene& scene, const ViewAssets& loaded) {
+  const std::shared_ptr<CrowdRenderer> compute = loaded.compute_crowd, passes = loaded.crowd_passes;
   auto raster = std::make_shared<RasterCrowd>(*passes, scene);
   return {{"compute crowd",
-           [compute](const Camera& c, int frame) {
+           [compute](const Camera& c, int n) {
              compute->set_camera(c);
-             return compute->render(frame);
+             return compute->render(n);
            }},
-          {"raster crowd", [passes, raster](const Camera& c, int frame) {
+          {"raster crowd", [passes, raster](const Camera& c, int n) {
              raster->set_camera(c);
-             return raster->render(frame);
+             return raster->render(n);
            }}};
 }
 
@@ -150,6 +170,7 @@ int run_view(ClContext& cl, const ViewCommand& command) {
                                                    ? ": --path geometry: a crowd has no geometry path"
                                                    : ": --path geometry needs a mesh on every object"));
   if (!scene.crowd) require_threeview(scene);
+  const ViewAssets assets = load_view_assets(cl, scene, have_meshes);
 
   glfwSetErrorCallback(on_glfw_error);
   if (!glfwInit()) throw RuntimeError("view: no display to open a window on (" + glfw_error + ")");
@@ -167,7 +188,7 @@ int run_view(ClContext& cl, const ViewCommand& command) {
 
   Presenter presenter;
   const std::vector<ViewPath> paths =
-      scene.crowd ? crowd_paths(cl, scene) : threeview_paths(cl, scene, have_meshes);
+      scene.crowd ? crowd_paths(scene, assets) : threeview_paths(cl, scene, assets);
   int path = command.path == "raster" ? 1 : command.path == "geometry" ? 2 : 0;
   Orbit orbit(scene.camera);
   bool camera_moved = false;  // the scene's own camera until the view is moved

@@ -149,6 +149,21 @@ TEST(View, NoDisplayExitsWithOneAndAMessage) {
   EXPECT_TRUE(contains(p.output, "no display")) << p.output;
 }
 
+TEST(View, BadSceneIsReportedBeforeTheDisplay) {
+  // Without a display, a crowd whose model is missing and a 3-view scene whose impostor is
+  // missing are still reported as bad input: the scene is loaded before a window is opened.
+  const std::string dir = temp_dir("view-badscene");
+  write_file(dir + "/crowd.json", R"({"crowd": {"count": 4, "model": "missing.gltf"}})");
+  write_file(dir + "/objects.json", R"({"objects": [{"impostor": "missing.exr"}]})");
+  for (const char* scene : {"crowd.json", "objects.json"}) {
+    const Process p = run_command("env -u DISPLAY -u WAYLAND_DISPLAY " + std::string(TRIVIEW_EXE) + " view " +
+                                  dir + "/" + scene + " --frames 1");
+    EXPECT_EQ(p.exit_code, 2) << p.output;
+    EXPECT_TRUE(contains(p.output, "missing.")) << p.output;
+    EXPECT_FALSE(contains(p.output, "no display")) << p.output;
+  }
+}
+
 TEST(View, GeometryWithoutMeshesIsAnInputError) {
   const std::string dir = temp_dir("view-nomesh");
   Process p = run_triview("bake builtin:torus --res 32 -o " + dir + "/torus.exr");
