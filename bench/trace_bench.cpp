@@ -13,6 +13,7 @@
 #include "bench/bench_stats.hpp"
 #include "host/compute_renderer.hpp"
 #include "host/errors.hpp"
+#include "host/frame_fields.hpp"
 #include "host/render_command.hpp"
 
 #ifdef TRIVIEW_HAVE_EMBREE
@@ -69,8 +70,7 @@ class EmbreePeer {
   EmbreePeer& operator=(const EmbreePeer&) = delete;
 
   std::vector<std::uint8_t> cast(const Camera& camera) const {
-    const glm::vec3 forward = glm::normalize(camera.target - camera.position);
-    const glm::vec3 right = glm::normalize(glm::cross(forward, camera.up)), up = glm::cross(right, forward);
+    const auto [forward, right, up] = camera_axes(camera);
     const float tan_half = std::tan(glm::radians(camera.fov_y_deg) / 2),
                 aspect = float(camera.width) / camera.height;
     std::vector<std::uint8_t> hits(std::size_t(camera.width) * camera.height);

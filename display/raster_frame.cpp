@@ -5,6 +5,8 @@
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
+#include "host/frame_fields.hpp"
+
 namespace triview {
 
 GlslDefines raster_defines(const Scene& scene) {
@@ -38,9 +40,7 @@ GlslDefines raster_defines(const Scene& scene) {
 void set_frame_uniforms(GLuint program, const Scene& scene) {
   const Camera& camera = scene.camera;
   // The same camera basis and pixel rays as the compute path.
-  const glm::vec3 forward = glm::normalize(camera.target - camera.position);
-  const glm::vec3 right = glm::normalize(glm::cross(forward, camera.up));
-  const glm::vec3 up = glm::cross(right, forward);
+  const auto [forward, right, up] = camera_axes(camera);
   const float tan_half = std::tan(glm::radians(camera.fov_y_deg) / 2);
   const float aspect = float(camera.width) / float(camera.height);
   const glm::mat4 view = glm::lookAt(camera.position, camera.target, camera.up);

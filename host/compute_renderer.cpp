@@ -6,6 +6,7 @@
 
 #include "host/cl_error.hpp"
 #include "host/errors.hpp"
+#include "host/frame_fields.hpp"
 #include "host/frame_readback.hpp"
 #include "host/tile_binning.hpp"
 #include "host/units.hpp"
@@ -98,29 +99,9 @@ Framebuffer ComputeRenderer::render(PassTimes* times) {
   auto start = Clock::now();
 
   TraceFrame frame{};
-  const glm::vec3 forward = glm::normalize(camera.target - camera.position);
-  const glm::vec3 right = glm::normalize(glm::cross(forward, camera.up));
-  const glm::vec3 up = glm::cross(right, forward);
-  for (int k = 0; k < 3; ++k) {
-    frame.position[k] = camera.position[k];
-    frame.forward[k] = forward[k];
-    frame.right[k] = right[k];
-    frame.up[k] = up[k];
-    frame.ambient[k] = scene_.effects.ambient[k];
-  }
-  frame.tan_half_fov_y = std::tan(glm::radians(camera.fov_y_deg) / 2);
-  frame.aspect = float(width) / float(height);
-  frame.near_plane = camera.near_plane;
-  frame.far_plane = camera.far_plane;
-  frame.width = width;
-  frame.height = height;
-  frame.light_count = tv_int(scene_.lights.size());
-  for (std::size_t l = 0; l < scene_.lights.size(); ++l)
-    for (int k = 0; k < 3; ++k) {
-      frame.light_direction[l][k] = scene_.lights[l].direction[k];
-      frame.light_color[l][k] = scene_.lights[l].color[k];
-    }
-  for (int k = 0; k < 4; ++k) frame.background[k] = scene_.render.background[k];
+  set_camera_fields(frame, camera);
+  set_lighting_fields(frame, scene_);
+  const auto [forward, right, up] = camera_axes(camera);
   frame.max_iterations = scene_.render.max_iterations;
   frame.min_step = scene_.render.min_step;
   frame.mode = tv_int(scene_.render.mode);

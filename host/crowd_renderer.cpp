@@ -7,6 +7,7 @@
 
 #include "host/cl_error.hpp"
 #include "host/errors.hpp"
+#include "host/frame_fields.hpp"
 #include "host/frame_readback.hpp"
 #include "host/units.hpp"
 
@@ -269,23 +270,10 @@ double CrowdRenderer::bytes_per_character() const { return kBytesPerCharacter; }
 CrowdFrame CrowdRenderer::frame_params() const {
   const Camera& camera = scene_.camera;
   CrowdFrame f{};
-  const glm::vec3 forward = glm::normalize(camera.target - camera.position);
-  const glm::vec3 right = glm::normalize(glm::cross(forward, camera.up));
-  const glm::vec3 up = glm::cross(right, forward);
-  for (int k = 0; k < 3; ++k) {
-    f.position[k] = camera.position[k];
-    f.forward[k] = forward[k];
-    f.right[k] = right[k];
-    f.up[k] = up[k];
-    f.ambient[k] = scene_.effects.ambient[k];
-    f.ground_color[k] = crowd_.ground_color[k];
-  }
-  f.tan_half_fov_y = std::tan(glm::radians(camera.fov_y_deg) / 2);
-  f.aspect = float(camera.width) / float(camera.height);
-  f.near_plane = camera.near_plane;
-  f.far_plane = camera.far_plane;
-  f.width = camera.width;
-  f.height = camera.height;
+  set_camera_fields(f, camera);
+  set_lighting_fields(f, scene_);
+  const auto [forward, right, up] = camera_axes(camera);
+  for (int k = 0; k < 3; ++k) f.ground_color[k] = crowd_.ground_color[k];
   f.focal[0] = 0.5f * float(f.width) / tx_of(f);
   f.focal[1] = 0.5f * float(f.height) / f.tan_half_fov_y;
   const glm::vec3 ray0 =
@@ -343,13 +331,6 @@ CrowdFrame CrowdRenderer::frame_params() const {
   f.tint = crowd_.color;
   f.seed = crowd_.seed;
   f.ground = crowd_.ground;
-  f.light_count = tv_int(scene_.lights.size());
-  for (std::size_t l = 0; l < scene_.lights.size(); ++l)
-    for (int k = 0; k < 3; ++k) {
-      f.light_direction[l][k] = scene_.lights[l].direction[k];
-      f.light_color[l][k] = scene_.lights[l].color[k];
-    }
-  for (int k = 0; k < 4; ++k) f.background[k] = scene_.render.background[k];
   return f;
 }
 

@@ -54,16 +54,7 @@ typedef struct {
 
 /* Everything the LOD map, detail selection and rasterization need per frame. */
 typedef struct {
-    tv_float position[3];
-    tv_float forward[3]; /* unit camera axes */
-    tv_float right[3];
-    tv_float up[3];
-    tv_float tan_half_fov_y;
-    tv_float aspect;
-    tv_float near_plane;
-    tv_float far_plane;
-    tv_int width;
-    tv_int height;
+    TV_FRAME_CAMERA_FIELDS
     tv_float focal[2]; /* pixels per unit of x / z and of y / z */
     /* Pixel (x, y)'s ray is ray0 + x ray_dx + y ray_dy, one unit along the camera axis. */
     tv_float ray0[3];
@@ -104,11 +95,7 @@ typedef struct {
     tv_uint seed;
     tv_int ground;
     tv_float ground_color[3];
-    tv_int light_count;
-    tv_float light_direction[TRIVIEW_MAX_LIGHTS][3];
-    tv_float light_color[TRIVIEW_MAX_LIGHTS][3];
-    tv_float ambient[3];
-    tv_float background[4];
+    TV_FRAME_LIGHTING_FIELDS
 } CrowdFrame;
 
 /* Spin: heading units per frame, +-(96 .. 351). Rate and speed: factors in 1/256, 192 .. 319. */

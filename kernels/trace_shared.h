@@ -12,29 +12,37 @@
 #define TRIVIEW_MODE_CDF 1
 #define TRIVIEW_MODE_CYLINDER 2
 
+/* Fields every per-frame struct starts with or holds, declared once: the camera (position,
+ * unit axes, field of view, clip planes, size in pixels) and the scene's lighting (lights
+ * pointing from the light, ambient term, background). host/frame_fields.hpp fills them. */
+#define TV_FRAME_CAMERA_FIELDS \
+    tv_float position[3];      \
+    tv_float forward[3];       \
+    tv_float right[3];         \
+    tv_float up[3];            \
+    tv_float tan_half_fov_y;   \
+    tv_float aspect;           \
+    tv_float near_plane;       \
+    tv_float far_plane;        \
+    tv_int width;              \
+    tv_int height;
+#define TV_FRAME_LIGHTING_FIELDS                        \
+    tv_int light_count;                                 \
+    tv_float light_direction[TRIVIEW_MAX_LIGHTS][3];    \
+    tv_float light_color[TRIVIEW_MAX_LIGHTS][3];        \
+    tv_float ambient[3];                                \
+    tv_float background[4];
+
 /* What the tracer marches (render.technique). */
 #define TRIVIEW_TECHNIQUE_THREEVIEW 0
 #define TRIVIEW_TECHNIQUE_TRUE_IMPOSTOR 1
 
 /* The camera and everything per frame. */
 typedef struct {
-    tv_float position[3];
-    tv_float forward[3]; /* unit vectors */
-    tv_float right[3];
-    tv_float up[3];
-    tv_float tan_half_fov_y;
-    tv_float aspect;
-    tv_float near_plane;
-    tv_float far_plane;
-    tv_int width;
-    tv_int height;
+    TV_FRAME_CAMERA_FIELDS
     tv_int tile_size;
     tv_int tiles_x;
-    tv_int light_count;
-    tv_float light_direction[TRIVIEW_MAX_LIGHTS][3]; /* unit, pointing from the light */
-    tv_float light_color[TRIVIEW_MAX_LIGHTS][3];
-    tv_float ambient[3];
-    tv_float background[4];
+    TV_FRAME_LIGHTING_FIELDS
     tv_int max_iterations;
     tv_float min_step; /* texels: below this safe step the march goes cell by cell */
     tv_int mode;
