@@ -94,11 +94,12 @@ typedef struct {
     float v_scale; /* 1 / (v1 - v0): multiplications per pixel, not divisions */
 } CrowdBillboardSpan;
 
+/* dot(d(x, y), n) as a linear form, for a horizontal n (n.y = 0: the billboard's normal and
+ * axis), so the ray's y terms drop out. */
 inline float3 crowd_linear_form(__constant CrowdFrame* f, float3 n)
 {
-    return (float3)(f->ray0[0] * n.x + f->ray0[1] * n.y + f->ray0[2] * n.z,
-                    f->ray_dx[0] * n.x + f->ray_dx[1] * n.y + f->ray_dx[2] * n.z,
-                    f->ray_dy[0] * n.x + f->ray_dy[1] * n.y + f->ray_dy[2] * n.z);
+    return (float3)(f->ray0[0] * n.x + f->ray0[2] * n.z, f->ray_dx[0] * n.x + f->ray_dx[2] * n.z,
+                    f->ray_dy[0] * n.x + f->ray_dy[2] * n.z);
 }
 
 inline CrowdBillboardSpan crowd_billboard_span(__constant CrowdFrame* f, const CrowdBillboard* b, float3 o)
@@ -106,7 +107,7 @@ inline CrowdBillboardSpan crowd_billboard_span(__constant CrowdFrame* f, const C
     CrowdBillboardSpan s;
     s.den = crowd_linear_form(f, b->normal);
     s.along = crowd_linear_form(f, b->qx);
-    s.rise = crowd_linear_form(f, (float3)(0.0f, 1.0f, 0.0f));
+    s.rise = (float3)(f->ray0[1], f->ray_dx[1], f->ray_dy[1]); /* d.y */
     s.k = dot(b->base - o, b->normal);
     s.u0 = dot(o - b->base, b->qx);
     s.h0 = o.y - b->base.y;
