@@ -210,6 +210,23 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
     b = glm::ivec4(std::min(b.x, x % cell), std::max(b.y, x % cell), std::min(b.z, y % cell),
                    std::max(b.w, y % cell));
   }
+  // Those texels as the part of the billboard they cover, widened by half a texel against
+  // rounding: a in [x, y] along the quad, heights in [z, w] (the cell's stack's rows), so the
+  // billboard pass bounds its walk with no per-billboard arithmetic on them. An empty cell
+  // has x > y.
+  std::vector<glm::vec4> cell_boxes(cell_bounds.size(), glm::vec4(1, -1, 0, 0));
+  const float texel = 1.0f / float(cell);
+  for (std::size_t c = 0; c < cell_bounds.size(); ++c) {
+    const glm::ivec4 b = cell_bounds[c];
+    if (b.x > b.y) continue;
+    auto unit = [&](float t) { return std::clamp(t * texel, 0.0f, 1.0f); };
+    const float u0 = unit(float(b.x) - 0.5f), u1 = unit(float(b.y) + 1.5f);
+    const float v_top = unit(float(b.z) - 0.5f), v_bottom = unit(float(b.w) + 1.5f);  // v from the top
+    const glm::vec2 rows =
+        atlas.stack_v[(c / std::size_t(cells_per_row)) % std::size_t(atlas.parameters.stacks)];
+    cell_boxes[c] = glm::vec4((2 * u0 - 1) * atlas.half_width, (2 * u1 - 1) * atlas.half_width,
+                              rows.y - v_bottom * (rows.y - rows.x), rows.y - v_top * (rows.y - rows.x));
+  }
   std::vector<glm::vec4> positions, normals;
   for (const Mesh& m : assets_.poses)
     for (std::size_t v = 0; v < m.vertex_count(); ++v)
@@ -252,7 +269,7 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
     stack_v_ = upload(context, atlas.stack_v);
     atlas_ = upload(context, atlas_texels);
     opaque_ = upload(context, opaque_bits);
-    cell_bounds_ = upload(context, cell_bounds);
+    cell_boxes_ = upload(context, cell_boxes);
     positions_ = upload(context, positions);
     normals_ = upload(context, normals);
     colors_ = upload(context, colors);
@@ -506,7 +523,7 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
     };
     auto walk_billboards = [&](cl::Kernel& kernel, bool shade) {
       start = Clock::now();
-      set_args(kernel, frame_buffer, state_[current_], list_, stack_v_, atlas_, opaque_, cell_bounds_, views,
+      set_args(kernel, frame_buffer, state_[current_], list_, stack_v_, atlas_, opaque_, cell_boxes_, views,
                visibility, tv_int(shade), color, depth, normal, instance);
       run_1d(queue, kernel, counts.impostors, group);
       queue.finish();

@@ -93,7 +93,7 @@ class CrowdRenderer {
   std::array<cl::Buffer, 2> state_;
   int current_ = 0;  // which state_ holds frame_
   int frame_ = 0;
-  cl::Buffer tier_, list_, block_counts_, totals_, lod_map_, stack_v_, atlas_, opaque_, cell_bounds_,
+  cl::Buffer tier_, list_, block_counts_, totals_, lod_map_, stack_v_, atlas_, opaque_, cell_boxes_,
       positions_, normals_, colors_, triangles_buffer_;
   CrowdCounts last_counts_;
   std::size_t screen_bytes_ = 0;

@@ -165,17 +165,13 @@ inline int4 quad_rect(__constant CrowdFrame* f, const CrowdQuadForms* q, float2 
     return (int4)(xs, ys);
 }
 
-/* The screen rectangle of the part of the billboard its cell's opaque texels cover (bounds:
- * their columns tx0..tx1 and rows ty0..ty1, widened by half a texel against rounding), so the
- * walk skips the transparent margins around the figure; empty for an empty cell. */
-inline int4 billboard_rect(__constant CrowdFrame* f, const CrowdBillboard* b, const CrowdQuadForms* q, int4 bounds)
+/* The screen rectangle of the part of the billboard its cell's opaque texels cover (box: a in
+ * [x, y] along the quad, heights in [z, w], worked out per cell when the atlas is loaded), so
+ * the walk skips the transparent margins around the figure; empty for an empty cell. */
+inline int4 billboard_rect(__constant CrowdFrame* f, const CrowdQuadForms* q, float4 box)
 {
-    if (bounds.x > bounds.y) return (int4)(0, -1, 0, -1);
-    const float texel = 1.0f / (float)f->cell;
-    const float2 u = clamp(((float2)((float)bounds.x, (float)bounds.y + 1.0f) + (float2)(-0.5f, 0.5f)) * texel, 0.0f, 1.0f);
-    const float2 v = clamp(((float2)((float)bounds.z, (float)bounds.w + 1.0f) + (float2)(-0.5f, 0.5f)) * texel, 0.0f, 1.0f);
-    const float2 rise = b->v1 - v * (b->v1 - b->v0); /* v from the top */
-    return quad_rect(f, q, (2.0f * u - 1.0f) * f->half_width, (float2)(rise.y, rise.x));
+    if (box.x > box.y) return (int4)(0, -1, 0, -1);
+    return quad_rect(f, q, box.xy, box.zw);
 }
 
 /* The ground's depth at a pixel's ray, infinite when it does not see the ground. */
@@ -249,7 +245,7 @@ inline void write_billboard_pixel(__constant CrowdFrame* f, int pixel, float3 d,
  * others' pixels. */
 __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
                                __global const int* list, __global const float2* stack_v, __global const uint2* atlas,
-                               __global const uint* opaque, __global const int4* cell_bounds,
+                               __global const uint* opaque, __global const float4* cell_boxes,
                                __global int* views, __global uint* visibility, const int shade, CROWD_OUTPUTS)
 {
     const int k = get_global_id(0);
@@ -267,7 +263,7 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
         crowd_billboard_view(f, stack_v, ch, &b, &view);
         vstore3(view, id, views);
     }
-    const int4 rect = billboard_rect(f, &b, &q, cell_bounds[b.cell]);
+    const int4 rect = billboard_rect(f, &q, cell_boxes[b.cell]);
     if (rect.x > rect.y || rect.z > rect.w) return; /* covers no pixel centre */
     const float3 o = crowd_camera(f);
     const float3 tint = shade ? billboard_tint(f, (uint)id) : (float3)(1.0f);
