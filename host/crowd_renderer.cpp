@@ -407,7 +407,7 @@ CrowdCounts CrowdRenderer::select(const std::vector<float>* lod_map, CrowdPassTi
     start = Clock::now();
     const std::size_t group = crowd_group(cl_);
     set_args(detail_, frame_buffer, state_[current_], lod_map_, tier_);
-    run_1d(queue, detail_, count_, group);
+    run_1d(queue, detail_, (count_ + 7) / 8, group);  // eight characters per work-item
     queue.finish();
     if (times) times->detail_ms = ms_since(start);
     start = Clock::now();

@@ -16,17 +16,14 @@
 #define LOD_MAP 1
 #endif
 
-inline float plane_distance(__constant CrowdFrame* f, int k, float3 p)
+/* Whether spheres of radius r about (x, y, z), eight in lanes, touch the frustum
+ * (conservative at the corners): -1 in a lane that does, 0 in one that does not. */
+inline int8 spheres_in_frustum(__constant CrowdFrame* f, float8 x, float y, float8 z, float r)
 {
-    return f->planes[k][0] * p.x + f->planes[k][1] * p.y + f->planes[k][2] * p.z + f->planes[k][3];
-}
-
-/* Whether a sphere of radius r about p touches the frustum (conservative at the corners). */
-inline int sphere_in_frustum(__constant CrowdFrame* f, float3 p, float r)
-{
+    int8 inside = (int8)(-1);
     for (int k = 0; k < 6; ++k)
-        if (plane_distance(f, k, p) < -r) return 0;
-    return 1;
+        inside &= (f->planes[k][0] * x + f->planes[k][1] * y + f->planes[k][2] * z + f->planes[k][3]) >= -r;
+    return inside;
 }
 
 /* Eight texels of a row per work-item, x in lanes: PoCL vectorizes none of a scalar
@@ -39,9 +36,7 @@ __kernel void crowd_lod_map(__constant CrowdFrame* f, __global float* map)
     const float8 x = f->area_min[0] + (i + 0.5f) * (f->area_max[0] - f->area_min[0]) / f->lod_size;
     const float z = f->area_min[1] + (j + 0.5f) * (f->area_max[1] - f->area_min[1]) / f->lod_size;
     const float y = f->center_y;
-    int8 inside = (int8)(-1);
-    for (int k = 0; k < 6; ++k)
-        inside &= (f->planes[k][0] * x + f->planes[k][1] * y + f->planes[k][2] * z + f->planes[k][3]) >= -f->radius;
+    const int8 inside = spheres_in_frustum(f, x, y, z, f->radius);
     const float8 depth = (x - f->position[0]) * f->forward[0] + (y - f->position[1]) * f->forward[1] +
                          (z - f->position[2]) * f->forward[2];
     const float8 w = select((float8)(0.0f), clamp((f->far_plane - depth) / f->far_plane, 0.0f, 1.0f), inside);
@@ -55,30 +50,50 @@ __kernel void crowd_lod_map(__constant CrowdFrame* f, __global float* map)
     }
 }
 
-inline int lod_texel(float v, float lo, float hi, int size)
+inline int8 lod_texels(float8 v, float lo, float hi, int size)
 {
-    return clamp((int)floor((v - lo) / (hi - lo) * size), 0, size - 1);
+    return clamp(convert_int8(floor((v - lo) / (hi - lo) * size)), 0, size - 1);
 }
 
+/* Eight characters per work-item, in float8 lanes, as the map pass: the places, texel
+ * lookups, depths and thresholds of eight cost little more than one's. */
 __kernel void crowd_detail(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
                            __global const float* map, __global uchar* tier)
 {
-    const int i = get_global_id(0);
-    if (i >= f->count) return;
-    const CrowdCharacter c = characters[i];
+    const int i0 = 8 * get_global_id(0);
+    if (i0 >= f->count) return;
+    const int n = min(8, f->count - i0);
+    float xs[8], zs[8];
+    for (int k = 0; k < 8; ++k) { /* lanes past the end repeat the last character */
+        const CrowdCharacter c = characters[i0 + min(k, n - 1)];
+        xs[k] = c.x;
+        zs[k] = c.z;
+    }
+    const float8 x = vload8(0, xs), z = vload8(0, zs);
+    const float y = f->center_y;
 #if LOD_MAP
-    const int tx = lod_texel(c.x, f->area_min[0], f->area_max[0], f->lod_size);
-    const int tz = lod_texel(c.z, f->area_min[1], f->area_max[1], f->lod_size);
-    const float w = map[tz * f->lod_size + tx];
+    int texels[8];
+    vstore8(lod_texels(z, f->area_min[1], f->area_max[1], f->lod_size) * f->lod_size +
+                lod_texels(x, f->area_min[0], f->area_max[0], f->lod_size),
+            0, texels);
+    float ws[8];
+    for (int k = 0; k < 8; ++k) ws[k] = map[texels[k]];
+    const float8 w = vload8(0, ws);
     /* Geometry where the map says near and an impostor would show its texels (the metric the
      * crowd paper proposes beyond its threshold): else the impostor looks the same for less. */
-    const float3 cam = (float3)(f->position[0], f->position[1], f->position[2]);
-    const float depth = dot((float3)(c.x, f->center_y, c.z) - cam, (float3)(f->forward[0], f->forward[1], f->forward[2]));
-    tier[i] = w > f->threshold && depth < f->geometry_depth ? CROWD_TIER_GEOMETRY
-              : w > f->visibility                           ? CROWD_TIER_IMPOSTOR
-                                                            : CROWD_TIER_CULLED;
+    const float8 depth = (x - f->position[0]) * f->forward[0] + (y - f->position[1]) * f->forward[1] +
+                         (z - f->position[2]) * f->forward[2];
+    const int8 t = select(select((int8)(CROWD_TIER_CULLED), (int8)(CROWD_TIER_IMPOSTOR), w > f->visibility),
+                          (int8)(CROWD_TIER_GEOMETRY), w > f->threshold & depth < f->geometry_depth);
 #else
-    tier[i] = sphere_in_frustum(f, (float3)(c.x, f->center_y, c.z), f->radius) ? CROWD_TIER_IMPOSTOR
-                                                                                : CROWD_TIER_CULLED;
+    const int8 t =
+        select((int8)(CROWD_TIER_CULLED), (int8)(CROWD_TIER_IMPOSTOR), spheres_in_frustum(f, x, y, z, f->radius));
 #endif
+    if (n == 8) {
+        vstore8(convert_uchar8(t), 0, tier + i0);
+    } else {
+        int lanes[8];
+        vstore8(t, 0, lanes);
+        for (int k = 0; k < n; ++k) tier[i0 + k] = (uchar)lanes[k];
+    }
 }

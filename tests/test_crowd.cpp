@@ -146,7 +146,8 @@ TEST(CrowdLodMap, LookingStraightDown) {
 TEST(CrowdDetail, ThresholdsAtAndAroundTheirValues) {
   for (const auto& [visibility, magnification] : {std::pair{0.0f, 0.0f}, {0.2f, 0.0f}, {0.0f, 0.5f}}) {
     const Scene scene = crowd_scene(
-        std::string(R"("count": 3000, "lod": {"map_size": 4, "visibility": )") + std::to_string(visibility) +
+        // 3003: not a multiple of the eight characters a detail work-item takes.
+        std::string(R"("count": 3003, "lod": {"map_size": 4, "visibility": )") + std::to_string(visibility) +
         ", \"magnification\": " + std::to_string(magnification) + "}, " + kSmallAtlas);
     CrowdRenderer renderer = make_renderer(scene);
     const float t = 0.95f;
