@@ -99,9 +99,8 @@ Framebuffer ComputeRenderer::render(PassTimes* times) {
   auto start = Clock::now();
 
   TraceFrame frame{};
-  set_camera_fields(frame, camera);
+  const auto [forward, right, up] = set_camera_fields(frame, camera);
   set_lighting_fields(frame, scene_);
-  const auto [forward, right, up] = camera_axes(camera);
   frame.max_iterations = scene_.render.max_iterations;
   frame.min_step = scene_.render.min_step;
   frame.mode = tv_int(scene_.render.mode);

@@ -287,9 +287,8 @@ double CrowdRenderer::bytes_per_character() const { return kBytesPerCharacter; }
 CrowdFrame CrowdRenderer::frame_params() const {
   const Camera& camera = scene_.camera;
   CrowdFrame f{};
-  set_camera_fields(f, camera);
+  const auto [forward, right, up] = set_camera_fields(f, camera);
   set_lighting_fields(f, scene_);
-  const auto [forward, right, up] = camera_axes(camera);
   for (int k = 0; k < 3; ++k) f.ground_color[k] = crowd_.ground_color[k];
   f.focal[0] = 0.5f * float(f.width) / tx_of(f);
   f.focal[1] = 0.5f * float(f.height) / f.tan_half_fov_y;

@@ -22,8 +22,9 @@ inline CameraAxes camera_axes(const Camera& camera) {
   return a;
 }
 
+// Returns the axes, which callers go on to use.
 template <class Frame>
-void set_camera_fields(Frame& f, const Camera& camera) {
+CameraAxes set_camera_fields(Frame& f, const Camera& camera) {
   const CameraAxes axes = camera_axes(camera);
   for (int k = 0; k < 3; ++k) {
     f.position[k] = camera.position[k];
@@ -37,6 +38,7 @@ void set_camera_fields(Frame& f, const Camera& camera) {
   f.far_plane = camera.far_plane;
   f.width = camera.width;
   f.height = camera.height;
+  return axes;
 }
 
 template <class Frame>
