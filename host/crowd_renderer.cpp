@@ -524,7 +524,7 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
       start = Clock::now();
       set_args(kernel, frame_buffer, state_[current_], list_, stack_v_, atlas_, opaque_, cell_boxes_, views,
                visibility, tv_int(shade), color, depth, normal, instance);
-      run_1d(queue, kernel, counts.impostors, group);
+      run_1d(queue, kernel, (std::size_t(counts.impostors) + 7) / 8, group);  // eight impostors per work-item
       queue.finish();
       billboards_ms += ms_since(start);
     };
@@ -598,7 +598,7 @@ std::vector<glm::ivec2> CrowdRenderer::probe_views(const std::vector<glm::vec3>&
   const cl::Buffer frame =
       upload(cl_.context(), std::vector<CrowdFrame>{frame_params()});  // alive until read
   set_args(probe_, frame, input, output, tv_int(in.size()));
-  run_1d(cl_.queue(), probe_, in.size(), crowd_group(cl_));
+  run_1d(cl_.queue(), probe_, (in.size() + 7) / 8, crowd_group(cl_));  // eight per work-item
   cl_.queue().enqueueReadBuffer(output, CL_TRUE, 0, out.size() * 8, out.data());
   return out;
 }

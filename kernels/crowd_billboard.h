@@ -9,17 +9,11 @@
 inline float3 crowd_camera(__constant CrowdFrame* f) { return (float3)(f->position[0], f->position[1], f->position[2]); }
 inline float3 crowd_forward(__constant CrowdFrame* f) { return (float3)(f->forward[0], f->forward[1], f->forward[2]); }
 
-inline float3 crowd_view_direction(__constant CrowdFrame* f, int slice, int stack)
+/* The atlas views nearest eight directions (x, y, z) in the character's frame, as stack *
+ * slices + slice (see crowd_view_of). */
+inline int8 crowd_select_views(__constant CrowdFrame* f, float8 x, float8 y, float8 z)
 {
-    const float a = CROWD_TWO_PI * (float)slice / (float)f->slices;
-    const float e = f->elevation_min + ((float)stack + 0.5f) * f->elevation_step;
-    return (float3)(cos(e) * sin(a), sin(e), cos(e) * cos(a));
-}
-
-/* The atlas view nearest a direction in the character's frame (see crowd_view_of). */
-inline int2 crowd_select_view(__constant CrowdFrame* f, float3 c)
-{
-    return crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, 0u, c);
+    return crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, (uint8)(0u), x, y, z);
 }
 
 inline int crowd_frame_of(__constant CrowdFrame* f, tv_uint pose)
@@ -40,23 +34,48 @@ typedef struct {
     int cell;           /* the cell's index, (frame * stacks + stack) * slices + slice */
 } CrowdBillboard;
 
-/* The quad's placement, which needs no view: its base and camera-facing axes. */
-inline CrowdBillboard crowd_billboard_place(__constant CrowdFrame* f, CrowdCharacter ch)
+/* The camera-facing normals (nx, 0, nz) of eight characters' quads at (x, z), in lanes, into
+ * nx[0 .. 7] and nz[0 .. 7]: unit, horizontal, towards the camera, and the quad's axis is
+ * qx = up x n = (nz, 0, -nx). A character straight below the camera faces along its
+ * heading. */
+inline void crowd_billboard_normals(__constant CrowdFrame* f, float8 x, float8 z, uint8 pose, float* nx, float* nz)
+{
+    const float8 fx = f->position[0] - x, fz = f->position[2] - z;
+    const float8 horizontal = sqrt(fx * fx + fz * fz);
+    const float8 inv = 1.0f / horizontal;
+    vstore8(fx * inv, 0, nx);
+    vstore8(fz * inv, 0, nz);
+    const int8 level = horizontal > 1e-6f;
+    if (all(level)) return;
+    int levels[8];
+    uint poses[8];
+    vstore8(level, 0, levels);
+    vstore8(pose, 0, poses);
+    for (int i = 0; i < 8; ++i)
+        if (!levels[i]) { /* the heading turns model +z, the quad's normal, to (sin, 0, cos) */
+            const float2 cs = crowd_heading_cs(poses[i]);
+            nx[i] = cs.y;
+            nz[i] = cs.x;
+        }
+}
+
+/* The quad's placement, which needs no view: its base and axes from its lane of
+ * crowd_billboard_normals. */
+inline CrowdBillboard crowd_billboard_at(float x, float z, float nx, float nz)
 {
     CrowdBillboard b;
-    b.base = (float3)(ch.x, 0.0f, ch.z);
-    const float2 flat = (float2)(f->position[0] - ch.x, f->position[2] - ch.z);
-    const float horizontal = length(flat);
-    if (horizontal > 1e-6f) {
-        const float2 n = flat * (1.0f / horizontal);
-        b.normal = (float3)(n.x, 0.0f, n.y);
-        b.qx = (float3)(n.y, 0.0f, -n.x); /* up x n */
-    } else { /* straight above: face along the heading */
-        const float2 cs = crowd_heading_cs(ch.pose);
-        b.normal = crowd_to_world(cs, (float3)(0.0f, 0.0f, 1.0f));
-        b.qx = crowd_to_world(cs, (float3)(1.0f, 0.0f, 0.0f));
-    }
+    b.base = (float3)(x, 0.0f, z);
+    b.normal = (float3)(nx, 0.0f, nz);
+    b.qx = (float3)(nz, 0.0f, -nx);
     return b;
+}
+
+/* One character's placement, as its lane of the eight-character passes finds it. */
+inline CrowdBillboard crowd_billboard_place(__constant CrowdFrame* f, CrowdCharacter ch)
+{
+    float nx[8], nz[8];
+    crowd_billboard_normals(f, (float8)(ch.x), (float8)(ch.z), (uint8)(ch.pose), nx, nz);
+    return crowd_billboard_at(ch.x, ch.z, nx[0], nz[0]);
 }
 
 /* The billboard shows the atlas cell of view (slice, stack) in the cell row `row` (frame *
@@ -70,16 +89,6 @@ inline void crowd_billboard_cell(__constant CrowdFrame* f, __global const float2
     b->cell_x = slice * f->cell;
     b->cell_y = row * f->cell;
     b->cell = row * f->slices + slice;
-}
-
-/* The atlas view and frame the character shows; the view (slice, stack, row) in *view. */
-inline void crowd_billboard_view(__constant CrowdFrame* f, __global const float2* stack_v, CrowdCharacter ch,
-                                 CrowdBillboard* b, int3* view)
-{
-    const float3 to_camera = crowd_camera(f) - (float3)(ch.x, f->center_y, ch.z);
-    const int2 v = crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, ch.pose, to_camera);
-    *view = (int3)(v.x, v.y, crowd_frame_of(f, ch.pose) * f->stacks + v.y);
-    crowd_billboard_cell(f, stack_v, view->x, view->y, view->z, b);
 }
 
 /* The billboard's plane crossing as linear forms in pixel coordinates: with the pixel ray

@@ -68,20 +68,25 @@ inline void visibility_clear(__global uint* visibility, int pixel)
     vstore2((uint2)(CROWD_NO_HIT), pixel, visibility);
 }
 
-/* Inclusive pixel range whose centres may fall in [lo, hi], clamped to [0, size - 1]: ceil and
- * floor by truncation of non-negative values, the same range for a fraction of the cost of
- * the library's rounding (paid per triangle). NaN bounds give an empty range. */
+/* Inclusive pixel ranges whose centres may fall in [lo, hi], eight in lanes, clamped to [0,
+ * size - 1]: ceil and floor by truncation of non-negative values, the same range for a
+ * fraction of the cost of the library's rounding (paid per triangle and billboard). NaN
+ * bounds give an empty range. The first pixels; the last in *last. */
+inline int8 pixel_spans(float8 lo, float8 hi, int size, int8* last)
+{
+    const float8 l = lo - 0.5f, h = hi - 0.5f;
+    const float8 c = min(l, (float)size);
+    const int8 whole = convert_int8(c); /* masked where l <= 0, as below where h < 0 */
+    *last = select((int8)(-1), convert_int8(min(h, (float)(size - 1))), h >= 0.0f);
+    return select((int8)(0), whole - (convert_float8(whole) < c), l > 0.0f);
+}
+
+/* One range, as its lane of pixel_spans finds it. */
 inline int2 pixel_span(float lo, float hi, int size)
 {
-    const float l = lo - 0.5f, h = hi - 0.5f;
-    int first = 0;
-    if (l > 0.0f) {
-        const float c = min(l, (float)size);
-        first = (int)c;
-        first += (float)first < c;
-    }
-    const int last = h >= 0.0f ? (int)min(h, (float)(size - 1)) : -1;
-    return (int2)(first, last);
+    int8 last;
+    const int8 first = pixel_spans((float8)(lo), (float8)(hi), size, &last);
+    return (int2)(first.s0, last.s0);
 }
 
 /* A billboard's points base + a qx + h up in camera space (right, up, forward) as linear forms
@@ -145,33 +150,48 @@ inline int4 cut_quad_rect(__constant CrowdFrame* f, const CrowdQuadForms* q, flo
     return n ? points_rect(f, kept, n) : (int4)(0, -1, 0, -1);
 }
 
-/* A screen rectangle (x0, x1, y0, y1) holding the part a in [a.x, a.y], h in [h.x, h.y] of the
- * billboard: each camera-space coordinate is linear in (a, h), so its range over the part is
- * found from the forms' ends, and x / z and y / z over that box are extreme at its corners:
- * two divisions in all. A part the near plane cuts takes the slower way above; one wholly
- * behind it is empty. */
-inline int4 quad_rect(__constant CrowdFrame* f, const CrowdQuadForms* q, float2 a, float2 h)
+/* Screen rectangles of eight billboards at (x, z) with normals (nx, 0, nz), in lanes: each the
+ * part its cell's opaque texels cover (a in [a_lo, a_hi] along the quad, heights in [h_lo,
+ * h_hi], worked out per cell when the atlas is loaded), so a walk skips the transparent
+ * margins around the figure. Each camera-space coordinate of a point base + a qx + h up is
+ * linear in (a, h), so its range over the box comes from the forms' ends, and x / z and
+ * y / z over that range are extreme at its corners: two divisions a billboard. */
+typedef struct {
+    int8 x0, x1, y0, y1; /* inclusive; empty where x0 > x1 or y0 > y1 */
+    int8 cut; /* lanes the near plane cuts: their rectangle is cut_quad_rect's */
+} CrowdRects;
+
+inline void form_range(float8 base, float8 along, float rise, float8 a_lo, float8 a_hi, float8 h_lo, float8 h_hi,
+                       float8* lo, float8* hi)
 {
-    const float3 a0 = a.x * q->along, a1 = a.y * q->along, h0 = h.x * q->rise, h1 = h.y * q->rise;
-    const float3 lo = q->base + min(a0, a1) + min(h0, h1), hi = q->base + max(a0, a1) + max(h0, h1);
-    if (hi.z < f->near_plane) return (int4)(0, -1, 0, -1);
-    if (lo.z <= f->near_plane) return cut_quad_rect(f, q, a, h);
-    const float nearer = 1.0f / lo.z, farther = 1.0f / hi.z;
-    const float x0 = lo.x * (lo.x < 0.0f ? nearer : farther), x1 = hi.x * (hi.x > 0.0f ? nearer : farther);
-    const float y0 = lo.y * (lo.y < 0.0f ? nearer : farther), y1 = hi.y * (hi.y > 0.0f ? nearer : farther);
-    const float cx = 0.5f * f->width, cy = 0.5f * f->height;
-    const int2 xs = pixel_span(cx + x0 * f->focal[0], cx + x1 * f->focal[0], f->width);
-    const int2 ys = pixel_span(cy - y1 * f->focal[1], cy - y0 * f->focal[1], f->height);
-    return (int4)(xs, ys);
+    const float8 a0 = a_lo * along, a1 = a_hi * along, h0 = h_lo * rise, h1 = h_hi * rise;
+    *lo = base + min(a0, a1) + min(h0, h1);
+    *hi = base + max(a0, a1) + max(h0, h1);
 }
 
-/* The screen rectangle of the part of the billboard its cell's opaque texels cover (box: a in
- * [x, y] along the quad, heights in [z, w], worked out per cell when the atlas is loaded), so
- * the walk skips the transparent margins around the figure; empty for an empty cell. */
-inline int4 billboard_rect(__constant CrowdFrame* f, const CrowdQuadForms* q, float4 box)
+inline CrowdRects billboard_rects(__constant CrowdFrame* f, float8 x, float8 z, float8 nx, float8 nz, float8 a_lo,
+                                  float8 a_hi, float8 h_lo, float8 h_hi)
 {
-    if (box.x > box.y) return (int4)(0, -1, 0, -1);
-    return quad_rect(f, q, box.xy, box.zw);
+    const float8 rx = x - f->position[0], rz = z - f->position[2];
+    const float ry = -f->position[1]; /* bases are on the ground */
+    float8 lo_x, hi_x, lo_y, hi_y, lo_z, hi_z; /* camera space: right, up, forward */
+    form_range(rx * f->right[0] + ry * f->right[1] + rz * f->right[2], nz * f->right[0] - nx * f->right[2], f->right[1],
+               a_lo, a_hi, h_lo, h_hi, &lo_x, &hi_x);
+    form_range(rx * f->up[0] + ry * f->up[1] + rz * f->up[2], nz * f->up[0] - nx * f->up[2], f->up[1], a_lo, a_hi, h_lo,
+               h_hi, &lo_y, &hi_y);
+    form_range(rx * f->forward[0] + ry * f->forward[1] + rz * f->forward[2], nz * f->forward[0] - nx * f->forward[2],
+               f->forward[1], a_lo, a_hi, h_lo, h_hi, &lo_z, &hi_z);
+    const int8 empty = a_lo > a_hi | hi_z < f->near_plane; /* an empty cell, or wholly behind the near plane */
+    CrowdRects r;
+    r.cut = ~empty & lo_z <= f->near_plane;
+    const float8 nearer = 1.0f / lo_z, farther = 1.0f / hi_z; /* of any sign where cut: masked */
+    const float8 x0 = lo_x * select(farther, nearer, lo_x < 0.0f), x1 = hi_x * select(farther, nearer, hi_x > 0.0f);
+    const float8 y0 = lo_y * select(farther, nearer, lo_y < 0.0f), y1 = hi_y * select(farther, nearer, hi_y > 0.0f);
+    const float cx = 0.5f * f->width, cy = 0.5f * f->height;
+    r.x0 = pixel_spans(cx + x0 * f->focal[0], cx + x1 * f->focal[0], f->width, &r.x1);
+    r.y0 = pixel_spans(cy - y1 * f->focal[1], cy - y0 * f->focal[1], f->height, &r.y1);
+    r.x1 = select(r.x1, (int8)(-1), empty | r.cut);
+    return r;
 }
 
 /* The ground's depth at a pixel's ray, infinite when it does not see the ground. */
@@ -240,6 +260,8 @@ inline void write_billboard_pixel(__constant CrowdFrame* f, int pixel, float3 d,
 
 /* The alpha test reads `opaque`, one bit per atlas texel (alpha at least 0.5), not the 8-byte
  * texels: 64 times less memory to miss in, and the whole test of a fragment.
+ * Eight impostors per work-item: their set-up (views, placement, screen rectangles) in lanes,
+ * then each walked in turn.
  * SHADE 0: each billboard's fragments into the visibility buffer. SHADE 1: the walked
  * billboards (crowd_billboard_walked) shade the pixels they won; crowd_resolve shades the
  * others' pixels. */
@@ -248,52 +270,94 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
                                __global const uint* opaque, __global const float4* cell_boxes,
                                __global int* views, __global uint* visibility, const int shade, CROWD_OUTPUTS)
 {
-    const int k = get_global_id(0);
-    if (k >= f->impostor_count) return;
-    const int id = list[k];
-    const CrowdCharacter ch = characters[id];
-    if (shade && !crowd_billboard_walked(f, ch)) return;
-    CrowdBillboard b = crowd_billboard_place(f, ch);
-    const CrowdQuadForms q = quad_forms(f, &b);
-    if (shade) { /* the view the depth pass chose */
-        const int3 view = vload3(id, views);
-        crowd_billboard_cell(f, stack_v, view.x, view.y, view.z, &b);
-    } else { /* chosen here, and kept for the shade walk and the resolve pass */
-        int3 view;
-        crowd_billboard_view(f, stack_v, ch, &b, &view);
-        vstore3(view, id, views);
+    const int k0 = 8 * get_global_id(0);
+    if (k0 >= f->impostor_count) return;
+    const int n = min(8, f->impostor_count - k0);
+    int ids[8], todo[8];
+    float xs[8], zs[8];
+    uint poses[8];
+    int any = 0;
+    for (int i = 0; i < 8; ++i) { /* lanes past the end repeat the last impostor */
+        const int id = list[k0 + min(i, n - 1)];
+        const CrowdCharacter ch = characters[id];
+        ids[i] = id;
+        xs[i] = ch.x;
+        zs[i] = ch.z;
+        poses[i] = ch.pose;
+        todo[i] = i < n && (!shade || crowd_billboard_walked(f, ch));
+        any |= todo[i];
     }
-    const int4 rect = billboard_rect(f, &q, cell_boxes[b.cell]);
-    if (rect.x > rect.y || rect.z > rect.w) return; /* covers no pixel centre */
-    const float3 o = crowd_camera(f);
-    const float3 tint = shade ? billboard_tint(f, (uint)id) : (float3)(1.0f);
-    const float2 cs = shade ? crowd_heading_cs(ch.pose) : (float2)(1.0f, 0.0f); /* for normals */
-    const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
-    /* Column by column, eight rows at a time (billboards are taller than wide). */
-    for (int x = rect.x; x <= rect.y; ++x)
-        for (int y0 = rect.z; y0 <= rect.w; y0 += 8) {
-            float8 z8;
-            const int8 texel8 = crowd_billboard_texels(f, &b, &span, x, y0, &z8);
-            int texels[8];
-            float zs[8];
-            vstore8(select((int8)(-1), texel8, z8 >= f->near_plane & z8 <= f->far_plane), 0, texels);
-            vstore8(z8, 0, zs);
-            const int lanes = min(8, rect.w - y0 + 1);
-            for (int i = 0; i < lanes; ++i) {
-                const int texel = texels[i];
-                if (texel < 0 || !((opaque[texel >> 5] >> (texel & 31)) & 1u)) continue;
-                const int y = y0 + i, pixel = y * f->width + x;
-                if (!shade) {
-                    visibility_write(visibility, pixel, zs[i], (uint)id);
-                    continue;
-                }
-                if (visibility[2 * pixel] != (uint)id) continue;
-                visibility_clear(visibility, pixel);
-                const float3 d = crowd_pixel_ray(f, x, y);
-                if (!(ground_depth(f, o, d) < zs[i]))
-                    write_billboard_pixel(f, pixel, d, zs[i], atlas[texel], tint, cs, id, CROWD_OUTPUT_ARGS);
-            }
+    if (!any) return;
+    const float8 x = vload8(0, xs), z = vload8(0, zs);
+    int slice_stack[8];
+    if (!shade) /* the views, chosen here and kept for the shade walk and the resolve pass */
+        vstore8(crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, vload8(0, poses),
+                                  f->position[0] - x, (float8)(f->position[1] - f->center_y), f->position[2] - z),
+                0, slice_stack);
+    int3 view[8];
+    float box[4][8];
+    for (int i = 0; i < 8; ++i) {
+        if (shade) {
+            view[i] = vload3(ids[i], views); /* the depth pass's */
+        } else {
+            const int slice = slice_stack[i] % f->slices, stack = slice_stack[i] / f->slices;
+            view[i] = (int3)(slice, stack, crowd_frame_of(f, poses[i]) * f->stacks + stack);
+            if (i < n) vstore3(view[i], ids[i], views);
         }
+        const float4 b = cell_boxes[view[i].z * f->slices + view[i].x];
+        box[0][i] = b.x, box[1][i] = b.y, box[2][i] = b.z, box[3][i] = b.w;
+    }
+    float nxs[8], nzs[8];
+    crowd_billboard_normals(f, x, z, vload8(0, poses), nxs, nzs);
+    const CrowdRects r = billboard_rects(f, x, z, vload8(0, nxs), vload8(0, nzs), vload8(0, box[0]), vload8(0, box[1]),
+                                         vload8(0, box[2]), vload8(0, box[3]));
+    int rects[5][8];
+    vstore8(r.x0, 0, rects[0]);
+    vstore8(r.x1, 0, rects[1]);
+    vstore8(r.y0, 0, rects[2]);
+    vstore8(r.y1, 0, rects[3]);
+    vstore8(r.cut, 0, rects[4]);
+    const float3 o = crowd_camera(f);
+    for (int i = 0; i < n; ++i) {
+        if (!todo[i]) continue;
+        const int id = ids[i];
+        CrowdBillboard b = crowd_billboard_at(xs[i], zs[i], nxs[i], nzs[i]);
+        crowd_billboard_cell(f, stack_v, view[i].x, view[i].y, view[i].z, &b);
+        int4 rect = (int4)(rects[0][i], rects[1][i], rects[2][i], rects[3][i]);
+        if (rects[4][i]) { /* the near plane cuts it */
+            const CrowdQuadForms q = quad_forms(f, &b);
+            rect = cut_quad_rect(f, &q, (float2)(box[0][i], box[1][i]), (float2)(box[2][i], box[3][i]));
+        }
+        if (rect.x > rect.y || rect.z > rect.w) continue; /* covers no pixel centre */
+        const float3 tint = shade ? billboard_tint(f, (uint)id) : (float3)(1.0f);
+        const float2 cs = shade ? crowd_heading_cs(poses[i]) : (float2)(1.0f, 0.0f); /* for normals */
+        const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
+        /* Column by column, eight rows at a time (billboards are taller than wide). */
+        for (int px = rect.x; px <= rect.y; ++px)
+            for (int y0 = rect.z; y0 <= rect.w; y0 += 8) {
+                float8 z8;
+                const int8 texel8 = crowd_billboard_texels(f, &b, &span, px, y0, &z8);
+                int texels[8];
+                float depths[8];
+                vstore8(select((int8)(-1), texel8, z8 >= f->near_plane & z8 <= f->far_plane), 0, texels);
+                vstore8(z8, 0, depths);
+                const int lanes = min(8, rect.w - y0 + 1);
+                for (int j = 0; j < lanes; ++j) {
+                    const int texel = texels[j];
+                    if (texel < 0 || !((opaque[texel >> 5] >> (texel & 31)) & 1u)) continue;
+                    const int y = y0 + j, pixel = y * f->width + px;
+                    if (!shade) {
+                        visibility_write(visibility, pixel, depths[j], (uint)id);
+                        continue;
+                    }
+                    if (visibility[2 * pixel] != (uint)id) continue;
+                    visibility_clear(visibility, pixel);
+                    const float3 d = crowd_pixel_ray(f, px, y);
+                    if (!(ground_depth(f, o, d) < depths[j]))
+                        write_billboard_pixel(f, pixel, d, depths[j], atlas[texel], tint, cs, id, CROWD_OUTPUT_ARGS);
+                }
+            }
+    }
 }
 
 /* Near geometry, the paper's per-frame display lists instanced, as a vertex pass and a
@@ -531,10 +595,19 @@ __kernel void crowd_resolve(__constant CrowdFrame* f, __global uint* visibility,
                 (float3)(0.0f, 1.0f, 0.0f), -1, CROWD_OUTPUT_ARGS);
 }
 
-/* For the tests: the view crowd_select_view picks for each model-space direction. */
+/* For the tests: the view (slice, stack) crowd_select_views picks for each model-space
+ * direction, eight per work-item. */
 __kernel void crowd_view_probe(__constant CrowdFrame* f, __global const float4* directions, __global int2* views,
                                const int count)
 {
-    const int i = get_global_id(0);
-    if (i < count) views[i] = crowd_select_view(f, normalize(directions[i].xyz));
+    const int i0 = 8 * get_global_id(0);
+    if (i0 >= count) return;
+    float d[3][8];
+    for (int k = 0; k < 8; ++k) {
+        const float3 v = normalize(directions[min(i0 + k, count - 1)].xyz);
+        d[0][k] = v.x, d[1][k] = v.y, d[2][k] = v.z;
+    }
+    int picked[8];
+    vstore8(crowd_select_views(f, vload8(0, d[0]), vload8(0, d[1]), vload8(0, d[2])), 0, picked);
+    for (int k = 0; k < 8 && i0 + k < count; ++k) views[i0 + k] = (int2)(picked[k] % f->slices, picked[k] / f->slices);
 }

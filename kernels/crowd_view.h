@@ -7,22 +7,25 @@
 
 #define CROWD_TWO_PI 6.28318530717958647692f
 
+/* The view selection below is written over lanes (tv_prelude_cl.h: eight characters at once
+ * on the compute path, one in GLSL); a single value goes through it as TV_LFIRST(f(TV_LSPLAT(x))). */
+
 /* The heading as an angle: turning by it adds it to every azimuth. */
-TV_INLINE float crowd_heading_angle(tv_uint pose) { return TV_FLOAT(CROWD_HEADING(pose)) * (CROWD_TWO_PI / 65536.0f); }
+TV_INLINE TV_LF crowd_heading_angle(TV_LU pose) { return TV_LFLOAT(CROWD_HEADING(pose)) * (CROWD_TWO_PI / 65536.0f); }
 
 /* sin x for |x| <= pi / 2 within 1e-7 (Taylor to x^13); cos x = 1 - 2 sin^2(x / 2) for
  * |x| <= pi. Polynomials, the same on both paths and free of the library's argument
  * reduction, which cost more than the rest of a far billboard's setup. */
-TV_INLINE float crowd_sin_half_pi(float x)
+TV_INLINE TV_LF crowd_sin_half_pi(TV_LF x)
 {
-    const float x2 = x * x; /* coefficients +-1 / n! as multiplications: strict IEEE keeps divisions */
+    const TV_LF x2 = x * x; /* coefficients +-1 / n! as multiplications: strict IEEE keeps divisions */
     return x * (1.0f + x2 * (-1.66666667e-1f + x2 * (8.33333333e-3f + x2 * (-1.98412698e-4f + x2 * (2.75573192e-6f +
                                                      x2 * (-2.50521084e-8f + x2 * 1.60590438e-10f))))));
 }
 
-TV_INLINE float crowd_cos_pi(float x)
+TV_INLINE TV_LF crowd_cos_pi(TV_LF x)
 {
-    const float s = crowd_sin_half_pi(0.5f * x);
+    const TV_LF s = crowd_sin_half_pi(0.5f * x);
     return 1.0f - 2.0f * s * s;
 }
 
@@ -32,7 +35,8 @@ TV_INLINE vec2 crowd_heading_cs(tv_uint pose)
 {
     const tv_uint h = CROWD_HEADING(pose);
     const float r = TV_FLOAT(h & 0x3fffu) * (CROWD_TWO_PI / 65536.0f); /* [0, pi/2) */
-    const float sq = crowd_sin_half_pi(r), cq = crowd_sin_half_pi(1.57079632679489662f - r);
+    const float sq = TV_LFIRST(crowd_sin_half_pi(TV_LSPLAT(r)));
+    const float cq = TV_LFIRST(crowd_sin_half_pi(TV_LSPLAT(1.57079632679489662f - r)));
     const tv_uint quadrant = h >> 14;
     return quadrant == 0u   ? TV_VEC2(cq, sq)
            : quadrant == 1u ? TV_VEC2(-sq, cq)
@@ -44,48 +48,50 @@ TV_INLINE vec3 crowd_to_model(vec2 cs, vec3 w) { return TV_VEC3(w.x * cs.x - w.z
 
 /* atan2(y, x) within 1e-5 radians (Abramowitz and Stegun 4.4.49 on the octant), the same
  * arithmetic on both paths and a fraction of a library atan2's cost, paid per character. */
-TV_INLINE float crowd_atan2(float y, float x)
+TV_INLINE TV_LF crowd_atan2(TV_LF y, TV_LF x)
 {
-    const float ax = TV_ABS(x), ay = TV_ABS(y);
-    const float big = max(ax, ay);
-    if (big == 0.0f) return 0.0f;
-    const float r = min(ax, ay) / big, r2 = r * r;
-    float a = r * (0.9998660f + r2 * (-0.3302995f + r2 * (0.1801410f + r2 * (-0.0851330f + r2 * 0.0208351f))));
-    if (ay > ax) a = 1.57079632679489662f - a;
-    if (x < 0.0f) a = 3.14159265358979324f - a;
-    return y < 0.0f ? -a : a;
+    const TV_LF ax = TV_ABS(x), ay = TV_ABS(y);
+    const TV_LF big = max(ax, ay);
+    /* 0 / 0 in a lane where both are 0 is masked out at the end. */
+    const TV_LF r = min(ax, ay) / big, r2 = r * r;
+    TV_LF a = r * (0.9998660f + r2 * (-0.3302995f + r2 * (0.1801410f + r2 * (-0.0851330f + r2 * 0.0208351f))));
+    a = TV_LSELECT(a, 1.57079632679489662f - a, ay > ax);
+    a = TV_LSELECT(a, 3.14159265358979324f - a, x < 0.0f);
+    a = TV_LSELECT(a, -a, y < 0.0f);
+    return TV_LSELECT(a, TV_LSPLAT(0.0f), big == 0.0f);
 }
 
 /* The atlas view nearest (largest dot product) to the direction towards the camera, given by
  * its azimuth a (from +z towards +x, in the character's frame), its horizontal length and its
- * height. For any stack the nearest slice is the nearest azimuth; along that slice the dot
- * product is R cos(e - peak) with peak = atan2(height, horizontal cos(da)), so the best stack
- * is the one whose centre is nearest the peak. Stack j is centred at elevation_min +
- * (j + 0.5) elevation_step. */
-TV_INLINE ivec2 crowd_view_of(int slices, int stacks, float elevation_min, float elevation_step, float a,
-                              float horizontal, float height)
+ * height, as stack * slices + slice. For any stack the nearest slice is the nearest azimuth;
+ * along that slice the dot product is R cos(e - peak) with peak = atan2(height, horizontal
+ * cos(da)), so the best stack is the one whose centre is nearest the peak. Stack j is centred
+ * at elevation_min + (j + 0.5) elevation_step. */
+TV_INLINE TV_LI crowd_view_of(int slices, int stacks, float elevation_min, float elevation_step, TV_LF a,
+                              TV_LF horizontal, TV_LF height)
 {
     const float slice_angle = CROWD_TWO_PI / TV_FLOAT(slices);
-    int slice = TV_FLOOR_INT(a * (TV_FLOAT(slices) / CROWD_TWO_PI) + 0.5f);
-    const float da = a - TV_FLOAT(slice) * slice_angle; /* |da| <= pi */
+    TV_LI slice = TV_LFLOOR_INT(a * (TV_FLOAT(slices) / CROWD_TWO_PI) + 0.5f);
+    const TV_LF da = a - TV_LFLOAT(slice) * slice_angle; /* |da| <= pi */
     /* a is in (-3 pi, pi]: wrapped into [0, slices) by whole turns (GLSL leaves % of
      * negatives undefined). */
-    if (slice < 0) slice += slices;
-    if (slice < 0) slice += slices;
-    if (slice >= slices) slice -= slices;
-    const float peak = crowd_atan2(height, horizontal * crowd_cos_pi(da));
-    const int stack = clamp(TV_FLOOR_INT((peak - elevation_min) / elevation_step), 0, stacks - 1);
-    return TV_IVEC2(slice, stack);
+    slice = TV_LSELECT(slice, slice + slices, slice < 0);
+    slice = TV_LSELECT(slice, slice + slices, slice < 0);
+    slice = TV_LSELECT(slice, slice - slices, slice >= slices);
+    const TV_LF peak = crowd_atan2(height, horizontal * crowd_cos_pi(da));
+    const TV_LI stack = clamp(TV_LFLOOR_INT((peak - elevation_min) / elevation_step), 0, stacks - 1);
+    return stack * slices + slice;
 }
 
-/* The view of a character whose pose is `pose` seen from `to_camera` (world, from its centre):
- * in the character's frame the camera's azimuth is the world's less the heading. */
-TV_INLINE ivec2 crowd_view_toward(int slices, int stacks, float elevation_min, float elevation_step, tv_uint pose,
-                                  vec3 to_camera)
+/* The view (stack * slices + slice) of a character whose pose is `pose` seen along (x, y, z),
+ * world, from its centre towards the camera: in the character's frame the camera's azimuth is
+ * the world's less the heading. */
+TV_INLINE TV_LI crowd_view_toward(int slices, int stacks, float elevation_min, float elevation_step, TV_LU pose,
+                                  TV_LF x, TV_LF y, TV_LF z)
 {
-    const float horizontal = sqrt(to_camera.x * to_camera.x + to_camera.z * to_camera.z);
-    return crowd_view_of(slices, stacks, elevation_min, elevation_step,
-                         crowd_atan2(to_camera.x, to_camera.z) - crowd_heading_angle(pose), horizontal, to_camera.y);
+    const TV_LF horizontal = sqrt(x * x + z * z);
+    return crowd_view_of(slices, stacks, elevation_min, elevation_step, crowd_atan2(x, z) - crowd_heading_angle(pose),
+                         horizontal, y);
 }
 
 /* The atlas frame of an animation phase (units of one cycle / 65536). */
@@ -98,6 +104,7 @@ TV_INLINE vec3 crowd_tint(tv_uint seed, tv_uint id)
     /* cos(2 pi t) of each channel's t = h + k / 3, from t less its nearest whole turn. */
     const vec3 t = h + TV_VEC3(0.0f, 0.333333f, 0.666667f);
     const vec3 r = CROWD_TWO_PI * (t - floor(t + 0.5f));
-    return 0.55f + 0.45f * TV_VEC3(crowd_cos_pi(r.x), crowd_cos_pi(r.y), crowd_cos_pi(r.z));
+    return 0.55f + 0.45f * TV_VEC3(TV_LFIRST(crowd_cos_pi(TV_LSPLAT(r.x))), TV_LFIRST(crowd_cos_pi(TV_LSPLAT(r.y))),
+                                   TV_LFIRST(crowd_cos_pi(TV_LSPLAT(r.z))));
 }
 #endif

@@ -22,8 +22,9 @@ void main()
     vec3 to_camera = camera_position - vec3(xz.x, crowd_center_y, xz.y);
     vec2 level = to_camera.xz;
     float horizontal = length(level);
-    ivec2 view = crowd_view_toward(crowd_slices, crowd_stacks, crowd_elevation_min, crowd_elevation_step, pose,
-                                   to_camera);
+    int slice_stack = crowd_view_toward(crowd_slices, crowd_stacks, crowd_elevation_min, crowd_elevation_step, pose,
+                                        to_camera.x, to_camera.y, to_camera.z);
+    ivec2 view = ivec2(slice_stack % crowd_slices, slice_stack / crowd_slices);
     heading_cs = crowd_heading_cs(pose);
     vec3 qx;
     if (horizontal > 1e-6f) {

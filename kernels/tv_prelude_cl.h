@@ -22,4 +22,15 @@ typedef int3 ivec3;
 #define TV_STRUCT_END(name) } name;
 /* A large finite number: GLSL has no portable infinity. */
 #define TV_FAR 3.0e38f
+/* Lanes: code written over these (the crowd's view selection) runs on eight characters at
+ * once here, where a CPU compiler vectorizes none of a work-item's scalar code, and on one
+ * in GLSL. Comparisons give lane masks; TV_LSELECT(a, b, c) is c ? b : a per lane. */
+#define TV_LF float8
+#define TV_LI int8
+#define TV_LU uint8
+#define TV_LSPLAT(x) ((float8)(x))
+#define TV_LFIRST(v) ((v).s0)
+#define TV_LSELECT(a, b, c) select((a), (b), (c))
+#define TV_LFLOAT(x) convert_float8(x)
+#define TV_LFLOOR_INT(x) convert_int8(floor(x))
 #endif

@@ -17,4 +17,13 @@
 #define TV_STRUCT_END(name) };
 /* A large finite number: GLSL has no portable infinity. */
 #define TV_FAR 3.0e38
+/* Lanes (see tv_prelude_cl.h): one here. */
+#define TV_LF float
+#define TV_LI int
+#define TV_LU uint
+#define TV_LSPLAT(x) (x)
+#define TV_LFIRST(v) (v)
+#define TV_LSELECT(a, b, c) ((c) ? (b) : (a))
+#define TV_LFLOAT(x) float(x)
+#define TV_LFLOOR_INT(x) int(floor(x))
 #endif
