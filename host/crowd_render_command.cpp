@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cstdio>
+#include <string>
 
 #include "host/crowd_renderer.hpp"
 #include "host/errors.hpp"
@@ -75,8 +76,11 @@ int run_crowd_render(ClContext& cl, const Scene& scene, const RenderCommand& com
   std::printf("  3 detail      %8.3f\n", pick(&CrowdPassTimes::detail_ms));
   std::printf("  4 expansion   %8.3f\n", pick(&CrowdPassTimes::expand_ms));
   std::printf("  5 billboards  %8.3f\n", pick(&CrowdPassTimes::billboards_ms));
-  std::printf("  6 geometry    %8.3f%s\n", pick(&CrowdPassTimes::geometry_ms),
-              two_tiers ? "" : "  (skipped)");
+  std::string geometry_note = two_tiers ? "" : "  (skipped)";
+  if (renderer.geometry_batches() > 1)
+    geometry_note = "  (" + std::to_string(renderer.geometry_batches()) +
+                    " batches: the near vertices exceed the screen buffer)";
+  std::printf("  6 geometry    %8.3f%s\n", pick(&CrowdPassTimes::geometry_ms), geometry_note.c_str());
   std::printf("    resolve     %8.3f\n", pick(&CrowdPassTimes::resolve_ms));
   std::printf("    read        %8.3f\n", pick(&CrowdPassTimes::read_ms));
   std::printf("    frame       %8.3f  (%.1f fps)\n", pick(&CrowdPassTimes::total_ms),

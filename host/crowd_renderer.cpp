@@ -120,7 +120,8 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
       scene_(scene),
       crowd_(*scene.crowd),
       assets_(std::move(assets)),
-      count_(std::size_t(crowd_.count)) {
+      count_(std::size_t(crowd_.count)),
+      screen_bytes_(options.screen_bytes) {
   const DeviceInfo& info = cl.info();
   // Refuse a crowd the device cannot hold before allocating any of it.
   const double needed = kBytesPerCharacter * double(count_);
@@ -554,6 +555,8 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
       queue.finish();
       geometry_ms += ms_since(start);
     }
+    geometry_batches_ =
+        all_at_once ? (counts.geometry ? 1 : 0) : (counts.geometry + geometry_batch - 1) / geometry_batch;
     if (times) times->billboards_ms = billboards_ms, times->geometry_ms = geometry_ms;
     start = Clock::now();
     read_frame(queue, DeviceFrame{&color, &depth, &normal, nullptr, &instance}, fb);

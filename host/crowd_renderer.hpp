@@ -71,6 +71,9 @@ class CrowdRenderer {
   const std::vector<std::string>& skipped() const { return skipped_; }
   const std::string& variant() const { return variant_; }
   bool uses_64bit_atomics() const { return atomics64_; }
+  // How many batches the last frame's near geometry took: 1 when every near character's
+  // projected vertices fit Options::screen_bytes at once (0 with none).
+  std::uint32_t geometry_batches() const { return geometry_batches_; }
   const CrowdSpec& crowd() const { return crowd_; }
   const CrowdAssets& assets() const { return assets_; }
   int current_frame() const { return frame_; }
@@ -96,7 +99,8 @@ class CrowdRenderer {
   cl::Buffer tier_, list_, block_counts_, totals_, lod_map_, stack_v_, atlas_, opaque_, cell_boxes_,
       positions_, normals_, colors_, triangles_buffer_;
   CrowdCounts last_counts_;
-  std::size_t screen_bytes_ = 0;
+  std::size_t screen_bytes_;
+  std::uint32_t geometry_batches_ = 0;  // of the last frame
   std::size_t frame_pixels_ = 0;
   cl::Buffer visibility_, color_, depth_, normal_, instance_;
   bool visibility_cleared_ = false;  // every pixel of visibility_ holds no hit

@@ -426,6 +426,8 @@ void expect_same_image_every_way(const Scene& scene, std::uint32_t min_geometry,
   CrowdRenderer c = make_renderer(scene, batched);
   const Framebuffer fa = a.render(5), fa2 = render_after_a_detour(a, scene),
                     fb = render_after_a_detour(b, scene), fc = render_after_a_detour(c, scene);
+  EXPECT_EQ(a.geometry_batches(), 1u) << "every near vertex fits the default screen buffer";
+  EXPECT_GE(c.geometry_batches(), 2u) << "five near walkers per batch";
   const CrowdCounts counts = a.select();
   EXPECT_GE(counts.geometry, min_geometry);
   EXPECT_GE(counts.impostors, min_impostors);
