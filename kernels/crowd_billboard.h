@@ -25,128 +25,98 @@ inline int crowd_frame_of(__constant CrowdFrame* f, tv_uint pose)
 #endif
 }
 
-typedef struct {
-    float3 base;   /* on the ground, below the character's centre */
-    float3 qx;     /* unit, horizontal */
-    float3 normal; /* unit, horizontal, towards the camera */
-    float v0, v1;  /* heights of the quad's bottom and top (the stack's rows) */
-    int cell_x, cell_y; /* the cell's first texel in the atlas */
-    int cell;           /* the cell's index, (frame * stacks + stack) * slices + slice */
-} CrowdBillboard;
-
-/* The camera-facing normals (nx, 0, nz) of eight characters' quads at (x, z), in lanes, into
- * nx[0 .. 7] and nz[0 .. 7]: unit, horizontal, towards the camera, and the quad's axis is
- * qx = up x n = (nz, 0, -nx). A character straight below the camera faces along its
- * heading. */
-inline void crowd_billboard_normals(__constant CrowdFrame* f, float8 x, float8 z, uint8 pose, float* nx, float* nz)
+/* The camera-facing normals (nx, 0, nz) of eight characters' quads at (x, z), in lanes: unit,
+ * horizontal, towards the camera, and the quad's axis is qx = up x n = (nz, 0, -nx). A
+ * character straight below the camera faces along its heading. */
+inline void crowd_billboard_normals(__constant CrowdFrame* f, float8 x, float8 z, uint8 pose, float8* nx, float8* nz)
 {
     const float8 fx = f->position[0] - x, fz = f->position[2] - z;
     const float8 horizontal = sqrt(fx * fx + fz * fz);
     const float8 inv = 1.0f / horizontal;
-    vstore8(fx * inv, 0, nx);
-    vstore8(fz * inv, 0, nz);
+    *nx = fx * inv;
+    *nz = fz * inv;
     const int8 level = horizontal > 1e-6f;
     if (all(level)) return;
     int levels[8];
     uint poses[8];
+    float xs[8], zs[8];
     vstore8(level, 0, levels);
     vstore8(pose, 0, poses);
+    vstore8(*nx, 0, xs);
+    vstore8(*nz, 0, zs);
     for (int i = 0; i < 8; ++i)
         if (!levels[i]) { /* the heading turns model +z, the quad's normal, to (sin, 0, cos) */
             const float2 cs = crowd_heading_cs(poses[i]);
-            nx[i] = cs.y;
-            nz[i] = cs.x;
+            xs[i] = cs.y;
+            zs[i] = cs.x;
         }
+    *nx = vload8(0, xs);
+    *nz = vload8(0, zs);
 }
 
-/* The quad's placement, which needs no view: its base and axes from its lane of
- * crowd_billboard_normals. */
-inline CrowdBillboard crowd_billboard_at(float x, float z, float nx, float nz)
+/* The first texel of the atlas cell of view `slice` in the cell row `row` (frame * stacks +
+ * stack). */
+inline int crowd_cell_origin(__constant CrowdFrame* f, int slice, int row)
 {
-    CrowdBillboard b;
-    b.base = (float3)(x, 0.0f, z);
-    b.normal = (float3)(nx, 0.0f, nz);
-    b.qx = (float3)(nz, 0.0f, -nx);
-    return b;
+    return row * f->cell * f->atlas_width + slice * f->cell;
 }
 
-/* One character's placement, as its lane of the eight-character passes finds it. */
-inline CrowdBillboard crowd_billboard_place(__constant CrowdFrame* f, CrowdCharacter ch)
-{
-    float nx[8], nz[8];
-    crowd_billboard_normals(f, (float8)(ch.x), (float8)(ch.z), (uint8)(ch.pose), nx, nz);
-    return crowd_billboard_at(ch.x, ch.z, nx[0], nz[0]);
-}
-
-/* The billboard shows the atlas cell of view (slice, stack) in the cell row `row` (frame *
- * stacks + stack): its first texel, and the stack's rows as the quad's bottom and top. */
-inline void crowd_billboard_cell(__constant CrowdFrame* f, __global const float2* stack_v, int slice, int stack,
-                                 int row, CrowdBillboard* b)
-{
-    const float2 v = stack_v[stack];
-    b->v0 = v.x;
-    b->v1 = v.y;
-    b->cell_x = slice * f->cell;
-    b->cell_y = row * f->cell;
-    b->cell = row * f->slices + slice;
-}
-
-/* The billboard's plane crossing as linear forms in pixel coordinates: with the pixel ray
- * d(x, y) = ray0 + x ray_dx + y ray_dy, the ray parameter is t = k / dot(d, normal), and the
- * crossing's offset along qx and its height are linear in t d: a division per pixel. */
+/* Billboards' plane crossings as linear forms in pixel coordinates, in lanes (eight
+ * billboards, or one in every lane): with the pixel ray d(x, y) = ray0 + x ray_dx + y ray_dy,
+ * the ray parameter is t = k / dot(d, n), and the crossing's offset along qx and its height
+ * are linear in t d: a division per pixel. */
 typedef struct {
-    float3 den;    /* dot(d, normal) = den.x + x den.y + y den.z */
-    float3 along;  /* dot(d, qx) */
-    float3 rise;   /* d.y */
-    float k;       /* dot(base - o, normal) */
-    float u0, h0;  /* the camera's own offset along qx and height, from the base */
-    float v_scale; /* 1 / (v1 - v0): multiplications per pixel, not divisions */
-} CrowdBillboardSpan;
+    float8 den0, den_x, den_y;       /* dot(d, n) = den0 + x den_x + y den_y */
+    float8 along0, along_x, along_y; /* dot(d, qx) */
+    float8 k;                        /* dot(base - o, n) */
+    float8 u0;                       /* the camera's offset along qx from the base */
+    float8 v1, v_scale;              /* the quad's top height and 1 / its height */
+    int8 origin;                     /* the cell's first texel */
+} CrowdSpans;
 
-/* dot(d(x, y), n) as a linear form, for a horizontal n (n.y = 0: the billboard's normal and
- * axis), so the ray's y terms drop out. */
-inline float3 crowd_linear_form(__constant CrowdFrame* f, float3 n)
+/* Quads standing at (x, 0, z) with normals (nx, 0, nz) (crowd_billboard_normals) from
+ * height v0 to v1 (their stack's rows), showing the cells at `origin`. The ray's y terms drop
+ * out of dot(d, n) and dot(d, qx), as n and qx are horizontal. Contraction is off here and in
+ * crowd_billboard_texels: the same pixel of the same billboard then gives the same texel in
+ * every pass and lane. */
+inline CrowdSpans crowd_billboard_spans(__constant CrowdFrame* f, float8 x, float8 z, float8 nx, float8 nz, float8 v0,
+                                        float8 v1, int8 origin)
 {
-    return (float3)(f->ray0[0] * n.x + f->ray0[2] * n.z, f->ray_dx[0] * n.x + f->ray_dx[2] * n.z,
-                    f->ray_dy[0] * n.x + f->ray_dy[2] * n.z);
-}
-
-inline CrowdBillboardSpan crowd_billboard_span(__constant CrowdFrame* f, const CrowdBillboard* b, float3 o)
-{
-    CrowdBillboardSpan s;
-    s.den = crowd_linear_form(f, b->normal);
-    s.along = crowd_linear_form(f, b->qx);
-    s.rise = (float3)(f->ray0[1], f->ray_dx[1], f->ray_dy[1]); /* d.y */
-    s.k = dot(b->base - o, b->normal);
-    s.u0 = dot(o - b->base, b->qx);
-    s.h0 = o.y - b->base.y;
-    s.v_scale = 1.0f / (b->v1 - b->v0);
+#pragma OPENCL FP_CONTRACT OFF
+    CrowdSpans s;
+    s.den0 = f->ray0[0] * nx + f->ray0[2] * nz;
+    s.den_x = f->ray_dx[0] * nx + f->ray_dx[2] * nz;
+    s.den_y = f->ray_dy[0] * nx + f->ray_dy[2] * nz;
+    s.along0 = f->ray0[0] * nz - f->ray0[2] * nx; /* qx = (nz, 0, -nx) */
+    s.along_x = f->ray_dx[0] * nz - f->ray_dx[2] * nx;
+    s.along_y = f->ray_dy[0] * nz - f->ray_dy[2] * nx;
+    s.k = (x - f->position[0]) * nx + (z - f->position[2]) * nz;
+    s.u0 = (f->position[0] - x) * nz - (f->position[2] - z) * nx;
+    s.v1 = v1;
+    s.v_scale = 1.0f / (v1 - v0);
+    s.origin = origin;
     return s;
 }
 
-/* Rows y .. y + 7 of the billboard's pixel column x at once (eight lanes: one vector
- * division and conversion for eight pixels, where a CPU compiler vectorizes none of a walk's
- * scalar code): the atlas texel each pixel sees, or -1 outside the quad, and in *t the ray
- * parameter (the depth along the camera axis). The depth pass, the shade walk and the resolve
- * pass all read texels from here, so a pixel's texel is the same in each; contraction is off
- * so that no compiler fuses the same expression differently in different callers. */
-inline int8 crowd_billboard_texels(__constant CrowdFrame* f, const CrowdBillboard* b, const CrowdBillboardSpan* s,
-                                   int x, int y, float8* t)
+/* The atlas texel each lane's pixel (x, y) sees of its lane's billboard, or -1 outside the
+ * quad, and in *t the ray parameter (the depth along the camera axis). A walk puts one
+ * billboard in every lane and eight rows of a column in the lanes; the resolve pass eight
+ * pixels of a row, each with the billboard that won it. One vector division and conversion
+ * for eight pixels, where a CPU compiler vectorizes none of a work-item's scalar code. */
+inline int8 crowd_billboard_texels(__constant CrowdFrame* f, const CrowdSpans* s, float8 x, float8 y, float8* t)
 {
 #pragma OPENCL FP_CONTRACT OFF
-    const float fx = (float)x;
-    const float8 fy = (float8)((float)y) + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
-    const float8 den = (float8)(s->den.x + fx * s->den.y) + fy * s->den.z;
-    *t = (float8)(s->k) / den;
-    const float8 along = (float8)(s->along.x + fx * s->along.y) + fy * s->along.z;
-    const float8 rise = (float8)(s->rise.x + fx * s->rise.y) + fy * s->rise.z;
-    const float8 u = ((float8)(s->u0) + *t * along + f->half_width) * f->u_scale;
-    const float8 v = ((float8)(b->v1) - ((float8)(s->h0) + *t * rise)) * s->v_scale;
+    const float8 den = (s->den0 + x * s->den_x) + y * s->den_y;
+    *t = s->k / den;
+    const float8 along = (s->along0 + x * s->along_x) + y * s->along_y;
+    const float8 rise = (f->ray0[1] + x * f->ray_dx[1]) + y * f->ray_dy[1]; /* d.y */
+    const float8 u = (s->u0 + *t * along + f->half_width) * f->u_scale;
+    const float8 v = (s->v1 - (f->position[1] + *t * rise)) * s->v_scale;
     const int8 inside = fabs(den) >= 1e-12f & u >= 0.0f & u < 1.0f & v >= 0.0f & v < 1.0f;
     /* Lanes outside are masked below: their conversions may be of anything. */
     const int8 tx = min(convert_int8(u * (float)f->cell), f->cell - 1);
     const int8 ty = min(convert_int8(v * (float)f->cell), f->cell - 1);
-    return select((int8)(-1), (b->cell_y + ty) * f->atlas_width + b->cell_x + tx, inside);
+    return select((int8)(-1), s->origin + ty * f->atlas_width + tx, inside);
 }
 
 /* The camera ray through pixel (x, y)'s centre (y grows downwards), scaled to one unit along

@@ -95,15 +95,15 @@ typedef struct {
     float3 base, along, rise;
 } CrowdQuadForms;
 
-inline CrowdQuadForms quad_forms(__constant CrowdFrame* f, const CrowdBillboard* b)
+inline CrowdQuadForms quad_forms(__constant CrowdFrame* f, float x, float z, float nx, float nz)
 {
     const float3 right = (float3)(f->right[0], f->right[1], f->right[2]);
     const float3 up = (float3)(f->up[0], f->up[1], f->up[2]);
     const float3 forward = crowd_forward(f);
-    const float3 rel = b->base - crowd_camera(f);
+    const float3 rel = (float3)(x, 0.0f, z) - crowd_camera(f), qx = (float3)(nz, 0.0f, -nx);
     CrowdQuadForms q;
     q.base = (float3)(dot(rel, right), dot(rel, up), dot(rel, forward));
-    q.along = (float3)(dot(b->qx, right), dot(b->qx, up), dot(b->qx, forward));
+    q.along = (float3)(dot(qx, right), dot(qx, up), dot(qx, forward));
     q.rise = (float3)(right.y, up.y, forward.y);
     return q;
 }
@@ -181,9 +181,9 @@ inline CrowdRects billboard_rects(__constant CrowdFrame* f, float8 x, float8 z, 
                h_hi, &lo_y, &hi_y);
     form_range(rx * f->forward[0] + ry * f->forward[1] + rz * f->forward[2], nz * f->forward[0] - nx * f->forward[2],
                f->forward[1], a_lo, a_hi, h_lo, h_hi, &lo_z, &hi_z);
-    const int8 empty = a_lo > a_hi | hi_z < f->near_plane; /* an empty cell, or wholly behind the near plane */
+    const int8 empty = (a_lo > a_hi) | (hi_z < f->near_plane); /* an empty cell, or wholly behind the near plane */
     CrowdRects r;
-    r.cut = ~empty & lo_z <= f->near_plane;
+    r.cut = ~empty & (lo_z <= f->near_plane);
     const float8 nearer = 1.0f / lo_z, farther = 1.0f / hi_z; /* of any sign where cut: masked */
     const float8 x0 = lo_x * select(farther, nearer, lo_x < 0.0f), x1 = hi_x * select(farther, nearer, hi_x > 0.0f);
     const float8 y0 = lo_y * select(farther, nearer, lo_y < 0.0f), y1 = hi_y * select(farther, nearer, hi_y > 0.0f);
@@ -307,10 +307,13 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
         const float4 b = cell_boxes[view[i].z * f->slices + view[i].x];
         box[0][i] = b.x, box[1][i] = b.y, box[2][i] = b.z, box[3][i] = b.w;
     }
+    float8 nx, nz;
+    crowd_billboard_normals(f, x, z, vload8(0, poses), &nx, &nz);
+    const CrowdRects r =
+        billboard_rects(f, x, z, nx, nz, vload8(0, box[0]), vload8(0, box[1]), vload8(0, box[2]), vload8(0, box[3]));
     float nxs[8], nzs[8];
-    crowd_billboard_normals(f, x, z, vload8(0, poses), nxs, nzs);
-    const CrowdRects r = billboard_rects(f, x, z, vload8(0, nxs), vload8(0, nzs), vload8(0, box[0]), vload8(0, box[1]),
-                                         vload8(0, box[2]), vload8(0, box[3]));
+    vstore8(nx, 0, nxs);
+    vstore8(nz, 0, nzs);
     int rects[5][8];
     vstore8(r.x0, 0, rects[0]);
     vstore8(r.x1, 0, rects[1]);
@@ -321,22 +324,25 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     for (int i = 0; i < n; ++i) {
         if (!todo[i]) continue;
         const int id = ids[i];
-        CrowdBillboard b = crowd_billboard_at(xs[i], zs[i], nxs[i], nzs[i]);
-        crowd_billboard_cell(f, stack_v, view[i].x, view[i].y, view[i].z, &b);
         int4 rect = (int4)(rects[0][i], rects[1][i], rects[2][i], rects[3][i]);
         if (rects[4][i]) { /* the near plane cuts it */
-            const CrowdQuadForms q = quad_forms(f, &b);
+            const CrowdQuadForms q = quad_forms(f, xs[i], zs[i], nxs[i], nzs[i]);
             rect = cut_quad_rect(f, &q, (float2)(box[0][i], box[1][i]), (float2)(box[2][i], box[3][i]));
         }
         if (rect.x > rect.y || rect.z > rect.w) continue; /* covers no pixel centre */
         const float3 tint = shade ? billboard_tint(f, (uint)id) : (float3)(1.0f);
         const float2 cs = shade ? crowd_heading_cs(poses[i]) : (float2)(1.0f, 0.0f); /* for normals */
-        const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
+        const float2 rows = stack_v[view[i].y];
+        /* This billboard in every lane. */
+        const CrowdSpans span = crowd_billboard_spans(f, (float8)(xs[i]), (float8)(zs[i]), (float8)(nxs[i]),
+                                                      (float8)(nzs[i]), (float8)(rows.x), (float8)(rows.y),
+                                                      (int8)(crowd_cell_origin(f, view[i].x, view[i].z)));
+        const float8 lane_rows = (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
         /* Column by column, eight rows at a time (billboards are taller than wide). */
         for (int px = rect.x; px <= rect.y; ++px)
             for (int y0 = rect.z; y0 <= rect.w; y0 += 8) {
                 float8 z8;
-                const int8 texel8 = crowd_billboard_texels(f, &b, &span, px, y0, &z8);
+                const int8 texel8 = crowd_billboard_texels(f, &span, (float8)((float)px), (float)y0 + lane_rows, &z8);
                 int texels[8];
                 float depths[8];
                 vstore8(select((int8)(-1), texel8, z8 >= f->near_plane & z8 <= f->far_plane), 0, texels);
@@ -527,6 +533,27 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
                         CROWD_OUTPUT_ARGS);
 }
 
+/* A pixel won by near triangle `item` (geometry list index * triangles + triangle) at depth
+ * z, shaded from the projected vertices in `screen`. */
+inline void shade_geometry_pixel(__constant CrowdFrame* f, int item, float z, int x, int y, CROWD_MESH_DECL,
+                                 __global const int4* triangles, __global const float4* screen, CROWD_OUTPUTS)
+{
+    const int g = item / f->triangles;
+    const int4 t = triangles[item % f->triangles];
+    const int vbase = g * f->vertices;
+    const float4 s0 = screen[vbase + t.x], s1 = screen[vbase + t.y], s2 = screen[vbase + t.z];
+    float2 q;
+    if (s0.w == 0.0f && s1.w == 0.0f && s2.w == 0.0f) {
+        const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
+        const CrowdTriangleSetup e = crowd_triangle_setup(s0.xyz, s1.xyz, s2.xyz, 1.0f / area);
+        const float px = x + 0.5f, py = y + 0.5f;
+        q = (float2)((e.a0 * px + e.b0 * py + e.c0) * e.iz.x * z, (e.a1 * px + e.b1 * py + e.c1) * e.iz.y * z);
+    } else { /* cut by the near plane */
+        q = ray_triangle_weights(f, vertex_view(f, s0), vertex_view(f, s1), vertex_view(f, s2), x, y);
+    }
+    shade_geometry_fragment(f, g, t, q, z, x, y, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+}
+
 /* Every pixel: the billboard that won it, unless a walked one (shaded from its character and
  * the view the billboard pass chose for it, the quad worked out again for this pixel), or
  * ground or background (a walked billboard's pixels too, until its shade walk). With
@@ -556,40 +583,27 @@ __kernel void crowd_resolve(__constant CrowdFrame* f, __global uint* visibility,
      * for those walks to shade and clear. */
     if (!walked && !(id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT) && !shade_geometry))
         visibility_clear(visibility, pixel);
-    if (billboard) {
-        if (!walked && !(zg < z)) {
-            CrowdBillboard b = crowd_billboard_place(f, ch);
-            const int3 view = vload3(id, views);
-            crowd_billboard_cell(f, stack_v, view.x, view.y, view.z, &b);
-            const CrowdBillboardSpan span = crowd_billboard_span(f, &b, o);
-            float8 t;
-            const int texel = crowd_billboard_texels(f, &b, &span, x, y, &t).s0; /* as the fragment found it */
-            if (texel >= 0) {
-                write_billboard_pixel(f, pixel, d, z, atlas[texel], billboard_tint(f, id), crowd_heading_cs(ch.pose),
-                                      (int)id, CROWD_OUTPUT_ARGS);
-                return;
-            }
-        }
-    }
-    if (shade_geometry && id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT)) {
-        if (!(zg < z)) {
-            const int item = (int)(id & ~CROWD_GEOMETRY_BIT);
-            const int g = item / f->triangles;
-            const int4 t = triangles[item % f->triangles];
-            const int vbase = g * f->vertices;
-            const float4 s0 = screen[vbase + t.x], s1 = screen[vbase + t.y], s2 = screen[vbase + t.z];
-            float2 q;
-            if (s0.w == 0.0f && s1.w == 0.0f && s2.w == 0.0f) {
-                const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
-                const CrowdTriangleSetup e = crowd_triangle_setup(s0.xyz, s1.xyz, s2.xyz, 1.0f / area);
-                const float px = x + 0.5f, py = y + 0.5f;
-                q = (float2)((e.a0 * px + e.b0 * py + e.c0) * e.iz.x * z, (e.a1 * px + e.b1 * py + e.c1) * e.iz.y * z);
-            } else { /* cut by the near plane */
-                q = ray_triangle_weights(f, vertex_view(f, s0), vertex_view(f, s1), vertex_view(f, s2), x, y);
-            }
-            shade_geometry_fragment(f, g, t, q, z, x, y, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+    if (billboard && !walked && !(zg < z)) {
+        /* One billboard in every lane, as its lane of the billboard pass saw it. */
+        const float8 bx = (float8)(ch.x), bz = (float8)(ch.z);
+        float8 nx, nz;
+        crowd_billboard_normals(f, bx, bz, (uint8)(ch.pose), &nx, &nz);
+        const int3 view = vload3(id, views); /* the billboard pass's */
+        const float2 rows = stack_v[view.y];
+        const CrowdSpans s = crowd_billboard_spans(f, bx, bz, nx, nz, (float8)(rows.x), (float8)(rows.y),
+                                                   (int8)(crowd_cell_origin(f, view.x, view.z)));
+        float8 t;
+        const int texel = crowd_billboard_texels(f, &s, (float8)((float)x), (float8)((float)y), &t).s0;
+        if (texel >= 0) { /* as the fragment found it */
+            write_billboard_pixel(f, pixel, d, z, atlas[texel], billboard_tint(f, id), crowd_heading_cs(ch.pose),
+                                  (int)id, CROWD_OUTPUT_ARGS);
             return;
         }
+    }
+    if (shade_geometry && id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT) && !(zg < z)) {
+        shade_geometry_pixel(f, (int)(id & ~CROWD_GEOMETRY_BIT), z, x, y, CROWD_MESH_ARGS, triangles, screen,
+                             CROWD_OUTPUT_ARGS);
+        return;
     }
     write_pixel(f, pixel, d, zg < INFINITY, zg, (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]),
                 (float3)(0.0f, 1.0f, 0.0f), -1, CROWD_OUTPUT_ARGS);
