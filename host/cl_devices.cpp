@@ -60,6 +60,7 @@ DeviceInfo describe_device(int platform_index, const cl::Platform& platform, int
                        has_extension(extensions, "cl_khr_int64_extended_atomics");
   info.fp16 = has_extension(extensions, "cl_khr_fp16");
   info.fp64 = has_extension(extensions, "cl_khr_fp64");
+  info.host_unified_memory = device.getInfo<CL_DEVICE_HOST_UNIFIED_MEMORY>() == CL_TRUE;
   return info;
 }
 

@@ -22,9 +22,10 @@ struct DeviceInfo {
   std::uint64_t local_memory = 0;
   std::size_t max_work_group_size = 0;
   std::string opencl_c_version;
-  bool int64_atomics = false;  // cl_khr_int64_base_atomics and _extended_atomics
-  bool fp16 = false;           // cl_khr_fp16
-  bool fp64 = false;           // cl_khr_fp64
+  bool int64_atomics = false;        // cl_khr_int64_base_atomics and _extended_atomics
+  bool fp16 = false;                 // cl_khr_fp16
+  bool fp64 = false;                 // cl_khr_fp64
+  bool host_unified_memory = false;  // the device works in host memory (a CPU device)
 };
 
 struct DeviceEntry {

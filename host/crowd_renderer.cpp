@@ -463,15 +463,27 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
     cl::CommandQueue& queue = cl_.queue();
     if (pixels != frame_pixels_) {  // per-frame buffers, kept while the size stays
       visibility_ = device_buffer(context, pixels * 8);
-      color_ = device_buffer(context, pixels * 16);
+      const bool in_fb = cl_.info().host_unified_memory;  // colour and ids go to fb's storage, below
+      color_ = device_buffer(context, in_fb ? 16 : pixels * 16);
       depth_ = device_buffer(context, outputs.depth ? pixels * 8 : 16);
       normal_ = device_buffer(context, outputs.normal ? pixels * 16 : 16);
-      instance_ = device_buffer(context, outputs.instance_id ? pixels * 4 : 16);
+      instance_ = device_buffer(context, outputs.instance_id && !in_fb ? pixels * 4 : 16);
       frame_pixels_ = pixels;
       visibility_cleared_ = false;
     }
-    cl::Buffer &visibility = visibility_, &color = color_, &depth = depth_, &normal = normal_,
-               &instance = instance_;
+    cl::Buffer &visibility = visibility_, &depth = depth_, &normal = normal_;
+    cl::Buffer color = color_, instance = instance_;
+    if (cl_.info().host_unified_memory) {
+      // The passes write colour and ids straight into fb's storage: read-back is then a map
+      // with nothing to copy (a frame of float colour is 20 MB at 1280x1024).
+      fb.color.resize(pixels);
+      color = cl::Buffer(context, CL_MEM_WRITE_ONLY | CL_MEM_USE_HOST_PTR, pixels * 16, fb.color.data());
+      if (outputs.instance_id) {
+        fb.instance_id.resize(pixels);
+        instance =
+            cl::Buffer(context, CL_MEM_WRITE_ONLY | CL_MEM_USE_HOST_PTR, pixels * 4, fb.instance_id.data());
+      }
+    }
     // The billboard depth pass leaves each impostor's view (slice, stack, cell row: 12 bytes)
     // for the resolve pass and the shade walk in the state buffer this frame's update did not
     // write: nothing reads it until the next update overwrites it.

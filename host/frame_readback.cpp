@@ -22,8 +22,11 @@ void with_mapped(cl::CommandQueue& queue, const cl::Buffer& buffer, std::size_t 
 // Copies n elements into v, reusing its storage when it already holds n (a frame rendered
 // into the same Framebuffer again touches no fresh pages), in one slice per core: one thread
 // copies a frame of float colour at about half the memory bandwidth two reach.
+// A buffer that wraps v's own storage (CL_MEM_USE_HOST_PTR on a device in host memory) maps
+// onto it: nothing to copy.
 template <class T>
 void copy_pixels(std::vector<T>& v, const T* source, std::size_t n) {
+  if (v.size() == n && v.data() == source) return;
   v.resize(n);
   constexpr std::size_t kSliceBytes = std::size_t(1) << 20;  // below this a thread costs more than it saves
   const std::size_t threads = std::clamp<std::size_t>(n * sizeof(T) / kSliceBytes, 1,
