@@ -523,8 +523,10 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
                texels_, triangles_buffer_, screen_vertices_, tv_int(first), tv_int(batch), visibility,
                tv_int(shade), color, depth, normal, instance);
       if (batch && triangles_)
-        queue.enqueueNDRangeKernel(kernel, cl::NullRange, cl::NDRange(round_up(triangles_, group), batch),
-                                   cl::NDRange(group, 1));
+        queue.enqueueNDRangeKernel(
+            kernel, cl::NullRange,
+            cl::NDRange(round_up((triangles_ + 7) / 8, group), batch),  // eight triangles an item
+            cl::NDRange(group, 1));
     };
     auto walk_batches = [&](cl::Kernel& kernel, bool shade) {
       for (std::uint32_t first = 0; first < counts.geometry; first += geometry_batch) {

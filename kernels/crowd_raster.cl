@@ -500,7 +500,7 @@ inline void raster_triangle(__constant CrowdFrame* f, float3 s0, float3 s1, floa
         }
 }
 
-/* One work-item per (triangle, near character) of the batch, on two axes. A triangle's w
+/* Eight triangles of one near character of the batch per work-item, on two axes. A triangle's w
  * names its texture in texture_table (offset, width, height), or is -1. A triangle the near
  * plane cuts is clipped to it (one or two pieces, as a raster path clips); one wholly at or
  * behind it is not drawn. In shade mode it shades the pixels it won (when the resolve pass
@@ -509,28 +509,52 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
                              __global const float4* screen, const int first, const int batch,
                              __global uint* visibility, const int shade, CROWD_OUTPUTS)
 {
-    const int tri = get_global_id(0), local_g = get_global_id(1); /* two axes: no division */
-    if (tri >= f->triangles || local_g >= batch) return;
-    const int4 t = triangles[tri];
-    const int vbase = local_g * f->vertices;
-    const float4 s0 = screen[vbase + t.x], s1 = screen[vbase + t.y], s2 = screen[vbase + t.z];
-    const int g = first + local_g;
-    const uint id = CROWD_GEOMETRY_BIT | (uint)(g * f->triangles + tri);
-    if (s0.w == 0.0f && s1.w == 0.0f && s2.w == 0.0f) {
-        raster_triangle(f, s0.xyz, s1.xyz, s2.xyz, id, g, t, 0, (float3)(0.0f), (float3)(0.0f), (float3)(0.0f),
-                        visibility, shade, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
-        return;
+    /* Most triangles are back faces or cover no pixel centre, found out here in lanes; the
+     * rest are rasterized one at a time. Two axes: no division. */
+    const int tri0 = 8 * get_global_id(0), local_g = get_global_id(1);
+    if (tri0 >= f->triangles || local_g >= batch) return;
+    const int n = min(8, f->triangles - tri0), vbase = local_g * f->vertices;
+    int4 t[8];
+    float c[9][8]; /* x, y, w of each lane's three screen vertices */
+    for (int i = 0; i < 8; ++i) { /* lanes past the end repeat the last triangle */
+        t[i] = triangles[tri0 + min(i, n - 1)];
+        const float4 s0 = screen[vbase + t[i].x], s1 = screen[vbase + t[i].y], s2 = screen[vbase + t[i].z];
+        c[0][i] = s0.x, c[1][i] = s0.y, c[2][i] = s0.w;
+        c[3][i] = s1.x, c[4][i] = s1.y, c[5][i] = s1.w;
+        c[6][i] = s2.x, c[7][i] = s2.y, c[8][i] = s2.w;
     }
-    if (s0.w != 0.0f && s1.w != 0.0f && s2.w != 0.0f) return; /* wholly nearer than the near plane */
-    /* Three or four corners in front of the near plane: a fan of one or two pieces. */
-    const float3 v[3] = {vertex_view(f, s0), vertex_view(f, s1), vertex_view(f, s2)};
-    float3 corner[4];
-    const int n = cut_to_near_plane(f, v, 3, corner);
-    float3 p[4];
-    for (int k = 0; k < n; ++k) p[k] = crowd_project_view(f, corner[k]);
-    for (int k = 1; k + 1 < n; ++k)
-        raster_triangle(f, p[0], p[k], p[k + 1], id, g, t, 1, v[0], v[1], v[2], visibility, shade, CROWD_MESH_ARGS,
-                        CROWD_OUTPUT_ARGS);
+    const float8 x0 = vload8(0, c[0]), y0 = vload8(0, c[1]), x1 = vload8(0, c[3]), y1 = vload8(0, c[4]),
+                 x2 = vload8(0, c[6]), y2 = vload8(0, c[7]);
+    const int8 on_screen = (vload8(0, c[2]) == 0.0f) & (vload8(0, c[5]) == 0.0f) & (vload8(0, c[8]) == 0.0f);
+    const int8 behind = (vload8(0, c[2]) != 0.0f) & (vload8(0, c[5]) != 0.0f) & (vload8(0, c[8]) != 0.0f);
+    /* As raster_triangle tests them: edge-on, a back face, no pixel centre inside the box. */
+    const float8 area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
+    int8 last_x, last_y;
+    const int8 first_x = pixel_spans(min(x0, min(x1, x2)), max(x0, max(x1, x2)), f->width, &last_x);
+    const int8 first_y = pixel_spans(min(y0, min(y1, y2)), max(y0, max(y1, y2)), f->height, &last_y);
+    const int8 drawn = (area != 0.0f) & ((float)f->cull * area <= 0.0f) & (first_x <= last_x) & (first_y <= last_y);
+    int go[8]; /* 1: on the screen and drawn, 2: cut by the near plane, 0: neither */
+    vstore8(select((int8)(0), (int8)(1), on_screen & drawn) | select((int8)(0), (int8)(2), ~on_screen & ~behind), 0, go);
+    for (int i = 0; i < n; ++i) {
+        if (!go[i]) continue;
+        const int tri = tri0 + i, g = first + local_g;
+        const uint id = CROWD_GEOMETRY_BIT | (uint)(g * f->triangles + tri);
+        const float4 s0 = screen[vbase + t[i].x], s1 = screen[vbase + t[i].y], s2 = screen[vbase + t[i].z];
+        if (go[i] == 1) {
+            raster_triangle(f, s0.xyz, s1.xyz, s2.xyz, id, g, t[i], 0, (float3)(0.0f), (float3)(0.0f),
+                            (float3)(0.0f), visibility, shade, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+            continue;
+        }
+        /* Three or four corners in front of the near plane: a fan of one or two pieces. */
+        const float3 v[3] = {vertex_view(f, s0), vertex_view(f, s1), vertex_view(f, s2)};
+        float3 corner[4];
+        const int corners = cut_to_near_plane(f, v, 3, corner);
+        float3 p[4];
+        for (int k = 0; k < corners; ++k) p[k] = crowd_project_view(f, corner[k]);
+        for (int k = 1; k + 1 < corners; ++k)
+            raster_triangle(f, p[0], p[k], p[k + 1], id, g, t[i], 1, v[0], v[1], v[2], visibility, shade,
+                            CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+    }
 }
 
 /* A pixel won by near triangle `item` (geometry list index * triangles + triangle) at depth
