@@ -11,7 +11,6 @@
 #include "host/median.hpp"
 
 namespace triview {
-namespace {}  // namespace
 
 std::optional<BatchOptions> batch_options(const RenderCommand& command) {
   if (command.frames.empty()) {

@@ -43,13 +43,18 @@ int run_render(ClContext& cl, const RenderCommand& command) {
   Scene scene = read_scene(command.scene);
   if (command.width) scene.camera.width = *command.width;
   if (command.height) scene.camera.height = *command.height;
+  const std::optional<BatchOptions> batch = batch_options(command);
+  if (scene.crowd) {
+    if (!command.heat_map.empty())
+      throw InputError("--heat-map: " + command.scene.string() +
+                       " is a crowd scene, and only the 3-view march has iterations to map");
+    return run_crowd_render(cl, scene, command, batch);
+  }
   if (command.stats || !command.heat_map.empty()) {
-    // Statistics and the heat map are read from these two buffers.
+    // The march's statistics and the heat map are read from these two buffers.
     scene.effects.outputs.iterations = true;
     scene.effects.outputs.instance_id = true;
   }
-  const std::optional<BatchOptions> batch = batch_options(command);
-  if (scene.crowd) return run_crowd_render(cl, scene, command, batch);
   ComputeRenderer renderer(cl, scene, load_scene_assets(cl, scene));
   if (batch) return finish_batch(run_batch(*batch, [&](int) { return renderer.render(); }));
 

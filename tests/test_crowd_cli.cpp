@@ -83,6 +83,8 @@ TEST(CrowdCli, StatsShowPassesSkipsAndBytes) {
                            "29.03 B per character"})
     EXPECT_TRUE(contains(full.output, part)) << part << "\n" << full.output;
   EXPECT_FALSE(contains(full.output, "(skipped)")) << full.output;
+  EXPECT_TRUE(contains(full.output, "-DOUT_INSTANCE=0")) << "the crowd's statistics need no id buffer\n"
+                                                         << full.output;
   const Process lean = run_triview(
       "render " +
       write_crowd_scene(dir,
@@ -164,6 +166,7 @@ TEST(CrowdCli, BadBatchSpecsExitTwo) {
       {"--frames 0-3 --shard 1 -o " + dir + "/f_%04d.png", "--shard: '1' is not a valid spec"},
       {"--frames 0-3 -o " + dir + "/frame.png", "needs exactly one %d"},
       {"--shard 0/2 -o " + dir + "/f.png", "--shard: needs --frames"},
+      {"-o " + dir + "/f.png --heat-map " + dir + "/heat.png", "--heat-map: " + scene + " is a crowd scene"},
   };
   for (const auto& [args, message] : cases) {
     const Process p = run_triview("render " + scene + " " + args);
