@@ -7,25 +7,28 @@
 
 #define CROWD_TWO_PI 6.28318530717958647692f
 
-/* The view selection below is written over lanes (tv_prelude_cl.h: eight characters at once
- * on the compute path, one in GLSL); a single value goes through it as TV_LFIRST(f(TV_LSPLAT(x))). */
+/* The view selection below is written over lanes (tv_prelude_cl.h): eight characters at once
+ * on the compute path, one in GLSL. */
 
 /* The heading as an angle: turning by it adds it to every azimuth. */
 TV_INLINE TV_LF crowd_heading_angle(TV_LU pose) { return TV_LFLOAT(CROWD_HEADING(pose)) * (CROWD_TWO_PI / 65536.0f); }
 
-/* sin x for |x| <= pi / 2 within 1e-7 (Taylor to x^13); cos x = 1 - 2 sin^2(x / 2) for
- * |x| <= pi. Polynomials, the same on both paths and free of the library's argument
- * reduction, which cost more than the rest of a far billboard's setup. */
-TV_INLINE TV_LF crowd_sin_half_pi(TV_LF x)
-{
-    const TV_LF x2 = x * x; /* coefficients +-1 / n! as multiplications: strict IEEE keeps divisions */
-    return x * (1.0f + x2 * (-1.66666667e-1f + x2 * (8.33333333e-3f + x2 * (-1.98412698e-4f + x2 * (2.75573192e-6f +
-                                                     x2 * (-2.50521084e-8f + x2 * 1.60590438e-10f))))));
-}
+/* sin x for |x| <= pi / 2 within 1e-7 (Taylor to x^13), x2 = x * x, for any float type: the
+ * lanes of the view selection, the vec2 of the heading and the vec3 of the tint, each in one
+ * vector evaluation. Coefficients +-1 / n! as multiplications: strict IEEE keeps divisions.
+ * cos x = 1 - 2 sin^2(x / 2) for |x| <= pi. Polynomials, the same on both paths and free of
+ * the library's argument reduction, which cost more than the rest of a far billboard's setup. */
+#define CROWD_SIN_HALF_PI(x, x2)                                                                     \
+    ((x) * (1.0f + (x2) * (-1.66666667e-1f +                                                         \
+                           (x2) * (8.33333333e-3f +                                                  \
+                                   (x2) * (-1.98412698e-4f +                                         \
+                                           (x2) * (2.75573192e-6f +                                  \
+                                                   (x2) * (-2.50521084e-8f + (x2) * 1.60590438e-10f)))))))
 
 TV_INLINE TV_LF crowd_cos_pi(TV_LF x)
 {
-    const TV_LF s = crowd_sin_half_pi(0.5f * x);
+    const TV_LF h = 0.5f * x, h2 = h * h;
+    const TV_LF s = CROWD_SIN_HALF_PI(h, h2);
     return 1.0f - 2.0f * s * s;
 }
 
@@ -35,8 +38,9 @@ TV_INLINE vec2 crowd_heading_cs(tv_uint pose)
 {
     const tv_uint h = CROWD_HEADING(pose);
     const float r = TV_FLOAT(h & 0x3fffu) * (CROWD_TWO_PI / 65536.0f); /* [0, pi/2) */
-    const float sq = TV_LFIRST(crowd_sin_half_pi(TV_LSPLAT(r)));
-    const float cq = TV_LFIRST(crowd_sin_half_pi(TV_LSPLAT(1.57079632679489662f - r)));
+    const vec2 a = TV_VEC2(r, 1.57079632679489662f - r), a2 = a * a;
+    const vec2 sc = CROWD_SIN_HALF_PI(a, a2);
+    const float sq = sc.x, cq = sc.y;
     const tv_uint quadrant = h >> 14;
     return quadrant == 0u   ? TV_VEC2(cq, sq)
            : quadrant == 1u ? TV_VEC2(-sq, cq)
@@ -104,7 +108,8 @@ TV_INLINE vec3 crowd_tint(tv_uint seed, tv_uint id)
     /* cos(2 pi t) of each channel's t = h + k / 3, from t less its nearest whole turn. */
     const vec3 t = h + TV_VEC3(0.0f, 0.333333f, 0.666667f);
     const vec3 r = CROWD_TWO_PI * (t - floor(t + 0.5f));
-    return 0.55f + 0.45f * TV_VEC3(TV_LFIRST(crowd_cos_pi(TV_LSPLAT(r.x))), TV_LFIRST(crowd_cos_pi(TV_LSPLAT(r.y))),
-                                   TV_LFIRST(crowd_cos_pi(TV_LSPLAT(r.z))));
+    const vec3 a = 0.5f * r, a2 = a * a;
+    const vec3 s = CROWD_SIN_HALF_PI(a, a2); /* cos r = 1 - 2 sin^2(r / 2), as crowd_cos_pi */
+    return 0.55f + 0.45f * (1.0f - 2.0f * s * s);
 }
 #endif

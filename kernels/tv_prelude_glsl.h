@@ -22,7 +22,6 @@
 #define TV_LI int
 #define TV_LU uint
 #define TV_LSPLAT(x) (x)
-#define TV_LFIRST(v) (v)
 #define TV_LSELECT(a, b, c) ((c) ? (b) : (a))
 #define TV_LFLOAT(x) float(x)
 #define TV_LFLOOR_INT(x) int(floor(x))
