@@ -276,7 +276,7 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     int ids[8], todo[8];
     float xs[8], zs[8];
     uint poses[8];
-    int any = 0;
+    int some = 0; /* lanes to walk */
     for (int i = 0; i < 8; ++i) { /* lanes past the end repeat the last impostor */
         const int id = list[k0 + min(i, n - 1)];
         const CrowdCharacter ch = characters[id];
@@ -285,9 +285,9 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
         zs[i] = ch.z;
         poses[i] = ch.pose;
         todo[i] = i < n && (!shade || crowd_billboard_walked(f, ch));
-        any |= todo[i];
+        some |= todo[i];
     }
-    if (!any) return;
+    if (!some) return;
     const float8 x = vload8(0, xs), z = vload8(0, zs);
     int slice_stack[8];
     if (!shade) /* the views, chosen here and kept for the shade walk and the resolve pass */
@@ -533,7 +533,9 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
     const int8 first_x = pixel_spans(min(x0, min(x1, x2)), max(x0, max(x1, x2)), f->width, &last_x);
     const int8 first_y = pixel_spans(min(y0, min(y1, y2)), max(y0, max(y1, y2)), f->height, &last_y);
     const int8 drawn = (area != 0.0f) & ((float)f->cull * area <= 0.0f) & (first_x <= last_x) & (first_y <= last_y);
-    int go[8]; /* 1: on the screen and drawn, 2: cut by the near plane, 0: neither */
+    /* 1: on the screen and drawn; 2: cut by the near plane; 0: not drawn (edge-on, a back face,
+     * no pixel centre, or wholly nearer than the near plane). */
+    int go[8];
     vstore8(select((int8)(0), (int8)(1), on_screen & drawn) | select((int8)(0), (int8)(2), ~on_screen & ~behind), 0, go);
     for (int i = 0; i < n; ++i) {
         if (!go[i]) continue;
