@@ -461,9 +461,12 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
   try {
     const cl::Context& context = cl_.context();
     cl::CommandQueue& queue = cl_.queue();
+    // On a device in host memory the passes write colour and ids straight into fb's storage:
+    // read-back is then a map with nothing to copy (a frame of float colour is 20 MB at
+    // 1280x1024).
+    const bool in_fb = cl_.info().host_unified_memory;
     if (pixels != frame_pixels_) {  // per-frame buffers, kept while the size stays
       visibility_ = device_buffer(context, pixels * 8);
-      const bool in_fb = cl_.info().host_unified_memory;  // colour and ids go to fb's storage, below
       color_ = device_buffer(context, in_fb ? 16 : pixels * 16);
       depth_ = device_buffer(context, outputs.depth ? pixels * 8 : 16);
       normal_ = device_buffer(context, outputs.normal ? pixels * 16 : 16);
@@ -473,9 +476,7 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
     }
     cl::Buffer &visibility = visibility_, &depth = depth_, &normal = normal_;
     cl::Buffer color = color_, instance = instance_;
-    if (cl_.info().host_unified_memory) {
-      // The passes write colour and ids straight into fb's storage: read-back is then a map
-      // with nothing to copy (a frame of float colour is 20 MB at 1280x1024).
+    if (in_fb) {
       fb.color.resize(pixels);
       color = cl::Buffer(context, CL_MEM_WRITE_ONLY | CL_MEM_USE_HOST_PTR, pixels * 16, fb.color.data());
       if (outputs.instance_id) {
