@@ -559,8 +559,9 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
     set_args(resolve_, frame_buffer, visibility, tv_int(all_at_once), state_[current_], list_, normals_,
              colors_, uvs_, texture_table_, texels_, triangles_buffer_, screen_vertices_, stack_v_, atlas_,
              views, color, depth, normal, instance);
-    queue.enqueueNDRangeKernel(resolve_, cl::NullRange, cl::NDRange(round_up(width, 64), height),
-                               cl::NDRange(64, 1));
+    queue.enqueueNDRangeKernel(resolve_, cl::NullRange,  // eight pixels of a row per work-item
+                               cl::NDRange(round_up((width + 7) / 8, 16), round_up(height, 4)),
+                               cl::NDRange(16, 4));
     queue.finish();
     if (times) times->resolve_ms = ms_since(start);
     walk_billboards(billboards_[0], true);  // the near billboards shade the pixels they won

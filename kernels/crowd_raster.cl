@@ -194,39 +194,49 @@ inline CrowdRects billboard_rects(__constant CrowdFrame* f, float8 x, float8 z, 
     return r;
 }
 
-/* The ground's depth at a pixel's ray, infinite when it does not see the ground. */
-inline float ground_depth(__constant CrowdFrame* f, float3 o, float3 d)
+/* The ground's depth along eight pixel rays whose y components are dy (from the camera), in
+ * lanes: infinite where a ray does not see the ground. */
+inline float8 ground_depths(__constant CrowdFrame* f, float8 dy)
 {
-    if (!f->ground || d.y >= 0.0f || o.y <= 0.0f) return INFINITY;
-    const float z = -o.y / d.y;
-    return z >= f->near_plane && z <= f->far_plane ? z : INFINITY;
+    const float8 z = -f->position[1] / dy;
+    const int8 seen = (dy < 0.0f) & (z >= f->near_plane) & (z <= f->far_plane);
+    return f->ground && f->position[1] > 0.0f ? select((float8)(INFINITY), z, seen) : (float8)(INFINITY);
 }
+
+/* The ground's depth at a pixel's ray d, as its lane of ground_depths finds it. */
+inline float ground_depth(__constant CrowdFrame* f, float3 d) { return ground_depths(f, (float8)(d.y)).s0; }
 
 #define CROWD_OUTPUTS \
     __global float4 *out_color, __global float2 *out_depth, __global float4 *out_normal, __global int *out_instance
 #define CROWD_OUTPUT_ARGS out_color, out_depth, out_normal, out_instance
 
+/* The lit colour of a surface of colour albedo and normal n seen along the ray d. */
+inline float3 shade_surface(__constant CrowdFrame* f, float3 d, float3 albedo, float3 n)
+{
+#if SHADING == 0
+    return albedo;
+#else
+    float3 lit = albedo * (float3)(f->ambient[0], f->ambient[1], f->ambient[2]);
+    /* Lambert needs only which side the eye is on: no square root per pixel. */
+    const float3 to_eye = SHADING == 2 ? -normalize(d) : -d;
+    const float3 nf = tv_facing(n, to_eye);
+    for (int l = 0; l < f->light_count; ++l)
+        lit += tv_light_term(albedo, nf, to_eye,
+                             -(float3)(f->light_direction[l][0], f->light_direction[l][1], f->light_direction[l][2]),
+                             (float3)(f->light_color[l][0], f->light_color[l][1], f->light_color[l][2]), SHADING == 2);
+    return lit;
+#endif
+}
+
+inline float4 sky_color(__constant CrowdFrame* f)
+{
+    return (float4)(f->background[0], f->background[1], f->background[2], f->background[3]);
+}
+
 inline void write_pixel(__constant CrowdFrame* f, int pixel, float3 d, int hit, float z, float3 albedo, float3 n,
                         int character, CROWD_OUTPUTS)
 {
-    float4 color = (float4)(f->background[0], f->background[1], f->background[2], f->background[3]);
-    if (hit) {
-#if SHADING == 0
-        float3 lit = albedo;
-#else
-        float3 lit = albedo * (float3)(f->ambient[0], f->ambient[1], f->ambient[2]);
-        /* Lambert needs only which side the eye is on: no square root per pixel. */
-        const float3 to_eye = SHADING == 2 ? -normalize(d) : -d;
-        const float3 nf = tv_facing(n, to_eye);
-        for (int l = 0; l < f->light_count; ++l)
-            lit += tv_light_term(albedo, nf, to_eye,
-                                 -(float3)(f->light_direction[l][0], f->light_direction[l][1], f->light_direction[l][2]),
-                                 (float3)(f->light_color[l][0], f->light_color[l][1], f->light_color[l][2]),
-                                 SHADING == 2);
-#endif
-        color = (float4)(lit, 1.0f);
-    }
-    out_color[pixel] = color;
+    out_color[pixel] = hit ? (float4)(shade_surface(f, d, albedo, n), 1.0f) : sky_color(f);
 #if OUT_DEPTH
     out_depth[pixel] = hit ? (float2)(z, tv_gl_depth(z, f->near_plane, f->far_plane)) : (float2)(f->far_plane, 1.0f);
 #endif
@@ -320,7 +330,6 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     vstore8(r.y0, 0, rects[2]);
     vstore8(r.y1, 0, rects[3]);
     vstore8(r.cut, 0, rects[4]);
-    const float3 o = crowd_camera(f);
     for (int i = 0; i < n; ++i) {
         if (!todo[i]) continue;
         const int id = ids[i];
@@ -359,7 +368,7 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
                     if (visibility[2 * pixel] != (uint)id) continue;
                     visibility_clear(visibility, pixel);
                     const float3 d = crowd_pixel_ray(f, px, y);
-                    if (!(ground_depth(f, o, d) < depths[j]))
+                    if (!(ground_depth(f, d) < depths[j]))
                         write_billboard_pixel(f, pixel, d, depths[j], atlas[texel], tint, cs, id, CROWD_OUTPUT_ARGS);
                 }
             }
@@ -477,7 +486,6 @@ inline void raster_triangle(__constant CrowdFrame* f, float3 s0, float3 s1, floa
     const int2 ys = pixel_span(min(s0.y, min(s1.y, s2.y)), max(s0.y, max(s1.y, s2.y)), f->height);
     if (xs.x > xs.y || ys.x > ys.y) return;
     const CrowdTriangleSetup e = crowd_triangle_setup(s0, s1, s2, 1.0f / area);
-    const float3 o = crowd_camera(f);
     for (int y = ys.x; y <= ys.y; ++y)
         for (int x = xs.x; x <= xs.y; ++x) {
             const float px = x + 0.5f, py = y + 0.5f;
@@ -493,7 +501,7 @@ inline void raster_triangle(__constant CrowdFrame* f, float3 s0, float3 s1, floa
             }
             if (visibility[2 * pixel] != id) continue;
             visibility_clear(visibility, pixel);
-            if (ground_depth(f, o, crowd_pixel_ray(f, x, y)) < z) continue;
+            if (ground_depth(f, crowd_pixel_ray(f, x, y)) < z) continue;
             const float2 q = cut ? ray_triangle_weights(f, v0, v1, v2, x, y)
                                  : (float2)(w0 * e.iz.x * z, w1 * e.iz.y * z);
             shade_geometry_fragment(f, g, t, q, z, x, y, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
@@ -580,22 +588,19 @@ inline void shade_geometry_pixel(__constant CrowdFrame* f, int item, float z, in
     shade_geometry_fragment(f, g, t, q, z, x, y, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
 }
 
-/* Every pixel: the billboard that won it, unless a walked one (shaded from its character and
- * the view the billboard pass chose for it, the quad worked out again for this pixel), or
- * ground or background (a walked billboard's pixels too, until its shade walk). With
- * shade_geometry (every near character's projected vertices are in `screen`), a pixel won by
- * a near triangle is shaded here from its id too, so no triangle is walked twice. */
-__kernel void crowd_resolve(__constant CrowdFrame* f, __global uint* visibility, const int shade_geometry,
-                            CROWD_MESH_DECL, __global const int4* triangles, __global const float4* screen,
-                            __global const float2* stack_v, __global const uint2* atlas,
-                            __global const int* views, CROWD_OUTPUTS)
+/* Pixel (x, y), won by `won` (id, depth bits), the ground at depth zg along its ray d: the
+ * billboard that won it, unless a walked one (shaded from its character and the view the
+ * billboard pass chose for it, the quad worked out again for this pixel), or ground or
+ * background (a walked billboard's pixels too, until its shade walk). With shade_geometry
+ * (every near character's projected vertices are in `screen`), a pixel won by a near
+ * triangle is shaded here from its id too, so no triangle is walked twice. */
+inline void resolve_pixel(__constant CrowdFrame* f, int x, int y, uint2 won, float zg, __global uint* visibility,
+                          int shade_geometry, CROWD_MESH_DECL, __global const int4* triangles,
+                          __global const float4* screen, __global const float2* stack_v, __global const uint2* atlas,
+                          __global const int* views, CROWD_OUTPUTS)
 {
-    const int x = get_global_id(0), y = get_global_id(1);
-    if (x >= f->width || y >= f->height) return;
     const int pixel = y * f->width + x;
-    const float3 o = crowd_camera(f), d = crowd_pixel_ray(f, x, y);
-    const float zg = ground_depth(f, o, d);
-    const uint2 won = vload2(pixel, visibility);
+    const float3 d = crowd_pixel_ray(f, x, y);
     const uint id = won.x;
     const float z = as_float(won.y);
     const int billboard = id != CROWD_NO_HIT && !(id & CROWD_GEOMETRY_BIT);
@@ -633,6 +638,47 @@ __kernel void crowd_resolve(__constant CrowdFrame* f, __global uint* visibility,
     }
     write_pixel(f, pixel, d, zg < INFINITY, zg, (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]),
                 (float3)(0.0f, 1.0f, 0.0f), -1, CROWD_OUTPUT_ARGS);
+}
+
+/* With flat shading and nothing but colour out, the ground is one colour and the sky another:
+ * the pixels nothing won (most of a frame) are then told apart in lanes. */
+#define FLAT_BACKDROP (SHADING < 2 && !OUT_DEPTH && !OUT_NORMAL && !OUT_INSTANCE)
+
+/* Every pixel, eight of a row per work-item (see resolve_pixel). */
+__kernel void crowd_resolve(__constant CrowdFrame* f, __global uint* visibility, const int shade_geometry,
+                            CROWD_MESH_DECL, __global const int4* triangles, __global const float4* screen,
+                            __global const float2* stack_v, __global const uint2* atlas,
+                            __global const int* views, CROWD_OUTPUTS)
+{
+    const int x0 = 8 * get_global_id(0), y = get_global_id(1);
+    if (x0 >= f->width || y >= f->height) return;
+    const int n = min(8, f->width - x0), pixel0 = y * f->width + x0;
+    uint won[16]; /* (id, depth bits) of each pixel */
+    if (n == 8)
+        vstore16(vload16(0, visibility + 2 * pixel0), 0, won);
+    else
+        for (int i = 0; i < 2 * n; ++i) won[i] = visibility[2 * pixel0 + i];
+    /* The rays' y components as crowd_pixel_ray works them out. */
+    const float8 xs = (float8)((float)x0) + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
+    const float8 dy = f->ray0[1] + xs * f->ray_dx[1] + (float)y * f->ray_dy[1];
+    float zg[8];
+    vstore8(ground_depths(f, dy), 0, zg);
+#if FLAT_BACKDROP
+    const float3 ground_color = (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]);
+    const float3 down = (float3)(0.0f, -1.0f, 0.0f), up = (float3)(0.0f, 1.0f, 0.0f); /* flat shading: one colour for every ray to it */
+    const float4 ground = (float4)(shade_surface(f, down, ground_color, up), 1.0f);
+    const float4 sky = sky_color(f);
+#endif
+    for (int i = 0; i < n; ++i) {
+#if FLAT_BACKDROP
+        if (won[2 * i] == CROWD_NO_HIT) {
+            out_color[pixel0 + i] = zg[i] < INFINITY ? ground : sky;
+            continue;
+        }
+#endif
+        resolve_pixel(f, x0 + i, y, (uint2)(won[2 * i], won[2 * i + 1]), zg[i], visibility, shade_geometry,
+                      CROWD_MESH_ARGS, triangles, screen, stack_v, atlas, views, CROWD_OUTPUT_ARGS);
+    }
 }
 
 /* For the tests: the view (slice, stack) crowd_select_views picks for each model-space
