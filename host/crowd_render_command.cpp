@@ -65,8 +65,11 @@ int run_crowd_render(ClContext& cl, const Scene& scene, const RenderCommand& com
               crowd.count, counts.impostors, counts.geometry,
               int(renderer.assets().poses.front().triangle_count()),
               crowd.count - counts.impostors - counts.geometry);
-  std::printf("memory      %.2f B per character over all per-character buffers (target 32)\n",
-              renderer.bytes_per_character());
+  std::printf(
+      "memory      %.2f B per character: %.2f in the per-character buffers, %.2f in this frame's %u bin "
+      "entries (target 32)\n",
+      renderer.bytes_per_character() + renderer.bin_bytes_per_character(), renderer.bytes_per_character(),
+      renderer.bin_bytes_per_character(), renderer.bin_entries());
   std::printf("passes      median of %d frames after a warm-up, ms:\n", command.repeat);
   const bool two_tiers = crowd.tiers == 2;
   std::printf("  1 update      %8.3f%s\n", pick(&CrowdPassTimes::update_ms),
@@ -80,7 +83,7 @@ int run_crowd_render(ClContext& cl, const Scene& scene, const RenderCommand& com
     geometry_note = "  (" + std::to_string(renderer.geometry_batches()) +
                     " batches: the near vertices exceed the screen buffer)";
   std::printf("  6 geometry    %8.3f%s\n", pick(&CrowdPassTimes::geometry_ms), geometry_note.c_str());
-  std::printf("    resolve     %8.3f\n", pick(&CrowdPassTimes::resolve_ms));
+  std::printf("    tiles       %8.3f\n", pick(&CrowdPassTimes::tiles_ms));
   std::printf("    read        %8.3f\n", pick(&CrowdPassTimes::read_ms));
   std::printf("    frame       %8.3f  (%.1f fps)\n", pick(&CrowdPassTimes::total_ms),
               1000 / pick(&CrowdPassTimes::total_ms));

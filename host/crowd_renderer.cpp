@@ -167,7 +167,8 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
       .define("SHADING", int(scene_.effects.shading))
       .define("OUT_DEPTH", out.depth ? 1 : 0)
       .define("OUT_NORMAL", out.normal ? 1 : 0)
-      .define("OUT_INSTANCE", out.instance_id ? 1 : 0);
+      .define("OUT_INSTANCE", out.instance_id ? 1 : 0)
+      .define("CROWD_SMALL_BILLBOARD", std::max(0, options.small_billboard_pixels));
   BuildOptions lod;
   lod.define("LOD_MAP", two_tiers ? 1 : 0);
   update_ = cl.kernel("crowd_update.cl", "crowd_update");
@@ -183,11 +184,13 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
     geometry_.push_back(cl.kernel("crowd_raster.cl", "crowd_geometry", o));
     if (pass < 2) geometry_vertices_ = cl.kernel("crowd_raster.cl", "crowd_geometry_vertices", o);
   }
-  BuildOptions resolve = raster;
-  resolve.define("DEPTH_PASS", atomics64_ ? 0 : 1);
-  resolve_ = cl.kernel("crowd_raster.cl", "crowd_resolve", resolve);
-  probe_ = cl.kernel("crowd_raster.cl", "crowd_view_probe", resolve);
-  variant_ = "lod " + lod.str() + " | raster " + resolve.str();
+  BuildOptions tiles = raster;
+  tiles.define("DEPTH_PASS", atomics64_ ? 0 : 1);
+  bin_offsets_ = cl.kernel("crowd_raster.cl", "crowd_bin_offsets", tiles);
+  bin_fill_ = cl.kernel("crowd_raster.cl", "crowd_bin_fill", tiles);
+  tiles_ = cl.kernel("crowd_raster.cl", "crowd_tiles", tiles);
+  probe_ = cl.kernel("crowd_raster.cl", "crowd_view_probe", tiles);
+  variant_ = "lod " + lod.str() + " | raster " + tiles.str();
 
   // Atlas texels as RGBA8 colour and a packed normal; the posed frames as float4.
   std::vector<std::uint32_t> atlas_texels(2 * atlas.color.size());
@@ -332,9 +335,6 @@ CrowdFrame CrowdRenderer::frame_params() const {
   auto depth_for_pixels = [&](float pixels) {
     return atlas.model_height * float(camera.height) / (2 * pixels * f.tan_half_fov_y);
   };
-  // Taller than about 16 pixels, a billboard's pixels are cheaper shaded by walking it again
-  // than by working it out once per pixel.
-  f.walk_depth = depth_for_pixels(16);
   // Taller than its cell's texels (times magnification), an impostor would show them.
   f.geometry_depth =
       crowd_.magnification > 0 ? depth_for_pixels(float(f.cell) * crowd_.magnification) : INFINITY;
@@ -485,9 +485,9 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
             cl::Buffer(context, CL_MEM_WRITE_ONLY | CL_MEM_USE_HOST_PTR, pixels * 4, fb.instance_id.data());
       }
     }
-    // The billboard depth pass leaves each impostor's view (slice, stack, cell row: 12 bytes)
-    // for the resolve pass and the shade walk in the state buffer this frame's update did not
-    // write: nothing reads it until the next update overwrites it.
+    // The billboards' set-up leaves each impostor's atlas cell and screen rectangle (12 bytes)
+    // for its tiles in the state buffer this frame's update did not write: nothing reads it
+    // until the next update overwrites it.
     static_assert(sizeof(CrowdCharacter) == 3 * sizeof(tv_int));
     cl::Buffer& views = state_[1 - current_];
     cl::Buffer frame_buffer = upload(context, std::vector<CrowdFrame>{f});
@@ -495,11 +495,24 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
     // failed frame left behind, is cleared here.
     if (!visibility_cleared_) queue.enqueueFillBuffer(visibility, CROWD_NO_HIT, 0, pixels * 8);
     visibility_cleared_ = false;
-    // Every rasterizer's depth pass before any id pass (the fallback's two passes), then the
-    // resolve pass shades each pixel from what won it.
-    // Every near character's projected vertices at once when they fit screen_bytes (then the
-    // vertices are projected once and the resolve pass shades geometry pixels from their
-    // ids too); else batches that fit, each projected again and walked again to shade.
+    const std::size_t group = crowd_group(cl_);
+
+    // Pass 5 up to the tiles: every impostor's view and rectangle, the small ones drawn into
+    // the visibility buffer and the others counted into the bins of the screen tiles.
+    const std::size_t tiles = std::size_t((width + CROWD_TILE - 1) / CROWD_TILE) *
+                              std::size_t((height + CROWD_TILE - 1) / CROWD_TILE);
+    if (tiles != tile_count_) {
+      tile_counts_ = device_buffer(context, tiles * 4);
+      tile_offsets_ = device_buffer(context, (tiles + 1) * 4);
+      tile_marks_ = device_buffer(context, tiles * 4);
+      tile_count_ = tiles;
+    }
+    queue.enqueueFillBuffer(tile_counts_, 0u, 0, tiles * 4);
+    queue.enqueueFillBuffer(tile_marks_, 0u, 0, tiles * 4);
+    // Pass 6: near triangles into the visibility buffer. Every near character's projected
+    // vertices at once when they fit screen_bytes (then the vertices are projected once and
+    // the tiles shade geometry pixels from their ids); else batches that fit, each projected
+    // again and walked again to shade.
     const std::size_t kScreenBytes = screen_bytes_;
     const std::size_t vertex_bytes = 16 * std::size_t(std::max(1, vertices_));
     const bool all_at_once = std::size_t(counts.geometry) * vertex_bytes <= kScreenBytes;
@@ -511,8 +524,6 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
       screen_capacity_ = geometry_batch;
     }
     if (!screen_vertices_()) screen_vertices_ = device_buffer(context, 16);
-    const std::size_t group = crowd_group(cl_);
-    double billboards_ms = 0, geometry_ms = 0;
     auto project = [&](std::uint32_t first, std::uint32_t batch) {
       set_args(geometry_vertices_, frame_buffer, state_[current_], list_, positions_, tv_int(first),
                tv_int(batch), screen_vertices_);
@@ -522,7 +533,7 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
     auto walk_triangles = [&](cl::Kernel& kernel, std::uint32_t first, std::uint32_t batch, bool shade) {
       set_args(kernel, frame_buffer, state_[current_], list_, normals_, colors_, uvs_, texture_table_,
                texels_, triangles_buffer_, screen_vertices_, tv_int(first), tv_int(batch), visibility,
-               tv_int(shade), color, depth, normal, instance);
+               tile_marks_, tv_int(shade), color, depth, normal, instance);
       if (batch && triangles_)
         queue.enqueueNDRangeKernel(
             kernel, cl::NullRange,
@@ -536,48 +547,68 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
         walk_triangles(kernel, first, batch, shade);
       }
     };
-    auto walk_billboards = [&](cl::Kernel& kernel, bool shade) {
-      start = Clock::now();
-      set_args(kernel, frame_buffer, state_[current_], list_, stack_v_, atlas_, opaque_, cell_boxes_, views,
-               visibility, tv_int(shade), color, depth, normal, instance);
-      run_1d(queue, kernel, (std::size_t(counts.impostors) + 7) / 8, group);  // eight impostors per work-item
-      queue.finish();
-      billboards_ms += ms_since(start);
-    };
+    double billboards_ms = 0, geometry_ms = 0;
     if (all_at_once && counts.geometry) project(0, counts.geometry);
+    // Every depth pass before any id pass (the fallback's two passes).
     for (std::size_t pass = 0; pass < billboards_.size(); ++pass) {
-      walk_billboards(billboards_[pass], false);
-      start = Clock::now();
+      auto start_pass = Clock::now();
+      set_args(billboards_[pass], frame_buffer, state_[current_], list_, stack_v_, opaque_, cell_boxes_,
+               views, tile_counts_, visibility, tile_marks_);
+      run_1d(queue, billboards_[pass], (std::size_t(counts.impostors) + 7) / 8,
+             group);  // eight per work-item
+      queue.finish();
+      billboards_ms += ms_since(start_pass);
+      start_pass = Clock::now();
       if (all_at_once)
         walk_triangles(geometry_[pass], 0, counts.geometry, false);
       else
         walk_batches(geometry_[pass], false);
       queue.finish();
-      geometry_ms += ms_since(start);
+      geometry_ms += ms_since(start_pass);
     }
-    start = Clock::now();
-    set_args(resolve_, frame_buffer, visibility, tv_int(all_at_once), state_[current_], list_, normals_,
-             colors_, uvs_, texture_table_, texels_, triangles_buffer_, screen_vertices_, stack_v_, atlas_,
-             views, color, depth, normal, instance);
-    queue.enqueueNDRangeKernel(resolve_, cl::NullRange,  // eight pixels of a row per work-item
-                               cl::NDRange(round_up((width + 7) / 8, 16), round_up(height, 4)),
-                               cl::NDRange(16, 4));
+    // The bins: where each tile's starts, then every entry.
+    auto start_pass = Clock::now();
+    std::uint32_t entries = 0;
+    set_args(bin_offsets_, tv_int(tiles), tile_counts_, tile_offsets_);
+    queue.enqueueNDRangeKernel(bin_offsets_, cl::NullRange, cl::NDRange(1), cl::NDRange(1));
+    queue.enqueueReadBuffer(tile_offsets_, CL_TRUE, tiles * 4, 4, &entries);
+    if (entries > bin_capacity_ || !bins_()) {  // grown by an eighth more, so it seldom grows again
+      bin_capacity_ = std::max<std::uint32_t>(entries + entries / 8, 1);
+      bins_ = device_buffer(context, std::size_t(bin_capacity_) * 4);
+    }
+    if (entries) {
+      set_args(bin_fill_, frame_buffer, list_, views, tile_offsets_, tile_counts_, bins_);
+      run_1d(queue, bin_fill_, counts.impostors, group);
+    }
     queue.finish();
-    if (times) times->resolve_ms = ms_since(start);
-    walk_billboards(billboards_[0], true);  // the near billboards shade the pixels they won
-    if (!all_at_once) {                     // the near triangles that did not fit shade the pixels they won
-      start = Clock::now();
+    billboards_ms += ms_since(start_pass);
+    bin_entries_ = entries;
+
+    // The tiles: billboards rasterized, and every pixel shaded.
+    start_pass = Clock::now();
+    set_args(tiles_, frame_buffer, state_[current_], list_, normals_, colors_, uvs_, texture_table_, texels_,
+             triangles_buffer_, screen_vertices_, views, tile_offsets_, bins_, stack_v_, atlas_, opaque_,
+             visibility, tile_marks_, tv_int(all_at_once), color, depth, normal, instance);
+    constexpr int kBlocksPerTile = CROWD_TILE / 8;  // a work-group per tile, a block of 8 x 8 pixels per item
+    queue.enqueueNDRangeKernel(
+        tiles_, cl::NullRange,
+        cl::NDRange(round_up((width + 7) / 8, kBlocksPerTile), round_up((height + 7) / 8, kBlocksPerTile)),
+        cl::NDRange(kBlocksPerTile, kBlocksPerTile));
+    queue.finish();
+    if (times) times->tiles_ms = ms_since(start_pass);
+    if (!all_at_once) {  // the near triangles that did not fit shade the pixels they won
+      start_pass = Clock::now();
       walk_batches(geometry_[0], true);
       queue.finish();
-      geometry_ms += ms_since(start);
+      geometry_ms += ms_since(start_pass);
     }
     geometry_batches_ =
         all_at_once ? (counts.geometry ? 1 : 0) : (counts.geometry + geometry_batch - 1) / geometry_batch;
     if (times) times->billboards_ms = billboards_ms, times->geometry_ms = geometry_ms;
-    start = Clock::now();
+    start_pass = Clock::now();
     read_frame(queue, DeviceFrame{&color, &depth, &normal, nullptr, &instance}, fb);
     visibility_cleared_ = true;
-    if (times) times->read_ms = ms_since(start), times->total_ms = ms_since(frame_start);
+    if (times) times->read_ms = ms_since(start_pass), times->total_ms = ms_since(frame_start);
   } catch (const cl::Error& error) {
     throw RuntimeError("rendering the crowd of " + scene_.file.string() + ": " + describe(error));
   }

@@ -19,7 +19,7 @@ namespace triview {
 
 struct CrowdPassTimes {
   double update_ms = 0, lod_ms = 0, detail_ms = 0, expand_ms = 0, billboards_ms = 0, geometry_ms = 0,
-         resolve_ms = 0, read_ms = 0,
+         tiles_ms = 0, read_ms = 0,
          total_ms = 0;  // the whole of render(), the passes and what lies between them
 };
 
@@ -32,6 +32,9 @@ class CrowdRenderer {
   struct Options {
     bool force_depth_fallback = false;  // the 32-bit two-pass depth test even with 64-bit atomics
     std::size_t screen_bytes = std::size_t(256) << 20;  // projected near vertices held at once
+    // Billboards of at most this many pixels of screen rectangle go straight into the
+    // visibility buffer, the others to the tiles' bins (0: every one binned).
+    int small_billboard_pixels = CROWD_SMALL_BILLBOARD;
   };
   CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets assets, Options options);
   CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets assets)
@@ -74,6 +77,10 @@ class CrowdRenderer {
   // How many batches the last frame's near geometry took: 1 when every near character's
   // projected vertices fit Options::screen_bytes at once (0 with none).
   std::uint32_t geometry_batches() const { return geometry_batches_; }
+  // The last frame's entries in the tiles' bins (a billboard in each tile it covers), and
+  // their bytes per character.
+  std::uint32_t bin_entries() const { return bin_entries_; }
+  double bin_bytes_per_character() const { return count_ ? 4.0 * bin_entries_ / double(count_) : 0; }
   const CrowdSpec& crowd() const { return crowd_; }
   const CrowdAssets& assets() const { return assets_; }
   int current_frame() const { return frame_; }
@@ -91,7 +98,8 @@ class CrowdRenderer {
   float center_y_ = 0, radius_ = 0;
   int triangles_ = 0, vertices_ = 0;
 
-  cl::Kernel update_, lod_, detail_, counts_kernel_, scan_, expand_, resolve_, probe_;
+  cl::Kernel update_, lod_, detail_, counts_kernel_, scan_, expand_, probe_;
+  cl::Kernel bin_offsets_, bin_fill_, tiles_;
   std::vector<cl::Kernel> billboards_, geometry_;  // one per depth pass
   std::array<cl::Buffer, 2> state_;
   int current_ = 0;  // which state_ holds frame_
@@ -108,6 +116,11 @@ class CrowdRenderer {
   cl::Buffer screen_vertices_;               // projected vertices of the near characters (or of one batch)
   std::uint32_t screen_capacity_ = 0;        // characters screen_vertices_ holds
   cl::Buffer uvs_, texture_table_, texels_;  // the geometry's textures
+  std::size_t tile_count_ = 0;               // screen tiles of the frame size
+  cl::Buffer tile_counts_, tile_offsets_;    // per tile: its bin's entries, and where its bin starts
+  cl::Buffer tile_marks_;                    // per tile: whether near triangles were drawn in it
+  cl::Buffer bins_;                          // the impostors of each tile, tile after tile
+  std::uint32_t bin_capacity_ = 0, bin_entries_ = 0;
 };
 
 }  // namespace triview

@@ -1,6 +1,6 @@
 #ifndef TRIVIEW_CROWD_BILLBOARD_H
 #define TRIVIEW_CROWD_BILLBOARD_H
-/* A character's billboard, as both its rasterization and the resolve pass see it: the atlas
+/* A character's billboard, as its binning and its tile see it: the atlas
  * view chosen from its heading and the view direction, its animation frame, and the camera-
  * facing quad Qx = up x (camera - P), Qy = up. Needs crowd_shared.h and OpenCL C. */
 
@@ -99,10 +99,10 @@ inline CrowdSpans crowd_billboard_spans(__constant CrowdFrame* f, float8 x, floa
 }
 
 /* The atlas texel each lane's pixel (x, y) sees of its lane's billboard, or -1 outside the
- * quad, and in *t the ray parameter (the depth along the camera axis). A walk puts one
- * billboard in every lane and eight rows of a column in the lanes; the resolve pass eight
- * pixels of a row, each with the billboard that won it. One vector division and conversion
- * for eight pixels, where a CPU compiler vectorizes none of a work-item's scalar code. */
+ * quad, and in *t the ray parameter (the depth along the camera axis). A tile's walk puts
+ * one billboard in every lane and eight rows of a column in the lanes: one vector division
+ * and conversion for eight pixels, where a CPU compiler vectorizes none of a work-item's
+ * scalar code. */
 inline int8 crowd_billboard_texels(__constant CrowdFrame* f, const CrowdSpans* s, float8 x, float8 y, float8* t)
 {
 #pragma OPENCL FP_CONTRACT OFF
@@ -125,15 +125,6 @@ inline float3 crowd_pixel_ray(__constant CrowdFrame* f, int x, int y)
 {
     return (float3)(f->ray0[0], f->ray0[1], f->ray0[2]) + (float)x * (float3)(f->ray_dx[0], f->ray_dx[1], f->ray_dx[2]) +
            (float)y * (float3)(f->ray_dy[0], f->ray_dy[1], f->ray_dy[2]);
-}
-
-/* Whether a billboard's pixels are shaded by walking it again (large on screen: one setup
- * for many pixels) or one by one in the resolve pass (a setup per pixel, but only for the
- * pixels it won: far billboards cover a pixel or two). */
-inline int crowd_billboard_walked(__constant CrowdFrame* f, CrowdCharacter ch)
-{
-    const float3 rel = (float3)(ch.x, f->center_y, ch.z) - crowd_camera(f);
-    return dot(rel, crowd_forward(f)) < f->walk_depth;
 }
 
 /* A world point in camera space: along right, up and forward (z, the depth). */

@@ -1,14 +1,12 @@
-/* Crowd passes 5 and 6: billboards and near geometry rasterized into a visibility buffer,
- * then shaded by the resolve pass from the (depth, id) that won each pixel: the billboard's
- * texel (its view and quad worked out again from the character), the near triangle's
- * attributes, or ground or sky. A far billboard's setup is most of its work, so its pixel or
- * two are shaded that way; a near one covers many pixels and is walked again instead.
- *
- * Visibility: per pixel a (depth, id) pair, the smallest winning, so the image never depends
- * on the order work-items run in. With 64-bit atomics (DEPTH_PASS 0) it is one atom_min of
- * depth bits << 32 | id (the pair's two 32-bit words, id first, as a little-endian ulong).
- * Without them the rasterizers run twice: DEPTH_PASS 1 takes the minimum depth, DEPTH_PASS 2
- * the minimum id among fragments at exactly that depth: the same pair.
+/* Crowd passes 5 and 6. Near triangles are rasterized into a visibility buffer: per pixel a
+ * (depth, id) pair, the smallest winning, so the image never depends on the order work-items
+ * run in. With 64-bit atomics (DEPTH_PASS 0) it is one atom_min of depth bits << 32 | id (the
+ * pair's two 32-bit words, id first, as a little-endian ulong). Without them the triangles
+ * are rasterized twice: DEPTH_PASS 1 takes the minimum depth, DEPTH_PASS 2 the minimum id
+ * among fragments at exactly that depth: the same pair.
+ * Billboards are binned to screen tiles, and each tile rasterizes its billboards and shades
+ * every one of its pixels at once: the billboard's texel, the near triangle's attributes
+ * (from its id), or ground or sky. The same (depth, id) order decides there, without atomics.
  *
  * Build options: DEPTH_PASS 0/1/2, ANIMATED 0/1, TINT 0/1, SHADING 0/1/2, OUT_DEPTH,
  * OUT_NORMAL, OUT_INSTANCE 0/1. */
@@ -60,7 +58,7 @@ inline void visibility_write(__global uint* visibility, int pixel, float depth, 
 #endif
 }
 
-/* The pass that shades a pixel (the resolve pass, or the shade walk of what won it) also
+/* The pass that shades a pixel (the tile pass, or the triangles' shade walk) also
  * clears it for the next frame: its cache line is already at hand, where a separate clear
  * would stream the whole buffer once more. */
 inline void visibility_clear(__global uint* visibility, int pixel)
@@ -268,25 +266,32 @@ inline void write_billboard_pixel(__constant CrowdFrame* f, int pixel, float3 d,
                 CROWD_OUTPUT_ARGS);
 }
 
-/* The alpha test reads `opaque`, one bit per atlas texel (alpha at least 0.5), not the 8-byte
- * texels: 64 times less memory to miss in, and the whole test of a fragment.
- * Eight impostors per work-item: their set-up (views, placement, screen rectangles) in lanes,
- * then each walked in turn.
- * SHADE 0: each billboard's fragments into the visibility buffer. SHADE 1: the walked
- * billboards (crowd_billboard_walked) shade the pixels they won; crowd_resolve shades the
- * others' pixels. */
+/* Screen tiles across the frame. */
+inline int crowd_tiles_x(__constant CrowdFrame* f) { return (f->width + CROWD_TILE - 1) / CROWD_TILE; }
+
+/* Whether a billboard's screen rectangle (x0, x1, y0, y1; not empty) is small: see
+ * CROWD_SMALL_BILLBOARD. */
+inline int small_billboard(int4 rect) { return (rect.y - rect.x + 1) * (rect.w - rect.z + 1) <= CROWD_SMALL_BILLBOARD; }
+
+/* Billboards, pass 5: each impostor's view (slice, stack) chosen from its heading and the
+ * view direction, its quad placed and its screen rectangle found, eight impostors per
+ * work-item in lanes. Then a small billboard is walked into the visibility buffer, column by
+ * column with eight rows in lanes, and its tiles marked as holding fragments there; a
+ * larger one counts in the bin of each tile it touches. Per impostor `views` keeps what the
+ * tiles need: its atlas cell (cell row * slices + slice) and its rectangle (x0 | x1 << 16,
+ * y0 | y1 << 16, inclusive; empty where x0 > x1). The fallback's id pass (DEPTH_PASS 2)
+ * walks the small billboards again and counts nothing. */
 __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
-                               __global const int* list, __global const float2* stack_v, __global const uint2* atlas,
-                               __global const uint* opaque, __global const float4* cell_boxes,
-                               __global int* views, __global uint* visibility, const int shade, CROWD_OUTPUTS)
+                               __global const int* list, __global const float2* stack_v, __global const uint* opaque,
+                               __global const float4* cell_boxes, __global uint* views, __global uint* tile_counts,
+                               __global uint* visibility, __global uint* tile_marks)
 {
     const int k0 = 8 * get_global_id(0);
     if (k0 >= f->impostor_count) return;
     const int n = min(8, f->impostor_count - k0);
-    int ids[8], todo[8];
+    int ids[8];
     float xs[8], zs[8];
     uint poses[8];
-    int some = 0; /* lanes to walk */
     for (int i = 0; i < 8; ++i) { /* lanes past the end repeat the last impostor */
         const int id = list[k0 + min(i, n - 1)];
         const CrowdCharacter ch = characters[id];
@@ -294,27 +299,18 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
         xs[i] = ch.x;
         zs[i] = ch.z;
         poses[i] = ch.pose;
-        todo[i] = i < n && (!shade || crowd_billboard_walked(f, ch));
-        some |= todo[i];
     }
-    if (!some) return;
     const float8 x = vload8(0, xs), z = vload8(0, zs);
     int slice_stack[8];
-    if (!shade) /* the views, chosen here and kept for the shade walk and the resolve pass */
-        vstore8(crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, vload8(0, poses),
-                                  f->position[0] - x, (float8)(f->position[1] - f->center_y), f->position[2] - z),
-                0, slice_stack);
-    int3 view[8];
+    vstore8(crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, vload8(0, poses),
+                              f->position[0] - x, (float8)(f->position[1] - f->center_y), f->position[2] - z),
+            0, slice_stack);
+    int cell[8];
     float box[4][8];
     for (int i = 0; i < 8; ++i) {
-        if (shade) {
-            view[i] = vload3(ids[i], views); /* the depth pass's */
-        } else {
-            const int slice = slice_stack[i] % f->slices, stack = slice_stack[i] / f->slices;
-            view[i] = (int3)(slice, stack, crowd_frame_of(f, poses[i]) * f->stacks + stack);
-            if (i < n) vstore3(view[i], ids[i], views);
-        }
-        const float4 b = cell_boxes[view[i].z * f->slices + view[i].x];
+        const int slice = slice_stack[i] % f->slices, stack = slice_stack[i] / f->slices;
+        cell[i] = (crowd_frame_of(f, poses[i]) * f->stacks + stack) * f->slices + slice;
+        const float4 b = cell_boxes[cell[i]];
         box[0][i] = b.x, box[1][i] = b.y, box[2][i] = b.z, box[3][i] = b.w;
     }
     float8 nx, nz;
@@ -330,24 +326,34 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     vstore8(r.y0, 0, rects[2]);
     vstore8(r.y1, 0, rects[3]);
     vstore8(r.cut, 0, rects[4]);
+    const int tiles_x = crowd_tiles_x(f);
     for (int i = 0; i < n; ++i) {
-        if (!todo[i]) continue;
-        const int id = ids[i];
         int4 rect = (int4)(rects[0][i], rects[1][i], rects[2][i], rects[3][i]);
         if (rects[4][i]) { /* the near plane cuts it */
             const CrowdQuadForms q = quad_forms(f, xs[i], zs[i], nxs[i], nzs[i]);
             rect = cut_quad_rect(f, &q, (float2)(box[0][i], box[1][i]), (float2)(box[2][i], box[3][i]));
         }
-        if (rect.x > rect.y || rect.z > rect.w) continue; /* covers no pixel centre */
-        const float3 tint = shade ? billboard_tint(f, (uint)id) : (float3)(1.0f);
-        const float2 cs = shade ? crowd_heading_cs(poses[i]) : (float2)(1.0f, 0.0f); /* for normals */
-        const float2 rows = stack_v[view[i].y];
+        if (rect.x > rect.y || rect.z > rect.w) rect = (int4)(1, 0, 1, 0); /* covers no pixel centre */
+        vstore3((uint3)((uint)cell[i], (uint)rect.x | (uint)rect.y << 16, (uint)rect.z | (uint)rect.w << 16), ids[i],
+                views);
+        if (rect.x > rect.y) continue;
+        if (!small_billboard(rect)) {
+#if DEPTH_PASS != 2
+            for (int ty = rect.z / CROWD_TILE; ty <= rect.w / CROWD_TILE; ++ty)
+                for (int tx = rect.x / CROWD_TILE; tx <= rect.y / CROWD_TILE; ++tx)
+                    atomic_inc(tile_counts + ty * tiles_x + tx);
+#endif
+            continue;
+        }
+        for (int ty = rect.z / CROWD_TILE; ty <= rect.w / CROWD_TILE; ++ty) /* a race of equal stores */
+            for (int tx = rect.x / CROWD_TILE; tx <= rect.y / CROWD_TILE; ++tx) tile_marks[ty * tiles_x + tx] = 1u;
+        const int slice = cell[i] % f->slices, row = cell[i] / f->slices;
+        const float2 v = stack_v[row % f->stacks];
         /* This billboard in every lane. */
         const CrowdSpans span = crowd_billboard_spans(f, (float8)(xs[i]), (float8)(zs[i]), (float8)(nxs[i]),
-                                                      (float8)(nzs[i]), (float8)(rows.x), (float8)(rows.y),
-                                                      (int8)(crowd_cell_origin(f, view[i].x, view[i].z)));
+                                                      (float8)(nzs[i]), (float8)(v.x), (float8)(v.y),
+                                                      (int8)(crowd_cell_origin(f, slice, row)));
         const float8 lane_rows = (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
-        /* Column by column, eight rows at a time (billboards are taller than wide). */
         for (int px = rect.x; px <= rect.y; ++px)
             for (int y0 = rect.z; y0 <= rect.w; y0 += 8) {
                 float8 z8;
@@ -359,20 +365,51 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
                 const int lanes = min(8, rect.w - y0 + 1);
                 for (int j = 0; j < lanes; ++j) {
                     const int texel = texels[j];
-                    if (texel < 0 || !((opaque[texel >> 5] >> (texel & 31)) & 1u)) continue;
-                    const int y = y0 + j, pixel = y * f->width + px;
-                    if (!shade) {
-                        visibility_write(visibility, pixel, depths[j], (uint)id);
-                        continue;
-                    }
-                    if (visibility[2 * pixel] != (uint)id) continue;
-                    visibility_clear(visibility, pixel);
-                    const float3 d = crowd_pixel_ray(f, px, y);
-                    if (!(ground_depth(f, d) < depths[j]))
-                        write_billboard_pixel(f, pixel, d, depths[j], atlas[texel], tint, cs, id, CROWD_OUTPUT_ARGS);
+                    if (texel >= 0 && ((opaque[texel >> 5] >> (texel & 31)) & 1u))
+                        visibility_write(visibility, (y0 + j) * f->width + px, depths[j], (uint)ids[i]);
                 }
             }
     }
+}
+
+/* A billboard's screen rectangle as crowd_billboards keeps it (x0, x1, y0, y1). */
+inline int4 billboard_rect(__global const uint* views, int id)
+{
+    const uint x = views[3 * id + 1], y = views[3 * id + 2];
+    return (int4)(x & 0xffffu, x >> 16, y & 0xffffu, y >> 16);
+}
+
+/* Each tile's first entry in the bins (an exclusive scan of the counts, entry `tiles` the
+ * total), and the counts back to 0 to count the entries placed: a thousand or so tiles,
+ * one work-item. */
+__kernel void crowd_bin_offsets(const int tiles, __global uint* tile_counts, __global uint* offsets)
+{
+    if (get_global_id(0) != 0) return;
+    uint sum = 0;
+    for (int t = 0; t < tiles; ++t) {
+        offsets[t] = sum;
+        sum += tile_counts[t];
+        tile_counts[t] = 0;
+    }
+    offsets[tiles] = sum;
+}
+
+/* Every impostor not small into the bin of each tile its rectangle touches. The order within a
+ * bin is the order the atomics ran in; nothing depends on it (see crowd_tiles). */
+__kernel void crowd_bin_fill(__constant CrowdFrame* f, __global const int* list, __global const uint* views,
+                             __global const uint* offsets, __global uint* placed, __global int* bins)
+{
+    const int k = get_global_id(0);
+    if (k >= f->impostor_count) return;
+    const int id = list[k];
+    const int4 rect = billboard_rect(views, id);
+    if (rect.x > rect.y || small_billboard(rect)) return;
+    const int tiles_x = crowd_tiles_x(f);
+    for (int ty = rect.z / CROWD_TILE; ty <= rect.w / CROWD_TILE; ++ty)
+        for (int tx = rect.x / CROWD_TILE; tx <= rect.y / CROWD_TILE; ++tx) {
+            const int t = ty * tiles_x + tx;
+            bins[offsets[t] + atomic_inc(placed + t)] = id;
+        }
 }
 
 /* Near geometry, the paper's per-frame display lists instanced, as a vertex pass and a
@@ -476,8 +513,8 @@ inline void shade_geometry_fragment(__constant CrowdFrame* f, int g, int4 t, flo
  * pixels it won are shaded (the weights from the screen triangle, or for a piece of a
  * triangle cut by the near plane from the whole triangle's camera-space vertices v). */
 inline void raster_triangle(__constant CrowdFrame* f, float3 s0, float3 s1, float3 s2, uint id, int g, int4 t,
-                            int cut, float3 v0, float3 v1, float3 v2, __global uint* visibility, int shade,
-                            CROWD_MESH_DECL, CROWD_OUTPUTS)
+                            int cut, float3 v0, float3 v1, float3 v2, __global uint* visibility,
+                            __global uint* tile_marks, int shade, CROWD_MESH_DECL, CROWD_OUTPUTS)
 {
     const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
     /* Edge-on, or a back face of a closed mesh (a front face is always nearer). */
@@ -485,6 +522,9 @@ inline void raster_triangle(__constant CrowdFrame* f, float3 s0, float3 s1, floa
     const int2 xs = pixel_span(min(s0.x, min(s1.x, s2.x)), max(s0.x, max(s1.x, s2.x)), f->width);
     const int2 ys = pixel_span(min(s0.y, min(s1.y, s2.y)), max(s0.y, max(s1.y, s2.y)), f->height);
     if (xs.x > xs.y || ys.x > ys.y) return;
+    if (!shade) /* the tiles its box touches, for the tile pass to read (a race of equal stores) */
+        for (int ty = ys.x / CROWD_TILE; ty <= ys.y / CROWD_TILE; ++ty)
+            for (int tx = xs.x / CROWD_TILE; tx <= xs.y / CROWD_TILE; ++tx) tile_marks[ty * crowd_tiles_x(f) + tx] = 1u;
     const CrowdTriangleSetup e = crowd_triangle_setup(s0, s1, s2, 1.0f / area);
     for (int y = ys.x; y <= ys.y; ++y)
         for (int x = xs.x; x <= xs.y; ++x) {
@@ -511,11 +551,11 @@ inline void raster_triangle(__constant CrowdFrame* f, float3 s0, float3 s1, floa
 /* Eight triangles of one near character of the batch per work-item, on two axes. A triangle's w
  * names its texture in texture_table (offset, width, height), or is -1. A triangle the near
  * plane cuts is clipped to it (one or two pieces, as a raster path clips); one wholly at or
- * behind it is not drawn. In shade mode it shades the pixels it won (when the resolve pass
- * cannot: see below). */
+ * behind it is not drawn. In shade mode it shades the pixels it won (when the tile pass
+ * cannot: see crowd_tiles). */
 __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
                              __global const float4* screen, const int first, const int batch,
-                             __global uint* visibility, const int shade, CROWD_OUTPUTS)
+                             __global uint* visibility, __global uint* tile_marks, const int shade, CROWD_OUTPUTS)
 {
     /* Most triangles are back faces or cover no pixel centre, found out here in lanes; the
      * rest are rasterized one at a time. Two axes: no division. */
@@ -552,7 +592,7 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
         const float4 s0 = screen[vbase + t[i].x], s1 = screen[vbase + t[i].y], s2 = screen[vbase + t[i].z];
         if (go[i] == 1) {
             raster_triangle(f, s0.xyz, s1.xyz, s2.xyz, id, g, t[i], 0, (float3)(0.0f), (float3)(0.0f),
-                            (float3)(0.0f), visibility, shade, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+                            (float3)(0.0f), visibility, tile_marks, shade, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
             continue;
         }
         /* Three or four corners in front of the near plane: a fan of one or two pieces. */
@@ -562,8 +602,8 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
         float3 p[4];
         for (int k = 0; k < corners; ++k) p[k] = crowd_project_view(f, corner[k]);
         for (int k = 1; k + 1 < corners; ++k)
-            raster_triangle(f, p[0], p[k], p[k + 1], id, g, t[i], 1, v[0], v[1], v[2], visibility, shade,
-                            CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+            raster_triangle(f, p[0], p[k], p[k + 1], id, g, t[i], 1, v[0], v[1], v[2], visibility, tile_marks,
+                            shade, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
     }
 }
 
@@ -588,96 +628,161 @@ inline void shade_geometry_pixel(__constant CrowdFrame* f, int item, float z, in
     shade_geometry_fragment(f, g, t, q, z, x, y, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
 }
 
-/* Pixel (x, y), won by `won` (id, depth bits), the ground at depth zg along its ray d: the
- * billboard that won it, unless a walked one (shaded from its character and the view the
- * billboard pass chose for it, the quad worked out again for this pixel), or ground or
- * background (a walked billboard's pixels too, until its shade walk). With shade_geometry
- * (every near character's projected vertices are in `screen`), a pixel won by a near
- * triangle is shaded here from its id too, so no triangle is walked twice. */
-inline void resolve_pixel(__constant CrowdFrame* f, int x, int y, uint2 won, float zg, __global uint* visibility,
-                          int shade_geometry, CROWD_MESH_DECL, __global const int4* triangles,
-                          __global const float4* screen, __global const float2* stack_v, __global const uint2* atlas,
-                          __global const int* views, CROWD_OUTPUTS)
-{
-    const int pixel = y * f->width + x;
-    const float3 d = crowd_pixel_ray(f, x, y);
-    const uint id = won.x;
-    const float z = as_float(won.y);
-    const int billboard = id != CROWD_NO_HIT && !(id & CROWD_GEOMETRY_BIT);
-    CrowdCharacter ch;
-    int walked = 0;
-    if (billboard) {
-        ch = characters[id];
-        walked = crowd_billboard_walked(f, ch);
-    }
-    /* A walked billboard's pixels, and near triangles' pixels when shaded by their walk, stay
-     * for those walks to shade and clear. */
-    if (!walked && !(id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT) && !shade_geometry))
-        visibility_clear(visibility, pixel);
-    if (billboard && !walked && !(zg < z)) {
-        /* One billboard in every lane, as its lane of the billboard pass saw it. */
-        const float8 bx = (float8)(ch.x), bz = (float8)(ch.z);
-        float8 nx, nz;
-        crowd_billboard_normals(f, bx, bz, (uint8)(ch.pose), &nx, &nz);
-        const int3 view = vload3(id, views); /* the billboard pass's */
-        const float2 rows = stack_v[view.y];
-        const CrowdSpans s = crowd_billboard_spans(f, bx, bz, nx, nz, (float8)(rows.x), (float8)(rows.y),
-                                                   (int8)(crowd_cell_origin(f, view.x, view.z)));
-        float8 t;
-        const int texel = crowd_billboard_texels(f, &s, (float8)((float)x), (float8)((float)y), &t).s0;
-        if (texel >= 0) { /* as the fragment found it */
-            write_billboard_pixel(f, pixel, d, z, atlas[texel], billboard_tint(f, id), crowd_heading_cs(ch.pose),
-                                  (int)id, CROWD_OUTPUT_ARGS);
-            return;
-        }
-    }
-    if (shade_geometry && id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT) && !(zg < z)) {
-        shade_geometry_pixel(f, (int)(id & ~CROWD_GEOMETRY_BIT), z, x, y, CROWD_MESH_ARGS, triangles, screen,
-                             CROWD_OUTPUT_ARGS);
-        return;
-    }
-    write_pixel(f, pixel, d, zg < INFINITY, zg, (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]),
-                (float3)(0.0f, 1.0f, 0.0f), -1, CROWD_OUTPUT_ARGS);
-}
-
 /* With flat shading and nothing but colour out, the ground is one colour and the sky another:
  * the pixels nothing won (most of a frame) are then told apart in lanes. */
 #define FLAT_BACKDROP (SHADING < 2 && !OUT_DEPTH && !OUT_NORMAL && !OUT_INSTANCE)
 
-/* Every pixel, eight of a row per work-item (see resolve_pixel). */
-__kernel void crowd_resolve(__constant CrowdFrame* f, __global uint* visibility, const int shade_geometry,
-                            CROWD_MESH_DECL, __global const int4* triangles, __global const float4* screen,
-                            __global const float2* stack_v, __global const uint2* atlas,
-                            __global const int* views, CROWD_OUTPUTS)
+/* A pixel nothing nearer than the ground won: the ground at depth zg along its ray d, or sky. */
+inline void write_backdrop(__constant CrowdFrame* f, int pixel, float3 d, float zg, CROWD_OUTPUTS)
 {
-    const int x0 = 8 * get_global_id(0), y = get_global_id(1);
-    if (x0 >= f->width || y >= f->height) return;
-    const int n = min(8, f->width - x0), pixel0 = y * f->width + x0;
-    uint won[16]; /* (id, depth bits) of each pixel */
-    if (n == 8)
-        vstore16(vload16(0, visibility + 2 * pixel0), 0, won);
-    else
-        for (int i = 0; i < 2 * n; ++i) won[i] = visibility[2 * pixel0 + i];
-    /* The rays' y components as crowd_pixel_ray works them out. */
-    const float8 xs = (float8)((float)x0) + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
-    const float8 dy = f->ray0[1] + xs * f->ray_dx[1] + (float)y * f->ray_dy[1];
-    float zg[8];
-    vstore8(ground_depths(f, dy), 0, zg);
+    write_pixel(f, pixel, d, zg < INFINITY, zg, (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]),
+                (float3)(0.0f, 1.0f, 0.0f), -1, CROWD_OUTPUT_ARGS);
+}
+
+/* Billboard `id`'s plane crossing (one billboard in every lane, as every pass sees it), from
+ * its character and the view its set-up kept; its pose in *pose. */
+inline CrowdSpans billboard_spans_of(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
+                                     __global const uint* views, __global const float2* stack_v, uint id, uint* pose)
+{
+    const CrowdCharacter ch = characters[id];
+    const int cell = (int)views[3 * id], slice = cell % f->slices, row = cell / f->slices;
+    const float2 v = stack_v[row % f->stacks];
+    const float8 x = (float8)(ch.x), z = (float8)(ch.z);
+    float8 nx, nz;
+    crowd_billboard_normals(f, x, z, (uint8)(ch.pose), &nx, &nz);
+    *pose = ch.pose;
+    return crowd_billboard_spans(f, x, z, nx, nz, (float8)(v.x), (float8)(v.y), (int8)(crowd_cell_origin(f, slice, row)));
+}
+
+/* Where eight texels t are opaque (-1; 0 where t < 0). Its loads are the only gather. */
+inline int8 opaque_texels(__global const uint* opaque, int8 t)
+{
+    const int8 w = max(t, 0) >> 5;
+    const uint8 bits = (uint8)(opaque[w.s0], opaque[w.s1], opaque[w.s2], opaque[w.s3], opaque[w.s4], opaque[w.s5],
+                               opaque[w.s6], opaque[w.s7]);
+    return (t >= 0) & (((bits >> as_uint8(t & 31)) & 1u) != 0u);
+}
+
+/* Pass 5's rasterization of the binned billboards and the shading of every pixel, a block of
+ * 8 x 8 pixels per work-item: each walks the billboards of its tile's bin that cover its
+ * block, column by column with the eight rows in lanes, and keeps per pixel the fragment
+ * that wins: the smallest (depth, id), so the image does not depend on the order of the
+ * bins. No atomics and no second walk: a pixel's winner comes with its texel. The alpha test
+ * reads `opaque`, one bit per atlas texel (alpha at least 0.5), not the 8-byte texels: 64
+ * times less memory to miss in. In the tiles `tile_marks` names, the visibility buffer's
+ * fragments (small billboards, near triangles) compete too: a small billboard's texel is
+ * worked out again for the pixel it won; a near triangle's pixel is shaded here from its id
+ * with shade_geometry (every near character's projected vertices in `screen`), else by the
+ * triangles' shade walk after this pass, which finds it still in the visibility buffer. */
+__kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
+                          __global const float4* screen, __global const uint* views, __global const uint* offsets,
+                          __global const int* bins, __global const float2* stack_v, __global const uint2* atlas,
+                          __global const uint* opaque, __global uint* visibility, __global const uint* tile_marks,
+                          const int shade_geometry, CROWD_OUTPUTS)
+{
+    const int bx = 8 * get_global_id(0), by = 8 * get_global_id(1);
+    if (bx >= f->width || by >= f->height) return;
+    const int tile = (by / CROWD_TILE) * crowd_tiles_x(f) + bx / CROWD_TILE;
+    /* Per column of the block, its eight rows in lanes, the winning fragment: its depth, id,
+     * texel and character's pose (for the shading, which then reads no character). */
+    float8 best_z[8];
+    uint8 best_id[8], best_pose[8];
+    int8 best_texel[8];
+    for (int c = 0; c < 8; ++c)
+        best_z[c] = (float8)(INFINITY), best_id[c] = (uint8)(CROWD_NO_HIT), best_pose[c] = (uint8)(0u),
+        best_texel[c] = (int8)(-1);
+    /* The same, pixel by pixel: column * 8 + row. */
+    float* const z_of = (float*)best_z;
+    uint* const id_of = (uint*)best_id;
+    ulong in_visibility = 0; /* the pixels that held a fragment there */
+    if (tile_marks[tile])
+        for (int r = 0; r < 8 && by + r < f->height; ++r)
+            for (int c = 0; c < 8 && bx + c < f->width; ++c) {
+                const uint2 won = vload2((by + r) * f->width + bx + c, visibility);
+                if (won.x == CROWD_NO_HIT) continue;
+                id_of[8 * c + r] = won.x;
+                z_of[8 * c + r] = as_float(won.y);
+                in_visibility |= (ulong)1 << (8 * c + r);
+            }
+    const float8 rows = (float)by + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
+    const uint first = offsets[tile], last = offsets[tile + 1];
+    for (uint e = first; e < last; ++e) {
+        const uint id = (uint)bins[e];
+        const int4 rect = billboard_rect(views, id);
+        const int x0 = max(rect.x, bx), x1 = min(rect.y, bx + 7);
+        if (x0 > x1 || rect.z > by + 7 || rect.w < by) continue; /* misses this block */
+        uint pose;
+        const CrowdSpans s = billboard_spans_of(f, characters, views, stack_v, id, &pose);
+        const int8 in_rows = (rows >= (float)rect.z) & (rows <= (float)rect.w);
+        for (int px = x0; px <= x1; ++px) {
+            float8 z8;
+            const int8 texel8 = crowd_billboard_texels(f, &s, (float8)((float)px), rows, &z8);
+            const int8 inside = in_rows & (texel8 >= 0) & (z8 >= f->near_plane) & (z8 <= f->far_plane);
+            if (!any(inside)) continue;
+            const int c = px - bx;
+            const float8 z_best = best_z[c];
+            const uint8 id_best = best_id[c];
+            const int8 better = inside & opaque_texels(opaque, select((int8)(-1), texel8, inside)) &
+                                ((z8 < z_best) | ((z8 == z_best) & ((uint8)(id) < id_best)));
+            best_z[c] = select(z_best, z8, better);
+            best_id[c] = select(id_best, (uint8)(id), better);
+            best_texel[c] = select(best_texel[c], texel8, better);
+            best_pose[c] = select(best_pose[c], (uint8)(pose), better);
+        }
+    }
+    /* Every pixel of the block, row by row. */
 #if FLAT_BACKDROP
     const float3 ground_color = (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]);
-    const float3 down = (float3)(0.0f, -1.0f, 0.0f), up = (float3)(0.0f, 1.0f, 0.0f); /* flat shading: one colour for every ray to it */
-    const float4 ground = (float4)(shade_surface(f, down, ground_color, up), 1.0f);
-    const float4 sky = sky_color(f);
+    const float3 down = (float3)(0.0f, -1.0f, 0.0f), up = (float3)(0.0f, 1.0f, 0.0f); /* any ray to the ground */
+    const float4 ground = (float4)(shade_surface(f, down, ground_color, up), 1.0f), sky = sky_color(f);
 #endif
-    for (int i = 0; i < n; ++i) {
+    const int* const texel_of = (const int*)best_texel;
+    const uint* const pose_of = (const uint*)best_pose;
+    const float8 columns = (float)bx + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
+    uint shaded_id = CROWD_NO_HIT; /* whose tint and heading are at hand */
+    float3 tint = (float3)(1.0f);
+    float2 cs = (float2)(1.0f, 0.0f);
+    for (int r = 0; r < 8 && by + r < f->height; ++r) {
+        const int y = by + r;
+        /* The rays' y components as crowd_pixel_ray works them out. */
+        float zg[8];
+        vstore8(ground_depths(f, f->ray0[1] + columns * f->ray_dx[1] + (float)y * f->ray_dy[1]), 0, zg);
+        for (int c = 0; c < 8 && bx + c < f->width; ++c) {
+            const int k = 8 * c + r, x = bx + c, pixel = y * f->width + x;
+            const uint id = id_of[k];
+            const float z = z_of[k];
+            const int won_geometry = id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT);
+            /* What this pass shades it also clears for the next frame; the triangles' shade
+             * walk clears the rest. */
+            if (((in_visibility >> k) & 1) && (shade_geometry || !won_geometry)) visibility_clear(visibility, pixel);
 #if FLAT_BACKDROP
-        if (won[2 * i] == CROWD_NO_HIT) {
-            out_color[pixel0 + i] = zg[i] < INFINITY ? ground : sky;
-            continue;
-        }
+            if (id == CROWD_NO_HIT) {
+                out_color[pixel] = zg[c] < INFINITY ? ground : sky;
+                continue;
+            }
 #endif
-        resolve_pixel(f, x0 + i, y, (uint2)(won[2 * i], won[2 * i + 1]), zg[i], visibility, shade_geometry,
-                      CROWD_MESH_ARGS, triangles, screen, stack_v, atlas, views, CROWD_OUTPUT_ARGS);
+            int texel = texel_of[k];
+            uint pose = pose_of[k];
+            if (id != CROWD_NO_HIT && !won_geometry && texel < 0) { /* a small billboard's: its quad again */
+                const CrowdSpans s = billboard_spans_of(f, characters, views, stack_v, id, &pose);
+                float8 t;
+                texel = crowd_billboard_texels(f, &s, (float8)((float)x), (float8)((float)y), &t).s0;
+            }
+            if (id != CROWD_NO_HIT && !won_geometry && texel >= 0 && !(zg[c] < z)) {
+                if (id != shaded_id) {
+                    tint = billboard_tint(f, id);
+                    cs = crowd_heading_cs(pose);
+                    shaded_id = id;
+                }
+                write_billboard_pixel(f, pixel, crowd_pixel_ray(f, x, y), z, atlas[texel], tint, cs, (int)id,
+                                      CROWD_OUTPUT_ARGS);
+            } else if (won_geometry && shade_geometry && !(zg[c] < z)) {
+                shade_geometry_pixel(f, (int)(id & ~CROWD_GEOMETRY_BIT), z, x, y, CROWD_MESH_ARGS, triangles, screen,
+                                     CROWD_OUTPUT_ARGS);
+            } else {
+                write_backdrop(f, pixel, crowd_pixel_ray(f, x, y), zg[c], CROWD_OUTPUT_ARGS);
+            }
+        }
     }
 }
 

@@ -30,6 +30,14 @@ typedef std::uint32_t tv_uint;
 #define CROWD_GEOMETRY_BIT 0x80000000u
 #define CROWD_NO_HIT 0xffffffffu
 
+/* Billboards are binned to screen tiles of CROWD_TILE x CROWD_TILE pixels, all but the small
+ * ones (a screen rectangle of at most CROWD_SMALL_BILLBOARD pixels): their set-up draws
+ * those straight into the visibility buffer, a bin entry dearer than their pixels. */
+#define CROWD_TILE 32
+#ifndef CROWD_SMALL_BILLBOARD
+#define CROWD_SMALL_BILLBOARD 32
+#endif
+
 #include "crowd_character.h" /* the pose word and the per-character variation */
 
 /* One character: 12 bytes. Everything else about it (speed, spin rate, colour) follows from
@@ -81,7 +89,6 @@ typedef struct {
     tv_int atlas_width; /* texels */
     tv_float half_width;
     tv_float u_scale;    /* 1 / (2 half_width) */
-    tv_float walk_depth; /* billboards nearer (camera z of the centre) are walked again to shade */
     tv_float elevation_min; /* radians: stack j is centred at elevation_min + (j + 0.5) elevation_step */
     tv_float elevation_step;
     /* Geometry: posed frames of one mesh. */

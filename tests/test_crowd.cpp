@@ -412,7 +412,9 @@ Framebuffer render_after_a_detour(CrowdRenderer& renderer, const Scene& scene) {
 }
 
 // The same image twice, with the two-pass depth test, and with the near geometry in batches
-// (walked again to shade instead of shaded by the resolve pass); each also after another view.
+// (walked again to shade instead of shaded by the tile pass), and with every billboard binned
+// to the tiles or every one drawn into the visibility buffer (two rasterizations of a
+// billboard, which must agree to the bit); each also after another view.
 void expect_same_image_every_way(const Scene& scene, std::uint32_t min_geometry,
                                  std::uint32_t min_impostors) {
   CrowdRenderer a = make_renderer(scene);
@@ -424,8 +426,18 @@ void expect_same_image_every_way(const Scene& scene, std::uint32_t min_geometry,
   CrowdRenderer::Options batched;
   batched.screen_bytes = 5 * 16 * 2000;  // five near walkers per batch
   CrowdRenderer c = make_renderer(scene, batched);
+  CrowdRenderer::Options all_binned, none_binned;
+  all_binned.small_billboard_pixels = 0;
+  none_binned.small_billboard_pixels = 1 << 30;
+  CrowdRenderer d = make_renderer(scene, all_binned), e = make_renderer(scene, none_binned);
   const Framebuffer fa = a.render(5), fa2 = render_after_a_detour(a, scene),
-                    fb = render_after_a_detour(b, scene), fc = render_after_a_detour(c, scene);
+                    fb = render_after_a_detour(b, scene), fc = render_after_a_detour(c, scene),
+                    fd = render_after_a_detour(d, scene), fe = render_after_a_detour(e, scene);
+  if (min_impostors) {  // by default some billboards go each way
+    EXPECT_GT(a.bin_entries(), 0u) << "no billboard binned by default";
+    EXPECT_GT(d.bin_entries(), a.bin_entries()) << "no billboard small by default";
+  }
+  EXPECT_EQ(e.bin_entries(), 0u) << "no billboard binned";
   EXPECT_EQ(a.geometry_batches(), 1u) << "every near vertex fits the default screen buffer";
   EXPECT_GE(c.geometry_batches(), 2u) << "five near walkers per batch";
   const CrowdCounts counts = a.select();
@@ -439,6 +451,10 @@ void expect_same_image_every_way(const Scene& scene, std::uint32_t min_geometry,
     ASSERT_EQ(fa.instance_id[i], fb.instance_id[i]) << "pixel " << i;
     ASSERT_EQ(fa.color[i], fc.color[i]) << "pixel " << i << ": batched near geometry differs";
     ASSERT_EQ(fa.depth[i], fc.depth[i]) << "pixel " << i;
+    ASSERT_EQ(fa.color[i], fd.color[i]) << "pixel " << i << ": every billboard binned differs";
+    ASSERT_EQ(fa.instance_id[i], fd.instance_id[i]) << "pixel " << i;
+    ASSERT_EQ(fa.color[i], fe.color[i]) << "pixel " << i << ": no billboard binned differs";
+    ASSERT_EQ(fa.depth[i], fe.depth[i]) << "pixel " << i;
   }
 }
 
