@@ -269,6 +269,17 @@ inline void write_billboard_pixel(__constant CrowdFrame* f, int pixel, float3 d,
 /* Screen tiles across the frame. */
 inline int crowd_tiles_x(__constant CrowdFrame* f) { return (f->width + CROWD_TILE - 1) / CROWD_TILE; }
 
+/* The plane crossings of quads at (x, z) with normals (nx, 0, nz) showing atlas cell `cell`
+ * (cell row * slices + slice), in lanes. */
+inline CrowdSpans cell_spans(__constant CrowdFrame* f, __global const float2* stack_v, int cell, float8 x, float8 z,
+                             float8 nx, float8 nz)
+{
+    const int slice = cell % f->slices, row = cell / f->slices;
+    const float2 v = stack_v[row % f->stacks]; /* the stack's rows */
+    return crowd_billboard_spans(f, x, z, nx, nz, (float8)(v.x), (float8)(v.y),
+                                 (int8)(crowd_cell_origin(f, slice, row)));
+}
+
 /* Whether a billboard's screen rectangle (x0, x1, y0, y1; not empty) is small: see
  * CROWD_SMALL_BILLBOARD. */
 inline int small_billboard(int4 rect) { return (rect.y - rect.x + 1) * (rect.w - rect.z + 1) <= CROWD_SMALL_BILLBOARD; }
@@ -347,12 +358,8 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
         }
         for (int ty = rect.z / CROWD_TILE; ty <= rect.w / CROWD_TILE; ++ty) /* a race of equal stores */
             for (int tx = rect.x / CROWD_TILE; tx <= rect.y / CROWD_TILE; ++tx) tile_marks[ty * tiles_x + tx] = 1u;
-        const int slice = cell[i] % f->slices, row = cell[i] / f->slices;
-        const float2 v = stack_v[row % f->stacks];
-        /* This billboard in every lane. */
-        const CrowdSpans span = crowd_billboard_spans(f, (float8)(xs[i]), (float8)(zs[i]), (float8)(nxs[i]),
-                                                      (float8)(nzs[i]), (float8)(v.x), (float8)(v.y),
-                                                      (int8)(crowd_cell_origin(f, slice, row)));
+        const CrowdSpans span = cell_spans(f, stack_v, cell[i], (float8)(xs[i]), (float8)(zs[i]), (float8)(nxs[i]),
+                                           (float8)(nzs[i])); /* this billboard in every lane */
         const float8 lane_rows = (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
         for (int px = rect.x; px <= rect.y; ++px)
             for (int y0 = rect.z; y0 <= rect.w; y0 += 8) {
@@ -645,13 +652,11 @@ inline CrowdSpans billboard_spans_of(__constant CrowdFrame* f, __global const Cr
                                      __global const uint* views, __global const float2* stack_v, uint id, uint* pose)
 {
     const CrowdCharacter ch = characters[id];
-    const int cell = (int)views[3 * id], slice = cell % f->slices, row = cell / f->slices;
-    const float2 v = stack_v[row % f->stacks];
     const float8 x = (float8)(ch.x), z = (float8)(ch.z);
     float8 nx, nz;
     crowd_billboard_normals(f, x, z, (uint8)(ch.pose), &nx, &nz);
     *pose = ch.pose;
-    return crowd_billboard_spans(f, x, z, nx, nz, (float8)(v.x), (float8)(v.y), (int8)(crowd_cell_origin(f, slice, row)));
+    return cell_spans(f, stack_v, (int)views[3 * id], x, z, nx, nz);
 }
 
 /* Where eight texels t are opaque (-1; 0 where t < 0). Its loads are the only gather. */
@@ -730,7 +735,8 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
             best_pose[c] = select(best_pose[c], (uint8)(pose), better);
         }
     }
-    /* Every pixel of the block, row by row. */
+    /* Every pixel of the block, column by column: a billboard's pixels follow each other, so
+     * its set-up, tint and heading are worked out once for the run. */
 #if FLAT_BACKDROP
     const float3 ground_color = (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]);
     const float3 down = (float3)(0.0f, -1.0f, 0.0f), up = (float3)(0.0f, 1.0f, 0.0f); /* any ray to the ground */
@@ -739,16 +745,17 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
     const int* const texel_of = (const int*)best_texel;
     const uint* const pose_of = (const uint*)best_pose;
     const float8 columns = (float)bx + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
-    uint shaded_id = CROWD_NO_HIT; /* whose tint and heading are at hand */
+    float zg[8][8]; /* row, column: the ground's depth, the rays' y components as crowd_pixel_ray works them out */
+    for (int r = 0; r < 8; ++r)
+        vstore8(ground_depths(f, f->ray0[1] + columns * f->ray_dx[1] + (float)(by + r) * f->ray_dy[1]), 0, zg[r]);
+    uint shaded_id = CROWD_NO_HIT, spans_id = CROWD_NO_HIT; /* whose tint and heading, and spans, are at hand */
     float3 tint = (float3)(1.0f);
     float2 cs = (float2)(1.0f, 0.0f);
-    for (int r = 0; r < 8 && by + r < f->height; ++r) {
-        const int y = by + r;
-        /* The rays' y components as crowd_pixel_ray works them out. */
-        float zg[8];
-        vstore8(ground_depths(f, f->ray0[1] + columns * f->ray_dx[1] + (float)y * f->ray_dy[1]), 0, zg);
-        for (int c = 0; c < 8 && bx + c < f->width; ++c) {
-            const int k = 8 * c + r, x = bx + c, pixel = y * f->width + x;
+    CrowdSpans spans;
+    uint spans_pose = 0;
+    for (int c = 0; c < 8 && bx + c < f->width; ++c)
+        for (int r = 0; r < 8 && by + r < f->height; ++r) {
+            const int k = 8 * c + r, x = bx + c, y = by + r, pixel = y * f->width + x;
             const uint id = id_of[k];
             const float z = z_of[k];
             const int won_geometry = id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT);
@@ -757,18 +764,22 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
             if (((in_visibility >> k) & 1) && (shade_geometry || !won_geometry)) visibility_clear(visibility, pixel);
 #if FLAT_BACKDROP
             if (id == CROWD_NO_HIT) {
-                out_color[pixel] = zg[c] < INFINITY ? ground : sky;
+                out_color[pixel] = zg[r][c] < INFINITY ? ground : sky;
                 continue;
             }
 #endif
             int texel = texel_of[k];
             uint pose = pose_of[k];
             if (id != CROWD_NO_HIT && !won_geometry && texel < 0) { /* a small billboard's: its quad again */
-                const CrowdSpans s = billboard_spans_of(f, characters, views, stack_v, id, &pose);
+                if (id != spans_id) {
+                    spans = billboard_spans_of(f, characters, views, stack_v, id, &spans_pose);
+                    spans_id = id;
+                }
+                pose = spans_pose;
                 float8 t;
-                texel = crowd_billboard_texels(f, &s, (float8)((float)x), (float8)((float)y), &t).s0;
+                texel = crowd_billboard_texels(f, &spans, (float8)((float)x), (float8)((float)y), &t).s0;
             }
-            if (id != CROWD_NO_HIT && !won_geometry && texel >= 0 && !(zg[c] < z)) {
+            if (id != CROWD_NO_HIT && !won_geometry && texel >= 0 && !(zg[r][c] < z)) {
                 if (id != shaded_id) {
                     tint = billboard_tint(f, id);
                     cs = crowd_heading_cs(pose);
@@ -776,14 +787,13 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
                 }
                 write_billboard_pixel(f, pixel, crowd_pixel_ray(f, x, y), z, atlas[texel], tint, cs, (int)id,
                                       CROWD_OUTPUT_ARGS);
-            } else if (won_geometry && shade_geometry && !(zg[c] < z)) {
+            } else if (won_geometry && shade_geometry && !(zg[r][c] < z)) {
                 shade_geometry_pixel(f, (int)(id & ~CROWD_GEOMETRY_BIT), z, x, y, CROWD_MESH_ARGS, triangles, screen,
                                      CROWD_OUTPUT_ARGS);
             } else {
-                write_backdrop(f, pixel, crowd_pixel_ray(f, x, y), zg[c], CROWD_OUTPUT_ARGS);
+                write_backdrop(f, pixel, crowd_pixel_ray(f, x, y), zg[r][c], CROWD_OUTPUT_ARGS);
             }
         }
-    }
 }
 
 /* For the tests: the view (slice, stack) crowd_select_views picks for each model-space
