@@ -378,7 +378,6 @@ void CrowdRenderer::advance_to(int frame) {
       current_ = 1 - current_;
       frame_ += steps;
     }
-    queue.finish();
   } catch (const cl::Error& error) {
     throw RuntimeError("crowd update: " + describe(error));
   }
@@ -401,14 +400,14 @@ CrowdCounts CrowdRenderer::select(const std::vector<float>* lod_map, CrowdPassTi
                                    cl::NDRange(round_up((f.lod_size + 7) / 8, 8), round_up(f.lod_size, 8)),
                                    cl::NDRange(8, 8));
       }
-      queue.finish();
+      if (times) queue.finish();
     }
     if (times) times->lod_ms = ms_since(start);
     start = Clock::now();
     const std::size_t group = crowd_group(cl_);
     set_args(detail_, frame_buffer, state_[current_], lod_map_, tier_);
     run_1d(queue, detail_, (count_ + 7) / 8, group);  // eight characters per work-item
-    queue.finish();
+    if (times) queue.finish();
     if (times) times->detail_ms = ms_since(start);
     start = Clock::now();
     const int blocks = int((count_ + CROWD_BLOCK - 1) / CROWD_BLOCK);
@@ -444,8 +443,11 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
                      ", device '" + cl_.info().name + "' has " + mebibytes(cl_.info().global_memory));
   const auto frame_start = Clock::now();
   auto start = frame_start;
+  // A timed pass is waited for, so that its time is its own; untimed, the passes follow each
+  // other on the queue with no round trip through the host, which waits only for the counts
+  // of detail selection and of the bins, and for the frame.
   advance_to(frame);
-  if (times) times->update_ms = ms_since(start);
+  if (times) cl_.queue().finish(), times->update_ms = ms_since(start);
   const CrowdCounts counts = select(nullptr, times);
   CrowdFrame f = frame_params();
   f.impostor_count = tv_int(counts.impostors);
@@ -556,14 +558,14 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
                views, tile_counts_, visibility, tile_marks_);
       run_1d(queue, billboards_[pass], (std::size_t(counts.impostors) + 7) / 8,
              group);  // eight per work-item
-      queue.finish();
+      if (times) queue.finish();
       billboards_ms += ms_since(start_pass);
       start_pass = Clock::now();
       if (all_at_once)
         walk_triangles(geometry_[pass], 0, counts.geometry, false);
       else
         walk_batches(geometry_[pass], false);
-      queue.finish();
+      if (times) queue.finish();
       geometry_ms += ms_since(start_pass);
     }
     // The bins: where each tile's starts, then every entry.
@@ -580,7 +582,7 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
       set_args(bin_fill_, frame_buffer, list_, views, tile_offsets_, tile_counts_, bins_);
       run_1d(queue, bin_fill_, counts.impostors, group);
     }
-    queue.finish();
+    if (times) queue.finish();
     billboards_ms += ms_since(start_pass);
     bin_entries_ = entries;
 
@@ -594,12 +596,12 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
         tiles_, cl::NullRange,
         cl::NDRange(round_up((width + 7) / 8, kBlocksPerTile), round_up((height + 7) / 8, kBlocksPerTile)),
         cl::NDRange(kBlocksPerTile, kBlocksPerTile));
-    queue.finish();
+    if (times) queue.finish();
     if (times) times->tiles_ms = ms_since(start_pass);
     if (!all_at_once) {  // the near triangles that did not fit shade the pixels they won
       start_pass = Clock::now();
       walk_batches(geometry_[0], true);
-      queue.finish();
+      if (times) queue.finish();
       geometry_ms += ms_since(start_pass);
     }
     geometry_batches_ =
