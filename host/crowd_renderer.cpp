@@ -192,24 +192,34 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
   probe_ = cl.kernel("crowd_raster.cl", "crowd_view_probe", tiles);
   variant_ = "lod " + lod.str() + " | raster " + tiles.str();
 
-  // Atlas texels as RGBA8 colour and a packed normal; the posed frames as float4.
+  // Atlas texels as RGBA8 colour and a packed normal, cell after cell (each cell's rows in
+  // turn), so a billboard's texels lie together in a few pages and cache lines; the posed
+  // frames as float4.
+  const int cell = atlas.parameters.cell, cells_per_row = atlas.parameters.slices;
+  const std::size_t atlas_width = std::size_t(atlas.width());
+  auto device_texel = [&](std::size_t t) {  // row-major atlas texel -> its place on the device
+    const std::size_t x = t % atlas_width, y = t / atlas_width, c = std::size_t(cell);
+    return ((y / c) * std::size_t(cells_per_row) + x / c) * c * c + (y % c) * c + x % c;
+  };
   std::vector<std::uint32_t> atlas_texels(2 * atlas.color.size());
-  for (std::size_t t = 0; t < atlas.color.size(); ++t) {
-    atlas_texels[2 * t] = pack_rgba8(atlas.color[t]);
-    atlas_texels[2 * t + 1] = pack_rgba8(glm::vec4(atlas.normal[t] * 0.5f + 0.5f, 1.0f));
-  }
-  // The alpha test's bits, one per texel: opaque at alpha 0.5 or more (as the 8-bit alpha).
+  // The alpha test's bits, one per texel in the same order: opaque at alpha 0.5 or more (as
+  // the 8-bit alpha).
   std::vector<std::uint32_t> opaque_bits((atlas.color.size() + 31) / 32, 0);
-  for (std::size_t t = 0; t < atlas.color.size(); ++t)
-    if ((atlas_texels[2 * t] >> 24) >= 128) opaque_bits[t >> 5] |= 1u << (t & 31);
+  std::vector<bool> opaque(atlas.color.size());
+  for (std::size_t t = 0; t < atlas.color.size(); ++t) {
+    const std::size_t d = device_texel(t);
+    atlas_texels[2 * d] = pack_rgba8(atlas.color[t]);
+    atlas_texels[2 * d + 1] = pack_rgba8(glm::vec4(atlas.normal[t] * 0.5f + 0.5f, 1.0f));
+    opaque[t] = (atlas_texels[2 * d] >> 24) >= 128;
+    if (opaque[t]) opaque_bits[d >> 5] |= 1u << (d & 31);
+  }
   // Per cell the columns and rows its opaque texels span (tx0, tx1, ty0, ty1); an empty cell
   // has tx0 > tx1.
-  const int cell = atlas.parameters.cell, cells_per_row = atlas.parameters.slices;
   std::vector<glm::ivec4> cell_bounds(atlas.color.size() / std::size_t(cell * cell),
                                       glm::ivec4(cell, -1, cell, -1));
   for (std::size_t t = 0; t < atlas.color.size(); ++t) {
-    if (!((opaque_bits[t >> 5] >> (t & 31)) & 1)) continue;
-    const int x = int(t % std::size_t(atlas.width())), y = int(t / std::size_t(atlas.width()));
+    if (!opaque[t]) continue;
+    const int x = int(t % atlas_width), y = int(t / atlas_width);
     glm::ivec4& b = cell_bounds[std::size_t((y / cell) * cells_per_row + x / cell)];
     b = glm::ivec4(std::min(b.x, x % cell), std::max(b.y, x % cell), std::min(b.z, y % cell),
                    std::max(b.w, y % cell));
@@ -328,7 +338,6 @@ CrowdFrame CrowdRenderer::frame_params() const {
   f.stacks = atlas.parameters.stacks;
   f.frames = atlas.parameters.frames;
   f.cell = atlas.parameters.cell;
-  f.atlas_width = atlas.width();
   f.half_width = atlas.half_width;
   f.u_scale = 1 / (2 * atlas.half_width);
   // The camera depth at which the character stands `pixels` tall on screen.

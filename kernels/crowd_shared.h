@@ -86,7 +86,6 @@ typedef struct {
     tv_int stacks;
     tv_int frames;
     tv_int cell;
-    tv_int atlas_width; /* texels */
     tv_float half_width;
     tv_float u_scale;    /* 1 / (2 half_width) */
     tv_float elevation_min; /* radians: stack j is centred at elevation_min + (j + 0.5) elevation_step */
