@@ -66,10 +66,9 @@ int run_crowd_render(ClContext& cl, const Scene& scene, const RenderCommand& com
               int(renderer.assets().poses.front().triangle_count()),
               crowd.count - counts.impostors - counts.geometry);
   std::printf(
-      "memory      %.2f B per character: %.2f in the per-character buffers, %.2f in this frame's %u bin "
-      "entries (target 32)\n",
-      renderer.bytes_per_character() + renderer.bin_bytes_per_character(), renderer.bytes_per_character(),
-      renderer.bin_bytes_per_character(), renderer.bin_entries());
+      "memory      %.2f B per character over all per-character buffers (target 32); this frame's tile "
+      "bins: %u entries, %.2f B per character\n",
+      renderer.bytes_per_character(), renderer.bin_entries(), renderer.bin_bytes_per_character());
   std::printf("passes      median of %d frames after a warm-up, ms:\n", command.repeat);
   const bool two_tiers = crowd.tiers == 2;
   std::printf("  1 update      %8.3f%s\n", pick(&CrowdPassTimes::update_ms),

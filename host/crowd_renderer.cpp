@@ -565,8 +565,8 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
       auto start_pass = Clock::now();
       set_args(billboards_[pass], frame_buffer, state_[current_], list_, stack_v_, opaque_, cell_boxes_,
                views, tile_counts_, visibility, tile_marks_);
-      run_1d(queue, billboards_[pass], (std::size_t(counts.impostors) + 7) / 8,
-             group);  // eight per work-item
+      // Eight impostors per work-item.
+      run_1d(queue, billboards_[pass], (std::size_t(counts.impostors) + 7) / 8, group);
       if (times) queue.finish();
       billboards_ms += ms_since(start_pass);
       start_pass = Clock::now();
