@@ -118,7 +118,7 @@ class CrowdRenderer {
   cl::Buffer uvs_, texture_table_, texels_;  // the geometry's textures
   std::size_t tile_count_ = 0;               // screen tiles of the frame size
   cl::Buffer tile_counts_, tile_offsets_;    // per tile: its bin's entries, and where its bin starts
-  cl::Buffer tile_marks_;                    // per tile: whether near triangles were drawn in it
+  cl::Buffer tile_marks_;                    // per tile: whether the visibility buffer holds fragments in it
   cl::Buffer bins_;                          // the impostors of each tile, tile after tile
   std::uint32_t bin_capacity_ = 0, bin_entries_ = 0;
 };

@@ -1,8 +1,8 @@
 #ifndef TRIVIEW_CROWD_BILLBOARD_H
 #define TRIVIEW_CROWD_BILLBOARD_H
-/* A character's billboard, as its binning and its tile see it: the atlas
- * view chosen from its heading and the view direction, its animation frame, and the camera-
- * facing quad Qx = up x (camera - P), Qy = up. Needs crowd_shared.h and OpenCL C. */
+/* A character's billboard, as the billboard pass and the tiles see it: the atlas view chosen
+ * from its heading and the view direction, its animation frame, and the camera-facing quad
+ * Qx = up x (camera - P), Qy = up. Needs crowd_shared.h and OpenCL C. */
 
 #include "crowd_view.h"
 
@@ -99,10 +99,10 @@ inline CrowdSpans crowd_billboard_spans(__constant CrowdFrame* f, float8 x, floa
 }
 
 /* The atlas texel each lane's pixel (x, y) sees of its lane's billboard, or -1 outside the
- * quad, and in *t the ray parameter (the depth along the camera axis). A tile's walk puts
- * one billboard in every lane and eight rows of a column in the lanes: one vector division
- * and conversion for eight pixels, where a CPU compiler vectorizes none of a work-item's
- * scalar code. */
+ * quad, and in *t the ray parameter (the depth along the camera axis). A walk (the billboard
+ * pass's or a tile's) puts one billboard in every lane and eight rows of a column in the
+ * lanes: one vector division and conversion for eight pixels, where a CPU compiler vectorizes
+ * none of a work-item's scalar code. */
 inline int8 crowd_billboard_texels(__constant CrowdFrame* f, const CrowdSpans* s, float8 x, float8 y, float8* t)
 {
 #pragma OPENCL FP_CONTRACT OFF

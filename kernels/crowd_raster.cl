@@ -1,12 +1,12 @@
-/* Crowd passes 5 and 6. Near triangles are rasterized into a visibility buffer: per pixel a
- * (depth, id) pair, the smallest winning, so the image never depends on the order work-items
- * run in. With 64-bit atomics (DEPTH_PASS 0) it is one atom_min of depth bits << 32 | id (the
- * pair's two 32-bit words, id first, as a little-endian ulong). Without them the triangles
- * are rasterized twice: DEPTH_PASS 1 takes the minimum depth, DEPTH_PASS 2 the minimum id
- * among fragments at exactly that depth: the same pair.
- * Billboards are binned to screen tiles, and each tile rasterizes its billboards and shades
- * every one of its pixels at once: the billboard's texel, the near triangle's attributes
- * (from its id), or ground or sky. The same (depth, id) order decides there, without atomics.
+/* Crowd passes 5 and 6. Near triangles and small billboards are rasterized into a visibility
+ * buffer: per pixel a (depth, id) pair, the smallest winning, so the image never depends on
+ * the order work-items run in. With 64-bit atomics (DEPTH_PASS 0) it is one atom_min of depth
+ * bits << 32 | id (the pair's two 32-bit words, id first, as a little-endian ulong). Without
+ * them those rasterizers run twice: DEPTH_PASS 1 takes the minimum depth, DEPTH_PASS 2 the
+ * minimum id among fragments at exactly that depth: the same pair.
+ * Larger billboards are binned to screen tiles, and each tile rasterizes those and shades
+ * every one of its pixels at once: a billboard's texel, a near triangle's attributes (from
+ * its id), or ground or sky. The same (depth, id) order decides there, without atomics.
  *
  * Build options: DEPTH_PASS 0/1/2, ANIMATED 0/1, TINT 0/1, SHADING 0/1/2, OUT_DEPTH,
  * OUT_NORMAL, OUT_INSTANCE 0/1. */

@@ -31,8 +31,8 @@ typedef std::uint32_t tv_uint;
 #define CROWD_NO_HIT 0xffffffffu
 
 /* Billboards are binned to screen tiles of CROWD_TILE x CROWD_TILE pixels, all but the small
- * ones (a screen rectangle of at most CROWD_SMALL_BILLBOARD pixels): their set-up draws
- * those straight into the visibility buffer, a bin entry dearer than their pixels. */
+ * ones (a screen rectangle of at most CROWD_SMALL_BILLBOARD pixels), which their set-up draws
+ * straight into the visibility buffer: a bin entry would cost them more than their pixels. */
 #define CROWD_TILE 32
 #ifndef CROWD_SMALL_BILLBOARD
 #define CROWD_SMALL_BILLBOARD 32
