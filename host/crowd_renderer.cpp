@@ -409,15 +409,13 @@ CrowdCounts CrowdRenderer::select(const std::vector<float>* lod_map, CrowdPassTi
                                    cl::NDRange(round_up((f.lod_size + 7) / 8, 8), round_up(f.lod_size, 8)),
                                    cl::NDRange(8, 8));
       }
-      if (times) queue.finish();
     }
-    if (times) times->lod_ms = ms_since(start);
+    if (times) queue.finish(), times->lod_ms = ms_since(start);
     start = Clock::now();
     const std::size_t group = crowd_group(cl_);
     set_args(detail_, frame_buffer, state_[current_], lod_map_, tier_);
     run_1d(queue, detail_, (count_ + 7) / 8, group);  // eight characters per work-item
-    if (times) queue.finish();
-    if (times) times->detail_ms = ms_since(start);
+    if (times) queue.finish(), times->detail_ms = ms_since(start);
     start = Clock::now();
     const int blocks = int((count_ + CROWD_BLOCK - 1) / CROWD_BLOCK);
     const std::size_t block_group = crowd_group(cl_);
@@ -558,6 +556,12 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
         walk_triangles(kernel, first, batch, shade);
       }
     };
+    // A timed pass's milliseconds since `since`, waited for so that they are its own.
+    auto lap = [&](Clock::time_point since) {
+      if (!times) return 0.0;
+      queue.finish();
+      return ms_since(since);
+    };
     double billboards_ms = 0, geometry_ms = 0;
     if (all_at_once && counts.geometry) project(0, counts.geometry);
     // Every depth pass before any id pass (the fallback's two passes).
@@ -567,15 +571,13 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
                views, tile_counts_, visibility, tile_marks_);
       // Eight impostors per work-item.
       run_1d(queue, billboards_[pass], (std::size_t(counts.impostors) + 7) / 8, group);
-      if (times) queue.finish();
-      billboards_ms += ms_since(start_pass);
+      billboards_ms += lap(start_pass);
       start_pass = Clock::now();
       if (all_at_once)
         walk_triangles(geometry_[pass], 0, counts.geometry, false);
       else
         walk_batches(geometry_[pass], false);
-      if (times) queue.finish();
-      geometry_ms += ms_since(start_pass);
+      geometry_ms += lap(start_pass);
     }
     // The bins: where each tile's starts, then every entry.
     auto start_pass = Clock::now();
@@ -591,8 +593,7 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
       set_args(bin_fill_, frame_buffer, list_, views, tile_offsets_, tile_counts_, bins_);
       run_1d(queue, bin_fill_, counts.impostors, group);
     }
-    if (times) queue.finish();
-    billboards_ms += ms_since(start_pass);
+    billboards_ms += lap(start_pass);
     bin_entries_ = entries;
 
     // The tiles: billboards rasterized, and every pixel shaded.
@@ -605,17 +606,16 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
         tiles_, cl::NullRange,
         cl::NDRange(round_up((width + 7) / 8, kBlocksPerTile), round_up((height + 7) / 8, kBlocksPerTile)),
         cl::NDRange(kBlocksPerTile, kBlocksPerTile));
-    if (times) queue.finish();
-    if (times) times->tiles_ms = ms_since(start_pass);
+    const double tiles_ms = lap(start_pass);
     if (!all_at_once) {  // the near triangles that did not fit shade the pixels they won
       start_pass = Clock::now();
       walk_batches(geometry_[0], true);
-      if (times) queue.finish();
-      geometry_ms += ms_since(start_pass);
+      geometry_ms += lap(start_pass);
     }
     geometry_batches_ =
         all_at_once ? (counts.geometry ? 1 : 0) : (counts.geometry + geometry_batch - 1) / geometry_batch;
-    if (times) times->billboards_ms = billboards_ms, times->geometry_ms = geometry_ms;
+    if (times)
+      times->billboards_ms = billboards_ms, times->geometry_ms = geometry_ms, times->tiles_ms = tiles_ms;
     start_pass = Clock::now();
     read_frame(queue, DeviceFrame{&color, &depth, &normal, nullptr, &instance}, fb);
     visibility_cleared_ = true;
