@@ -247,7 +247,6 @@ inline void write_pixel(__constant CrowdFrame* f, int pixel, float3 d, int hit, 
 }
 
 inline float3 unpack_rgb8(uint c) { return (float3)(c & 255u, (c >> 8) & 255u, (c >> 16) & 255u) / 255.0f; }
-inline float3 unpack_normal8(uint n) { return normalize(unpack_rgb8(n) * 2.0f - 1.0f); }
 
 inline float3 billboard_tint(__constant CrowdFrame* f, uint id)
 {
@@ -256,14 +255,6 @@ inline float3 billboard_tint(__constant CrowdFrame* f, uint id)
 #else
     return (float3)(1.0f);
 #endif
-}
-
-/* A billboard pixel from its atlas texel a (colour, packed normal in the character's frame). */
-inline void write_billboard_pixel(__constant CrowdFrame* f, int pixel, float3 d, float z, uint2 a, float3 tint,
-                                  float2 cs, int id, CROWD_OUTPUTS)
-{
-    write_pixel(f, pixel, d, 1, z, unpack_rgb8(a.x) * tint, crowd_to_world(cs, unpack_normal8(a.y)), id,
-                CROWD_OUTPUT_ARGS);
 }
 
 /* Screen tiles across the frame. */
@@ -668,6 +659,167 @@ inline int8 opaque_texels(__global const uint* opaque, int8 t)
     return (t >= 0) & (((bits >> as_uint8(t & 31)) & 1u) != 0u);
 }
 
+/* A vector's three components for eight pixels, in lanes. */
+typedef struct {
+    float8 x, y, z;
+} CrowdLanes3;
+
+inline float8 lanes_dot(CrowdLanes3 a, CrowdLanes3 b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+
+inline CrowdLanes3 lanes_normalize(CrowdLanes3 v)
+{
+    const float8 s = rsqrt(lanes_dot(v, v));
+    return (CrowdLanes3){v.x * s, v.y * s, v.z * s};
+}
+
+/* Eight channels of RGBA8 words c as floats in [0, 1]. */
+inline CrowdLanes3 lanes_unpack_rgb8(uint8 c)
+{
+    return (CrowdLanes3){convert_float8(c & 255u) / 255.0f, convert_float8((c >> 8) & 255u) / 255.0f,
+                         convert_float8((c >> 16) & 255u) / 255.0f};
+}
+
+/* shade_surface for eight pixels at once. */
+inline CrowdLanes3 shade_surface_lanes(__constant CrowdFrame* f, CrowdLanes3 d, CrowdLanes3 albedo, CrowdLanes3 n)
+{
+#if SHADING == 0
+    return albedo;
+#else
+    CrowdLanes3 lit = {albedo.x * f->ambient[0], albedo.y * f->ambient[1], albedo.z * f->ambient[2]};
+    const CrowdLanes3 to_eye = SHADING == 2 ? lanes_normalize((CrowdLanes3){-d.x, -d.y, -d.z})
+                                            : (CrowdLanes3){-d.x, -d.y, -d.z};
+    const int8 away = lanes_dot(n, to_eye) < 0.0f; /* two-sided, as tv_facing */
+    n = (CrowdLanes3){select(n.x, -n.x, away), select(n.y, -n.y, away), select(n.z, -n.z, away)};
+    for (int l = 0; l < f->light_count; ++l) {
+        const float3 to_light = -(float3)(f->light_direction[l][0], f->light_direction[l][1], f->light_direction[l][2]);
+        const float3 light = (float3)(f->light_color[l][0], f->light_color[l][1], f->light_color[l][2]);
+        const float8 diffuse = TV_DIFFUSE(n.x * to_light.x + n.y * to_light.y + n.z * to_light.z);
+        float8 r = albedo.x * light.x * diffuse, g = albedo.y * light.y * diffuse, b = albedo.z * light.z * diffuse;
+#if SHADING == 2
+        const CrowdLanes3 halfway =
+            lanes_normalize((CrowdLanes3){to_light.x + to_eye.x, to_light.y + to_eye.y, to_light.z + to_eye.z});
+        const float8 highlight = TV_HIGHLIGHT(lanes_dot(n, halfway));
+        r += TV_HIGHLIGHT_WEIGHT * light.x * highlight;
+        g += TV_HIGHLIGHT_WEIGHT * light.y * highlight;
+        b += TV_HIGHLIGHT_WEIGHT * light.z * highlight;
+#endif
+        lit.x += r, lit.y += g, lit.z += b;
+    }
+    return lit;
+#endif
+}
+
+/* The texels and poses of the lanes `redo` of a column at x (rows in lanes) that small
+ * billboards won in the visibility buffer, which keeps no texel: each billboard's quad again,
+ * once for all the lanes it won. */
+inline void resolve_small_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
+                                     __global const uint* views, __global const float2* stack_v, int8 redo, uint8 id,
+                                     float x, float8 rows, int8* texel, uint8* pose)
+{
+    while (any(redo)) {
+        int lanes[8];
+        uint ids[8];
+        vstore8(redo, 0, lanes);
+        vstore8(id, 0, ids);
+        int r = 0;
+        while (!lanes[r]) ++r;
+        uint its_pose;
+        const CrowdSpans s = billboard_spans_of(f, characters, views, stack_v, ids[r], &its_pose);
+        float8 t;
+        const int8 mine = redo & (id == (uint8)(ids[r]));
+        *texel = select(*texel, crowd_billboard_texels(f, &s, (float8)(x), rows, &t), mine);
+        *pose = select(*pose, (uint8)(its_pose), mine);
+        redo &= ~mine;
+    }
+}
+
+/* The lit colours and world normals of a column's billboard pixels (the lanes `lit`) from
+ * their atlas texels. A billboard's run of pixels shares its tint and heading, worked out
+ * once for the run. */
+inline void shade_billboard_lanes(__constant CrowdFrame* f, __global const uint2* atlas, int8 lit, uint8 id,
+                                  int8 texel, uint8 pose, float x, float8 rows, CrowdLanes3* color,
+                                  CrowdLanes3* normal)
+{
+    int lit_of[8], texel_of[8];
+    uint id_of[8], pose_of[8], colors[8], normals[8];
+    float tint_of[3][8], heading_of[2][8];
+    vstore8(lit, 0, lit_of);
+    vstore8(texel, 0, texel_of);
+    vstore8(id, 0, id_of);
+    vstore8(pose, 0, pose_of);
+    uint shaded = CROWD_NO_HIT;
+    float3 tint = (float3)(1.0f);
+    float2 cs = (float2)(1.0f, 0.0f);
+    for (int r = 0; r < 8; ++r) {
+        uint2 a = (uint2)(0u);
+        if (lit_of[r]) {
+            a = atlas[texel_of[r]];
+            if (id_of[r] != shaded) {
+                tint = billboard_tint(f, id_of[r]);
+                cs = crowd_heading_cs(pose_of[r]);
+                shaded = id_of[r];
+            }
+        }
+        colors[r] = a.x, normals[r] = a.y;
+        tint_of[0][r] = tint.x, tint_of[1][r] = tint.y, tint_of[2][r] = tint.z;
+        heading_of[0][r] = cs.x, heading_of[1][r] = cs.y;
+    }
+    CrowdLanes3 albedo = lanes_unpack_rgb8(vload8(0, colors));
+    albedo.x *= vload8(0, tint_of[0]), albedo.y *= vload8(0, tint_of[1]), albedo.z *= vload8(0, tint_of[2]);
+    CrowdLanes3 m = lanes_unpack_rgb8(vload8(0, normals));
+    m = lanes_normalize((CrowdLanes3){m.x * 2.0f - 1.0f, m.y * 2.0f - 1.0f, m.z * 2.0f - 1.0f});
+    const float8 hc = vload8(0, heading_of[0]), hs = vload8(0, heading_of[1]); /* as crowd_to_world */
+    *normal = (CrowdLanes3){m.x * hc + m.z * hs, m.y, -m.x * hs + m.z * hc};
+    const CrowdLanes3 d = {f->ray0[0] + x * f->ray_dx[0] + rows * f->ray_dy[0],
+                           f->ray0[1] + x * f->ray_dx[1] + rows * f->ray_dy[1],
+                           f->ray0[2] + x * f->ray_dx[2] + rows * f->ray_dy[2]};
+    *color = shade_surface_lanes(f, d, albedo, *normal);
+}
+
+/* A column's pixels at x from row y0 on: a lit billboard's colour, a near triangle's ahead of
+ * the ground (when this pass shades them), else ground or sky (with a flat backdrop, the
+ * colours `ground` and `sky`). Where the triangles' shade walk follows, the visibility
+ * buffer's pixels it held (`held`) are cleared here unless a near triangle won them. */
+inline void write_column(__constant CrowdFrame* f, int x, int y0, uint8 id, float8 z, float8 zg, int8 lit,
+                         int8 geometry, int8 ahead, CrowdLanes3 color, CrowdLanes3 normal, float4 ground,
+                         float4 sky, int8 held, int shade_geometry, __global uint* visibility, CROWD_MESH_DECL,
+                         __global const int4* triangles, __global const float4* screen, CROWD_OUTPUTS)
+{
+    int lit_of[8], geometry_of[8], ahead_of[8], held_of[8];
+    uint id_of[8];
+    float z_of[8], zg_of[8], rgb[3][8], n[3][8];
+    vstore8(lit, 0, lit_of), vstore8(geometry, 0, geometry_of), vstore8(ahead, 0, ahead_of), vstore8(id, 0, id_of);
+    vstore8(held, 0, held_of);
+    vstore8(z, 0, z_of), vstore8(zg, 0, zg_of);
+    vstore8(color.x, 0, rgb[0]), vstore8(color.y, 0, rgb[1]), vstore8(color.z, 0, rgb[2]);
+    vstore8(normal.x, 0, n[0]), vstore8(normal.y, 0, n[1]), vstore8(normal.z, 0, n[2]);
+    for (int r = 0; r < 8 && y0 + r < f->height; ++r) {
+        const int y = y0 + r, pixel = y * f->width + x;
+        if (held_of[r] && !shade_geometry && !geometry_of[r]) visibility_clear(visibility, pixel);
+        if (lit_of[r]) {
+            out_color[pixel] = (float4)(rgb[0][r], rgb[1][r], rgb[2][r], 1.0f);
+#if OUT_DEPTH
+            out_depth[pixel] = (float2)(z_of[r], tv_gl_depth(z_of[r], f->near_plane, f->far_plane));
+#endif
+#if OUT_NORMAL
+            out_normal[pixel] = (float4)(n[0][r], n[1][r], n[2][r], 0.0f);
+#endif
+#if OUT_INSTANCE
+            out_instance[pixel] = (int)id_of[r];
+#endif
+        } else if (geometry_of[r] && ahead_of[r] && shade_geometry) {
+            shade_geometry_pixel(f, (int)(id_of[r] & ~CROWD_GEOMETRY_BIT), z_of[r], x, y, CROWD_MESH_ARGS, triangles,
+                                 screen, CROWD_OUTPUT_ARGS);
+        } else {
+#if FLAT_BACKDROP
+            out_color[pixel] = zg_of[r] < INFINITY ? ground : sky;
+#else
+            write_backdrop(f, pixel, crowd_pixel_ray(f, x, y), zg_of[r], CROWD_OUTPUT_ARGS);
+#endif
+        }
+    }
+}
+
 /* Pass 5's rasterization of the binned billboards and the shading of every pixel, a block of
  * 8 x 8 pixels per work-item: each walks the billboards of its tile's bin that cover its
  * block, column by column with the eight rows in lanes, and keeps per pixel the fragment
@@ -678,7 +830,9 @@ inline int8 opaque_texels(__global const uint* opaque, int8 t)
  * fragments (small billboards, near triangles) compete too: a small billboard's texel is
  * worked out again for the pixel it won; a near triangle's pixel is shaded here from its id
  * with shade_geometry (every near character's projected vertices in `screen`), else by the
- * triangles' shade walk after this pass, which finds it still in the visibility buffer. */
+ * triangles' shade walk after this pass, which finds it still in the visibility buffer.
+ * The block is then shaded column by column with the rows in lanes, as it was walked; a
+ * block nothing but ground and sky reached is written row by row. */
 __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
                           __global const float4* screen, __global const uint* views, __global const uint* offsets,
                           __global const int* bins, __global const float2* stack_v, __global const uint2* atlas,
@@ -699,16 +853,29 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
     /* The same, pixel by pixel: column * 8 + row. */
     float* const z_of = (float*)best_z;
     uint* const id_of = (uint*)best_id;
-    ulong in_visibility = 0; /* the pixels that held a fragment there */
-    if (tile_marks[tile])
-        for (int r = 0; r < 8 && by + r < f->height; ++r)
+    /* Per column, the rows whose pixel held a fragment in the visibility buffer. When this
+     * pass shades geometry it clears the buffer as it reads it (for the next frame); else the
+     * triangles' shade walk still needs the pixels near triangles won, and those are left. */
+    int8 held[8];
+    int held_any = 0, won_any = 0; /* whether the visibility buffer, or the walk, gave this block a fragment */
+    for (int c = 0; c < 8; ++c) held[c] = (int8)(0);
+    if (tile_marks[tile]) {
+        for (int r = 0; r < 8 && by + r < f->height; ++r) {
+            __global uint* const row = visibility + 2 * ((by + r) * f->width + bx);
             for (int c = 0; c < 8 && bx + c < f->width; ++c) {
-                const uint2 won = vload2((by + r) * f->width + bx + c, visibility);
-                if (won.x == CROWD_NO_HIT) continue;
-                id_of[8 * c + r] = won.x;
-                z_of[8 * c + r] = as_float(won.y);
-                in_visibility |= (ulong)1 << (8 * c + r);
+                id_of[8 * c + r] = row[2 * c];
+                z_of[8 * c + r] = as_float(row[2 * c + 1]);
             }
+            if (shade_geometry)
+                for (int c = 0; c < 8 && bx + c < f->width; ++c)
+                    visibility_clear(visibility, (by + r) * f->width + bx + c);
+        }
+        for (int c = 0; c < 8; ++c) {
+            held[c] = best_id[c] != (uint8)(CROWD_NO_HIT);
+            best_z[c] = select((float8)(INFINITY), best_z[c], held[c]);
+            held_any |= any(held[c]);
+        }
+    }
     const float8 rows = (float)by + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
     const uint first = offsets[tile], last = offsets[tile + 1];
     for (uint e = first; e < last; ++e) {
@@ -733,67 +900,42 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
             best_id[c] = select(id_best, (uint8)(id), better);
             best_texel[c] = select(best_texel[c], texel8, better);
             best_pose[c] = select(best_pose[c], (uint8)(pose), better);
+            won_any |= any(better);
         }
     }
-    /* Every pixel of the block, column by column: a billboard's pixels follow each other, so
-     * its set-up, tint and heading are worked out once for the run. */
-#if FLAT_BACKDROP
+    /* Every pixel of the block, column by column, its eight rows in lanes. */
+    float8 zg[8]; /* per column: the ground's depth, the rays' y components as crowd_pixel_ray works them out */
+    for (int c = 0; c < 8; ++c)
+        zg[c] = ground_depths(f, f->ray0[1] + (float)(bx + c) * f->ray_dx[1] + rows * f->ray_dy[1]);
     const float3 ground_color = (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]);
     const float3 down = (float3)(0.0f, -1.0f, 0.0f), up = (float3)(0.0f, 1.0f, 0.0f); /* any ray to the ground */
     const float4 ground = (float4)(shade_surface(f, down, ground_color, up), 1.0f), sky = sky_color(f);
-#endif
-    const int* const texel_of = (const int*)best_texel;
-    const uint* const pose_of = (const uint*)best_pose;
-    const float8 columns = (float)bx + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
-    float zg[8][8]; /* row, column: the ground's depth, the rays' y components as crowd_pixel_ray works them out */
-    for (int r = 0; r < 8; ++r)
-        vstore8(ground_depths(f, f->ray0[1] + columns * f->ray_dx[1] + (float)(by + r) * f->ray_dy[1]), 0, zg[r]);
-    uint shaded_id = CROWD_NO_HIT, spans_id = CROWD_NO_HIT; /* whose tint and heading, and spans, are at hand */
-    float3 tint = (float3)(1.0f);
-    float2 cs = (float2)(1.0f, 0.0f);
-    CrowdSpans spans;
-    uint spans_pose = 0;
-    for (int c = 0; c < 8 && bx + c < f->width; ++c)
-        for (int r = 0; r < 8 && by + r < f->height; ++r) {
-            const int k = 8 * c + r, x = bx + c, y = by + r, pixel = y * f->width + x;
-            const uint id = id_of[k];
-            const float z = z_of[k];
-            const int won_geometry = id != CROWD_NO_HIT && (id & CROWD_GEOMETRY_BIT);
-            /* What this pass shades it also clears for the next frame; the triangles' shade
-             * walk clears the rest. */
-            if (((in_visibility >> k) & 1) && (shade_geometry || !won_geometry)) visibility_clear(visibility, pixel);
 #if FLAT_BACKDROP
-            if (id == CROWD_NO_HIT) {
-                out_color[pixel] = zg[r][c] < INFINITY ? ground : sky;
-                continue;
-            }
-#endif
-            int texel = texel_of[k];
-            uint pose = pose_of[k];
-            if (id != CROWD_NO_HIT && !won_geometry && texel < 0) { /* a small billboard's: its quad again */
-                if (id != spans_id) {
-                    spans = billboard_spans_of(f, characters, views, stack_v, id, &spans_pose);
-                    spans_id = id;
-                }
-                pose = spans_pose;
-                float8 t;
-                texel = crowd_billboard_texels(f, &spans, (float8)((float)x), (float8)((float)y), &t).s0;
-            }
-            if (id != CROWD_NO_HIT && !won_geometry && texel >= 0 && !(zg[r][c] < z)) {
-                if (id != shaded_id) {
-                    tint = billboard_tint(f, id);
-                    cs = crowd_heading_cs(pose);
-                    shaded_id = id;
-                }
-                write_billboard_pixel(f, pixel, crowd_pixel_ray(f, x, y), z, atlas[texel], tint, cs, (int)id,
-                                      CROWD_OUTPUT_ARGS);
-            } else if (won_geometry && shade_geometry && !(zg[r][c] < z)) {
-                shade_geometry_pixel(f, (int)(id & ~CROWD_GEOMETRY_BIT), z, x, y, CROWD_MESH_ARGS, triangles, screen,
-                                     CROWD_OUTPUT_ARGS);
-            } else {
-                write_backdrop(f, pixel, crowd_pixel_ray(f, x, y), zg[r][c], CROWD_OUTPUT_ARGS);
-            }
+    const float* const zg_of = (const float*)zg;
+    if (!won_any && !held_any) { /* nothing here but ground and sky (most blocks): row by row */
+        for (int r = 0; r < 8 && by + r < f->height; ++r) {
+            __global float4* const row = out_color + (by + r) * f->width + bx;
+            for (int c = 0; c < 8 && bx + c < f->width; ++c) row[c] = zg_of[8 * c + r] < INFINITY ? ground : sky;
         }
+        return;
+    }
+#endif
+    for (int c = 0; c < 8 && bx + c < f->width; ++c) {
+        const int x = bx + c;
+        const uint8 id = best_id[c];
+        const int8 geometry = (id != (uint8)(CROWD_NO_HIT)) & ((id & CROWD_GEOMETRY_BIT) != 0u);
+        const int8 billboard = (id != (uint8)(CROWD_NO_HIT)) & ~geometry;
+        resolve_small_billboards(f, characters, views, stack_v, billboard & (best_texel[c] < 0), id, (float)x, rows,
+                                 &best_texel[c], &best_pose[c]);
+        const int8 ahead = ~(zg[c] < best_z[c]); /* of the ground */
+        const int8 lit_billboard = billboard & (best_texel[c] >= 0) & ahead;
+        CrowdLanes3 color = {0.0f, 0.0f, 0.0f}, normal = color;
+        if (any(lit_billboard))
+            shade_billboard_lanes(f, atlas, lit_billboard, id, best_texel[c], best_pose[c], (float)x, rows, &color,
+                                  &normal);
+        write_column(f, x, by, id, best_z[c], zg[c], lit_billboard, geometry, ahead, color, normal, ground, sky,
+                     held[c], shade_geometry, visibility, CROWD_MESH_ARGS, triangles, screen, CROWD_OUTPUT_ARGS);
+    }
 }
 
 /* For the tests: the view (slice, stack) crowd_select_views picks for each model-space

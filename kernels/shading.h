@@ -6,13 +6,20 @@
 /* Two-sided: a normal facing away from the eye is flipped, as a raster path culls nothing. */
 TV_INLINE vec3 tv_facing(vec3 n, vec3 to_eye) { return dot(n, to_eye) < 0.0f ? -n : n; }
 
+/* Lambert's factor from the cosine to the light, and the Blinn-Phong highlight's from the
+ * cosine to the halfway vector, for any float type: the compute crowd also shades eight
+ * pixels at once in lanes with them. */
+#define TV_DIFFUSE(cos_light) max((cos_light), 0.0f)
+#define TV_HIGHLIGHT(cos_halfway) pow(max((cos_halfway), 0.0f), 32.0f)
+#define TV_HIGHLIGHT_WEIGHT 0.25f
+
 /* One directional light's share: Lambert, plus a Blinn-Phong highlight when phong != 0. */
 TV_INLINE vec3 tv_light_term(vec3 albedo, vec3 n, vec3 to_eye, vec3 to_light, vec3 light, int phong)
 {
-    vec3 c = albedo * light * max(dot(n, to_light), 0.0f);
+    vec3 c = albedo * light * TV_DIFFUSE(dot(n, to_light));
     if (phong != 0) {
         const vec3 halfway = normalize(to_light + to_eye);
-        c += 0.25f * light * pow(max(dot(n, halfway), 0.0f), 32.0f);
+        c += TV_HIGHLIGHT_WEIGHT * light * TV_HIGHLIGHT(dot(n, halfway));
     }
     return c;
 }
