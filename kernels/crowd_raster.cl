@@ -740,36 +740,49 @@ inline void shade_billboard_lanes(__constant CrowdFrame* f, __global const uint2
                                   int8 texel, uint8 pose, float x, float8 rows, CrowdLanes3* color,
                                   CrowdLanes3* normal)
 {
-    int lit_of[8], texel_of[8];
-    uint id_of[8], pose_of[8], colors[8], normals[8];
-    float tint_of[3][8], heading_of[2][8];
+    /* The texels' two words, gathered (lanes not lit read texel 0). */
+    __global const uint* const words = (__global const uint*)atlas;
+    const int8 w = 2 * select((int8)(0), texel, lit);
+    const uint8 colors = (uint8)(words[w.s0], words[w.s1], words[w.s2], words[w.s3], words[w.s4], words[w.s5],
+                                 words[w.s6], words[w.s7]);
+    const int8 w1 = w + 1;
+    const uint8 normals = (uint8)(words[w1.s0], words[w1.s1], words[w1.s2], words[w1.s3], words[w1.s4],
+                                  words[w1.s5], words[w1.s6], words[w1.s7]);
+    /* Tint and heading: most columns show one billboard; else per run of pixels. */
+    int lit_of[8];
+    uint id_of[8], pose_of[8];
     vstore8(lit, 0, lit_of);
-    vstore8(texel, 0, texel_of);
     vstore8(id, 0, id_of);
     vstore8(pose, 0, pose_of);
-    uint shaded = CROWD_NO_HIT;
-    float3 tint = (float3)(1.0f);
-    float2 cs = (float2)(1.0f, 0.0f);
-    for (int r = 0; r < 8; ++r) {
-        uint2 a = (uint2)(0u);
-        if (lit_of[r]) {
-            a = atlas[texel_of[r]];
-            if (id_of[r] != shaded) {
+    int first = 0;
+    while (!lit_of[first]) ++first;
+    float8 tint_r, tint_g, tint_b, hc, hs;
+    if (all(~lit | (id == (uint8)(id_of[first])))) {
+        const float3 tint = billboard_tint(f, id_of[first]);
+        const float2 cs = crowd_heading_cs(pose_of[first]);
+        tint_r = tint.x, tint_g = tint.y, tint_b = tint.z, hc = cs.x, hs = cs.y;
+    } else {
+        float tint_of[3][8], heading_of[2][8];
+        uint shaded = CROWD_NO_HIT;
+        float3 tint = (float3)(1.0f);
+        float2 cs = (float2)(1.0f, 0.0f);
+        for (int r = 0; r < 8; ++r) {
+            if (lit_of[r] && id_of[r] != shaded) {
                 tint = billboard_tint(f, id_of[r]);
                 cs = crowd_heading_cs(pose_of[r]);
                 shaded = id_of[r];
             }
+            tint_of[0][r] = tint.x, tint_of[1][r] = tint.y, tint_of[2][r] = tint.z;
+            heading_of[0][r] = cs.x, heading_of[1][r] = cs.y;
         }
-        colors[r] = a.x, normals[r] = a.y;
-        tint_of[0][r] = tint.x, tint_of[1][r] = tint.y, tint_of[2][r] = tint.z;
-        heading_of[0][r] = cs.x, heading_of[1][r] = cs.y;
+        tint_r = vload8(0, tint_of[0]), tint_g = vload8(0, tint_of[1]), tint_b = vload8(0, tint_of[2]);
+        hc = vload8(0, heading_of[0]), hs = vload8(0, heading_of[1]);
     }
-    CrowdLanes3 albedo = lanes_unpack_rgb8(vload8(0, colors));
-    albedo.x *= vload8(0, tint_of[0]), albedo.y *= vload8(0, tint_of[1]), albedo.z *= vload8(0, tint_of[2]);
-    CrowdLanes3 m = lanes_unpack_rgb8(vload8(0, normals));
+    CrowdLanes3 albedo = lanes_unpack_rgb8(colors);
+    albedo.x *= tint_r, albedo.y *= tint_g, albedo.z *= tint_b;
+    CrowdLanes3 m = lanes_unpack_rgb8(normals);
     m = lanes_normalize((CrowdLanes3){m.x * 2.0f - 1.0f, m.y * 2.0f - 1.0f, m.z * 2.0f - 1.0f});
-    const float8 hc = vload8(0, heading_of[0]), hs = vload8(0, heading_of[1]); /* as crowd_to_world */
-    *normal = (CrowdLanes3){m.x * hc + m.z * hs, m.y, -m.x * hs + m.z * hc};
+    *normal = (CrowdLanes3){m.x * hc + m.z * hs, m.y, -m.x * hs + m.z * hc}; /* as crowd_to_world */
     const CrowdLanes3 d = {f->ray0[0] + x * f->ray_dx[0] + rows * f->ray_dy[0],
                            f->ray0[1] + x * f->ray_dx[1] + rows * f->ray_dy[1],
                            f->ray0[2] + x * f->ray_dx[2] + rows * f->ray_dy[2]};
@@ -850,31 +863,33 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
     for (int c = 0; c < 8; ++c)
         best_z[c] = (float8)(INFINITY), best_id[c] = (uint8)(CROWD_NO_HIT), best_pose[c] = (uint8)(0u),
         best_texel[c] = (int8)(-1);
-    /* The same, pixel by pixel: column * 8 + row. */
-    float* const z_of = (float*)best_z;
-    uint* const id_of = (uint*)best_id;
     /* Per column, the rows whose pixel held a fragment in the visibility buffer. When this
-     * pass shades geometry it clears the buffer as it reads it (for the next frame); else the
+     * pass shades geometry it clears the buffer once read (for the next frame); else the
      * triangles' shade walk still needs the pixels near triangles won, and those are left. */
     int8 held[8];
     int held_any = 0, won_any = 0; /* whether the visibility buffer, or the walk, gave this block a fragment */
     for (int c = 0; c < 8; ++c) held[c] = (int8)(0);
     if (tile_marks[tile]) {
-        for (int r = 0; r < 8 && by + r < f->height; ++r) {
-            __global uint* const row = visibility + 2 * ((by + r) * f->width + bx);
-            for (int c = 0; c < 8 && bx + c < f->width; ++c) {
-                id_of[8 * c + r] = row[2 * c];
-                z_of[8 * c + r] = as_float(row[2 * c + 1]);
-            }
-            if (shade_geometry)
-                for (int c = 0; c < 8 && bx + c < f->width; ++c)
-                    visibility_clear(visibility, (by + r) * f->width + bx + c);
-        }
-        for (int c = 0; c < 8; ++c) {
-            held[c] = best_id[c] != (uint8)(CROWD_NO_HIT);
-            best_z[c] = select((float8)(INFINITY), best_z[c], held[c]);
+        /* Each column's eight entries gathered, the rows in lanes (rows past the frame's
+         * foot read row 0 and are masked). */
+        const int8 row_of = by + (int8)(0, 1, 2, 3, 4, 5, 6, 7);
+        const int8 in_frame = row_of < f->height;
+        const int8 first_word = 2 * (select((int8)(by), row_of, in_frame) * f->width + bx);
+        for (int c = 0; c < 8 && bx + c < f->width; ++c) {
+            const int8 w = first_word + 2 * c, w1 = w + 1;
+            const uint8 id = (uint8)(visibility[w.s0], visibility[w.s1], visibility[w.s2], visibility[w.s3],
+                                     visibility[w.s4], visibility[w.s5], visibility[w.s6], visibility[w.s7]);
+            const uint8 z = (uint8)(visibility[w1.s0], visibility[w1.s1], visibility[w1.s2], visibility[w1.s3],
+                                    visibility[w1.s4], visibility[w1.s5], visibility[w1.s6], visibility[w1.s7]);
+            held[c] = in_frame & (id != (uint8)(CROWD_NO_HIT));
+            best_id[c] = select((uint8)(CROWD_NO_HIT), id, held[c]);
+            best_z[c] = select((float8)(INFINITY), as_float8(z), held[c]);
             held_any |= any(held[c]);
         }
+        if (shade_geometry)
+            for (int r = 0; r < 8 && by + r < f->height; ++r)
+                for (int c = 0; c < 8 && bx + c < f->width; ++c)
+                    visibility_clear(visibility, (by + r) * f->width + bx + c);
     }
     const float8 rows = (float)by + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
     const uint first = offsets[tile], last = offsets[tile + 1];
