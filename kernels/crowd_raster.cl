@@ -42,6 +42,13 @@
 
 #include "crowd_billboard.h"
 
+/* The words p[i] of eight lanes: a CPU compiler makes it one gather, where a vector loaded
+ * from eight scalar stores would stall on the stores. */
+inline uint8 gather_uint8(__global const uint* p, int8 i)
+{
+    return (uint8)(p[i.s0], p[i.s1], p[i.s2], p[i.s3], p[i.s4], p[i.s5], p[i.s6], p[i.s7]);
+}
+
 inline void visibility_write(__global uint* visibility, int pixel, float depth, uint id)
 {
     const uint d = as_uint(depth); /* depth > 0: its bits order as the floats do */
@@ -291,32 +298,31 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     const int k0 = 8 * get_global_id(0);
     if (k0 >= f->impostor_count) return;
     const int n = min(8, f->impostor_count - k0);
+    /* Lanes past the end repeat the last impostor. */
+    const int8 id = as_int8(gather_uint8((__global const uint*)list, k0 + min((int8)(0, 1, 2, 3, 4, 5, 6, 7), n - 1)));
+    __global const uint* const character_words = (__global const uint*)characters; /* x, z, pose */
+    const float8 x = as_float8(gather_uint8(character_words, 3 * id)),
+                 z = as_float8(gather_uint8(character_words, 3 * id + 1));
+    const uint8 pose = gather_uint8(character_words, 3 * id + 2);
     int ids[8];
     float xs[8], zs[8];
     uint poses[8];
-    for (int i = 0; i < 8; ++i) { /* lanes past the end repeat the last impostor */
-        const int id = list[k0 + min(i, n - 1)];
-        const CrowdCharacter ch = characters[id];
-        ids[i] = id;
-        xs[i] = ch.x;
-        zs[i] = ch.z;
-        poses[i] = ch.pose;
-    }
-    const float8 x = vload8(0, xs), z = vload8(0, zs);
+    vstore8(id, 0, ids), vstore8(x, 0, xs), vstore8(z, 0, zs), vstore8(pose, 0, poses);
     int slice_stack[8];
-    vstore8(crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, vload8(0, poses),
+    vstore8(crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, pose,
                               f->position[0] - x, (float8)(f->position[1] - f->center_y), f->position[2] - z),
             0, slice_stack);
     int cell[8];
-    float box[4][8];
     for (int i = 0; i < 8; ++i) {
         const int slice = slice_stack[i] % f->slices, stack = slice_stack[i] / f->slices;
         cell[i] = (crowd_frame_of(f, poses[i]) * f->stacks + stack) * f->slices + slice;
-        const float4 b = cell_boxes[cell[i]];
-        box[0][i] = b.x, box[1][i] = b.y, box[2][i] = b.z, box[3][i] = b.w;
     }
+    __global const uint* const box_words = (__global const uint*)cell_boxes;
+    const int8 first_box_word = 4 * vload8(0, cell);
+    float box[4][8];
+    for (int k = 0; k < 4; ++k) vstore8(as_float8(gather_uint8(box_words, first_box_word + k)), 0, box[k]);
     float8 nx, nz;
-    crowd_billboard_normals(f, x, z, vload8(0, poses), &nx, &nz);
+    crowd_billboard_normals(f, x, z, pose, &nx, &nz);
     const CrowdRects r =
         billboard_rects(f, x, z, nx, nz, vload8(0, box[0]), vload8(0, box[1]), vload8(0, box[2]), vload8(0, box[3]));
     float nxs[8], nzs[8];
@@ -560,19 +566,21 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
     const int tri0 = 8 * get_global_id(0), local_g = get_global_id(1);
     if (tri0 >= f->triangles || local_g >= batch) return;
     const int n = min(8, f->triangles - tri0), vbase = local_g * f->vertices;
-    int4 t[8];
-    float c[9][8]; /* x, y, w of each lane's three screen vertices */
-    for (int i = 0; i < 8; ++i) { /* lanes past the end repeat the last triangle */
-        t[i] = triangles[tri0 + min(i, n - 1)];
-        const float4 s0 = screen[vbase + t[i].x], s1 = screen[vbase + t[i].y], s2 = screen[vbase + t[i].z];
-        c[0][i] = s0.x, c[1][i] = s0.y, c[2][i] = s0.w;
-        c[3][i] = s1.x, c[4][i] = s1.y, c[5][i] = s1.w;
-        c[6][i] = s2.x, c[7][i] = s2.y, c[8][i] = s2.w;
-    }
-    const float8 x0 = vload8(0, c[0]), y0 = vload8(0, c[1]), x1 = vload8(0, c[3]), y1 = vload8(0, c[4]),
-                 x2 = vload8(0, c[6]), y2 = vload8(0, c[7]);
-    const int8 on_screen = (vload8(0, c[2]) == 0.0f) & (vload8(0, c[5]) == 0.0f) & (vload8(0, c[8]) == 0.0f);
-    const int8 behind = (vload8(0, c[2]) != 0.0f) & (vload8(0, c[5]) != 0.0f) & (vload8(0, c[8]) != 0.0f);
+    /* Each lane's triangle (lanes past the end repeat the last) and its three screen vertices'
+     * x, y and w, gathered. */
+    __global const uint* const corner_of = (__global const uint*)triangles;
+    __global const uint* const screen_of = (__global const uint*)screen;
+    const int8 first_word = 4 * (tri0 + min((int8)(0, 1, 2, 3, 4, 5, 6, 7), n - 1));
+    const int8 v0 = 4 * (vbase + as_int8(gather_uint8(corner_of, first_word))),
+               v1 = 4 * (vbase + as_int8(gather_uint8(corner_of, first_word + 1))),
+               v2 = 4 * (vbase + as_int8(gather_uint8(corner_of, first_word + 2)));
+    const float8 x0 = as_float8(gather_uint8(screen_of, v0)), y0 = as_float8(gather_uint8(screen_of, v0 + 1));
+    const float8 x1 = as_float8(gather_uint8(screen_of, v1)), y1 = as_float8(gather_uint8(screen_of, v1 + 1));
+    const float8 x2 = as_float8(gather_uint8(screen_of, v2)), y2 = as_float8(gather_uint8(screen_of, v2 + 1));
+    const float8 w0 = as_float8(gather_uint8(screen_of, v0 + 3)), w1 = as_float8(gather_uint8(screen_of, v1 + 3)),
+                 w2 = as_float8(gather_uint8(screen_of, v2 + 3));
+    const int8 on_screen = (w0 == 0.0f) & (w1 == 0.0f) & (w2 == 0.0f);
+    const int8 behind = (w0 != 0.0f) & (w1 != 0.0f) & (w2 != 0.0f);
     /* As raster_triangle tests them: edge-on, a back face, no pixel centre inside the box. */
     const float8 area = (x1 - x0) * (y2 - y0) - (x2 - x0) * (y1 - y0);
     int8 last_x, last_y;
@@ -587,9 +595,10 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
         if (!go[i]) continue;
         const int tri = tri0 + i, g = first + local_g;
         const uint id = CROWD_GEOMETRY_BIT | (uint)(g * f->triangles + tri);
-        const float4 s0 = screen[vbase + t[i].x], s1 = screen[vbase + t[i].y], s2 = screen[vbase + t[i].z];
+        const int4 t = triangles[tri];
+        const float4 s0 = screen[vbase + t.x], s1 = screen[vbase + t.y], s2 = screen[vbase + t.z];
         if (go[i] == 1) {
-            raster_triangle(f, s0.xyz, s1.xyz, s2.xyz, id, g, t[i], 0, (float3)(0.0f), (float3)(0.0f),
+            raster_triangle(f, s0.xyz, s1.xyz, s2.xyz, id, g, t, 0, (float3)(0.0f), (float3)(0.0f),
                             (float3)(0.0f), visibility, tile_marks, shade, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
             continue;
         }
@@ -600,7 +609,7 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
         float3 p[4];
         for (int k = 0; k < corners; ++k) p[k] = crowd_project_view(f, corner[k]);
         for (int k = 1; k + 1 < corners; ++k)
-            raster_triangle(f, p[0], p[k], p[k + 1], id, g, t[i], 1, v[0], v[1], v[2], visibility, tile_marks,
+            raster_triangle(f, p[0], p[k], p[k + 1], id, g, t, 1, v[0], v[1], v[2], visibility, tile_marks,
                             shade, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
     }
 }
@@ -650,12 +659,10 @@ inline CrowdSpans billboard_spans_of(__constant CrowdFrame* f, __global const Cr
     return cell_spans(f, stack_v, (int)views[3 * id], x, z, nx, nz);
 }
 
-/* Where eight texels t are opaque (-1; 0 where t < 0). Its loads are the only gather. */
+/* Where eight texels t are opaque (-1; 0 where t < 0). */
 inline int8 opaque_texels(__global const uint* opaque, int8 t)
 {
-    const int8 w = max(t, 0) >> 5;
-    const uint8 bits = (uint8)(opaque[w.s0], opaque[w.s1], opaque[w.s2], opaque[w.s3], opaque[w.s4], opaque[w.s5],
-                               opaque[w.s6], opaque[w.s7]);
+    const uint8 bits = gather_uint8(opaque, max(t, 0) >> 5);
     return (t >= 0) & (((bits >> as_uint8(t & 31)) & 1u) != 0u);
 }
 
@@ -743,11 +750,7 @@ inline void shade_billboard_lanes(__constant CrowdFrame* f, __global const uint2
     /* The texels' two words, gathered (lanes not lit read texel 0). */
     __global const uint* const words = (__global const uint*)atlas;
     const int8 w = 2 * select((int8)(0), texel, lit);
-    const uint8 colors = (uint8)(words[w.s0], words[w.s1], words[w.s2], words[w.s3], words[w.s4], words[w.s5],
-                                 words[w.s6], words[w.s7]);
-    const int8 w1 = w + 1;
-    const uint8 normals = (uint8)(words[w1.s0], words[w1.s1], words[w1.s2], words[w1.s3], words[w1.s4],
-                                  words[w1.s5], words[w1.s6], words[w1.s7]);
+    const uint8 colors = gather_uint8(words, w), normals = gather_uint8(words, w + 1);
     /* Tint and heading: most columns show one billboard; else per run of pixels. */
     int lit_of[8];
     uint id_of[8], pose_of[8];
@@ -876,11 +879,8 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
         const int8 in_frame = row_of < f->height;
         const int8 first_word = 2 * (select((int8)(by), row_of, in_frame) * f->width + bx);
         for (int c = 0; c < 8 && bx + c < f->width; ++c) {
-            const int8 w = first_word + 2 * c, w1 = w + 1;
-            const uint8 id = (uint8)(visibility[w.s0], visibility[w.s1], visibility[w.s2], visibility[w.s3],
-                                     visibility[w.s4], visibility[w.s5], visibility[w.s6], visibility[w.s7]);
-            const uint8 z = (uint8)(visibility[w1.s0], visibility[w1.s1], visibility[w1.s2], visibility[w1.s3],
-                                    visibility[w1.s4], visibility[w1.s5], visibility[w1.s6], visibility[w1.s7]);
+            const int8 w = first_word + 2 * c;
+            const uint8 id = gather_uint8(visibility, w), z = gather_uint8(visibility, w + 1);
             held[c] = in_frame & (id != (uint8)(CROWD_NO_HIT));
             best_id[c] = select((uint8)(CROWD_NO_HIT), id, held[c]);
             best_z[c] = select((float8)(INFINITY), as_float8(z), held[c]);
