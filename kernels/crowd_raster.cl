@@ -836,6 +836,18 @@ inline void write_column(__constant CrowdFrame* f, int x, int y0, uint8 id, floa
     }
 }
 
+/* A block of ground and sky with a flat backdrop (colours `ground` and `sky`), row by row;
+ * zg: per column, the ground's depths. */
+inline void write_flat_backdrop(__constant CrowdFrame* f, int bx, int by, const float8* zg, float4 ground, float4 sky,
+                                __global float4* out_color)
+{
+    const float* const zg_of = (const float*)zg;
+    for (int r = 0; r < 8 && by + r < f->height; ++r) {
+        __global float4* const row = out_color + (by + r) * f->width + bx;
+        for (int c = 0; c < 8 && bx + c < f->width; ++c) row[c] = zg_of[8 * c + r] < INFINITY ? ground : sky;
+    }
+}
+
 /* Pass 5's rasterization of the binned billboards and the shading of every pixel, a block of
  * 8 x 8 pixels per work-item: each walks the billboards of its tile's bin that cover its
  * block, column by column with the eight rows in lanes, and keeps per pixel the fragment
@@ -847,8 +859,8 @@ inline void write_column(__constant CrowdFrame* f, int x, int y0, uint8 id, floa
  * worked out again for the pixel it won; a near triangle's pixel is shaded here from its id
  * with shade_geometry (every near character's projected vertices in `screen`), else by the
  * triangles' shade walk after this pass, which finds it still in the visibility buffer.
- * The block is then shaded column by column with the rows in lanes, as it was walked; a
- * block nothing but ground and sky reached is written row by row. */
+ * The block is then shaded column by column with the rows in lanes, as it was walked; with a
+ * flat backdrop, a block nothing but ground and sky reached is written row by row. */
 __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
                           __global const float4* screen, __global const uint* views, __global const uint* offsets,
                           __global const int* bins, __global const float2* stack_v, __global const uint2* atlas,
@@ -858,6 +870,20 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
     const int bx = 8 * get_global_id(0), by = 8 * get_global_id(1);
     if (bx >= f->width || by >= f->height) return;
     const int tile = (by / CROWD_TILE) * crowd_tiles_x(f) + bx / CROWD_TILE;
+    const uint first = offsets[tile], last = offsets[tile + 1];
+    const float8 rows = (float)by + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
+    float8 zg[8]; /* per column: the ground's depth, the rays' y components as crowd_pixel_ray works them out */
+    for (int c = 0; c < 8; ++c)
+        zg[c] = ground_depths(f, f->ray0[1] + (float)(bx + c) * f->ray_dx[1] + rows * f->ray_dy[1]);
+    const float3 ground_color = (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]);
+    const float3 down = (float3)(0.0f, -1.0f, 0.0f), up = (float3)(0.0f, 1.0f, 0.0f); /* any ray to the ground */
+    const float4 ground = (float4)(shade_surface(f, down, ground_color, up), 1.0f), sky = sky_color(f);
+#if FLAT_BACKDROP
+    if (!tile_marks[tile] && first == last) { /* a tile nothing reached (the sky, mostly) */
+        write_flat_backdrop(f, bx, by, zg, ground, sky, out_color);
+        return;
+    }
+#endif
     /* Per column of the block, its eight rows in lanes, the winning fragment: its depth, id,
      * texel and character's pose (for the shading, which then reads no character). */
     float8 best_z[8];
@@ -891,8 +917,6 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
                 for (int c = 0; c < 8 && bx + c < f->width; ++c)
                     visibility_clear(visibility, (by + r) * f->width + bx + c);
     }
-    const float8 rows = (float)by + (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
-    const uint first = offsets[tile], last = offsets[tile + 1];
     for (uint e = first; e < last; ++e) {
         const uint id = (uint)bins[e];
         const int4 rect = billboard_rect(views, id);
@@ -919,19 +943,9 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
         }
     }
     /* Every pixel of the block, column by column, its eight rows in lanes. */
-    float8 zg[8]; /* per column: the ground's depth, the rays' y components as crowd_pixel_ray works them out */
-    for (int c = 0; c < 8; ++c)
-        zg[c] = ground_depths(f, f->ray0[1] + (float)(bx + c) * f->ray_dx[1] + rows * f->ray_dy[1]);
-    const float3 ground_color = (float3)(f->ground_color[0], f->ground_color[1], f->ground_color[2]);
-    const float3 down = (float3)(0.0f, -1.0f, 0.0f), up = (float3)(0.0f, 1.0f, 0.0f); /* any ray to the ground */
-    const float4 ground = (float4)(shade_surface(f, down, ground_color, up), 1.0f), sky = sky_color(f);
 #if FLAT_BACKDROP
-    const float* const zg_of = (const float*)zg;
-    if (!won_any && !held_any) { /* nothing here but ground and sky (most blocks): row by row */
-        for (int r = 0; r < 8 && by + r < f->height; ++r) {
-            __global float4* const row = out_color + (by + r) * f->width + bx;
-            for (int c = 0; c < 8 && bx + c < f->width; ++c) row[c] = zg_of[8 * c + r] < INFINITY ? ground : sky;
-        }
+    if (!won_any && !held_any) { /* nothing here but ground and sky after all */
+        write_flat_backdrop(f, bx, by, zg, ground, sky, out_color);
         return;
     }
 #endif
