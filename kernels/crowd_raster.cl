@@ -716,12 +716,19 @@ inline CrowdLanes3 shade_surface_lanes(__constant CrowdFrame* f, CrowdLanes3 d, 
 #endif
 }
 
+/* A billboard's plane crossing kept from one column to the next (id CROWD_NO_HIT: none). */
+typedef struct {
+    uint id, pose;
+    CrowdSpans spans;
+} CrowdSpansCache;
+
 /* The texels and poses of the lanes `redo` of a column at x (rows in lanes) that small
  * billboards won in the visibility buffer, which keeps no texel: each billboard's quad again,
- * once for all the lanes it won. */
+ * once for all the lanes it won, and once for the columns it covers while no other small
+ * billboard comes between. */
 inline void resolve_small_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
                                      __global const uint* views, __global const float2* stack_v, int8 redo, uint8 id,
-                                     float x, float8 rows, int8* texel, uint8* pose)
+                                     float x, float8 rows, int8* texel, uint8* pose, CrowdSpansCache* cache)
 {
     while (any(redo)) {
         int lanes[8];
@@ -730,12 +737,14 @@ inline void resolve_small_billboards(__constant CrowdFrame* f, __global const Cr
         vstore8(id, 0, ids);
         int r = 0;
         while (!lanes[r]) ++r;
-        uint its_pose;
-        const CrowdSpans s = billboard_spans_of(f, characters, views, stack_v, ids[r], &its_pose);
+        if (ids[r] != cache->id) {
+            cache->spans = billboard_spans_of(f, characters, views, stack_v, ids[r], &cache->pose);
+            cache->id = ids[r];
+        }
         float8 t;
         const int8 mine = redo & (id == (uint8)(ids[r]));
-        *texel = select(*texel, crowd_billboard_texels(f, &s, (float8)(x), rows, &t), mine);
-        *pose = select(*pose, (uint8)(its_pose), mine);
+        *texel = select(*texel, crowd_billboard_texels(f, &cache->spans, (float8)(x), rows, &t), mine);
+        *pose = select(*pose, (uint8)(cache->pose), mine);
         redo &= ~mine;
     }
 }
@@ -949,13 +958,15 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
         return;
     }
 #endif
+    CrowdSpansCache small;
+    small.id = CROWD_NO_HIT;
     for (int c = 0; c < 8 && bx + c < f->width; ++c) {
         const int x = bx + c;
         const uint8 id = best_id[c];
         const int8 geometry = (id != (uint8)(CROWD_NO_HIT)) & ((id & CROWD_GEOMETRY_BIT) != 0u);
         const int8 billboard = (id != (uint8)(CROWD_NO_HIT)) & ~geometry;
         resolve_small_billboards(f, characters, views, stack_v, billboard & (best_texel[c] < 0), id, (float)x, rows,
-                                 &best_texel[c], &best_pose[c]);
+                                 &best_texel[c], &best_pose[c], &small);
         const int8 ahead = ~(zg[c] < best_z[c]); /* of the ground */
         const int8 lit_billboard = billboard & (best_texel[c] >= 0) & ahead;
         CrowdLanes3 color = {0.0f, 0.0f, 0.0f}, normal = color;
