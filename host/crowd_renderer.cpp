@@ -192,14 +192,15 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
   probe_ = cl.kernel("crowd_raster.cl", "crowd_view_probe", tiles);
   variant_ = "lod " + lod.str() + " | raster " + tiles.str();
 
-  // Atlas texels as RGBA8 colour and a packed normal, cell after cell (each cell's rows in
-  // turn), so a billboard's texels lie together in a few pages and cache lines; the posed
-  // frames as float4.
+  // Atlas texels as RGBA8 colour and a packed normal, cell after cell, so a billboard's texels
+  // lie together in a few pages; each cell's columns in turn, as the passes walk billboards
+  // column by column: a column of pixels then reads a few cache lines, and one word of the
+  // alpha test's bits (a column of a 32-texel cell). The posed frames as float4.
   const int cell = atlas.parameters.cell, cells_per_row = atlas.parameters.slices;
   const std::size_t atlas_width = std::size_t(atlas.width());
   auto device_texel = [&](std::size_t t) {  // row-major atlas texel -> its place on the device
     const std::size_t x = t % atlas_width, y = t / atlas_width, c = std::size_t(cell);
-    return ((y / c) * std::size_t(cells_per_row) + x / c) * c * c + (y % c) * c + x % c;
+    return ((y / c) * std::size_t(cells_per_row) + x / c) * c * c + (x % c) * c + y % c;
   };
   std::vector<std::uint32_t> atlas_texels(2 * atlas.color.size());
   // The alpha test's bits, one per texel in the same order: opaque at alpha 0.5 or more (as

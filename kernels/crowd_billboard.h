@@ -55,7 +55,7 @@ inline void crowd_billboard_normals(__constant CrowdFrame* f, float8 x, float8 z
 }
 
 /* The first texel of the atlas cell of view `slice` in the cell row `row` (frame * stacks +
- * stack). On the device the atlas is stored cell after cell, each cell's rows in turn. */
+ * stack). On the device the atlas is stored cell after cell, each cell's columns in turn. */
 inline int crowd_cell_origin(__constant CrowdFrame* f, int slice, int row)
 {
     return (row * f->slices + slice) * f->cell * f->cell;
@@ -116,7 +116,7 @@ inline int8 crowd_billboard_texels(__constant CrowdFrame* f, const CrowdSpans* s
     /* Lanes outside are masked below: their conversions may be of anything. */
     const int8 tx = min(convert_int8(u * (float)f->cell), f->cell - 1);
     const int8 ty = min(convert_int8(v * (float)f->cell), f->cell - 1);
-    return select((int8)(-1), s->origin + ty * f->cell + tx, inside);
+    return select((int8)(-1), s->origin + tx * f->cell + ty, inside);
 }
 
 /* The camera ray through pixel (x, y)'s centre (y grows downwards), scaled to one unit along

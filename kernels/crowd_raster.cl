@@ -659,10 +659,12 @@ inline CrowdSpans billboard_spans_of(__constant CrowdFrame* f, __global const Cr
     return cell_spans(f, stack_v, (int)views[3 * id], x, z, nx, nz);
 }
 
-/* Where eight texels t are opaque (-1; 0 where t < 0). */
+/* Where eight texels t are opaque (-1; 0 where t < 0). A column of pixels mostly sees one
+ * column of its cell, whose bits share a word: then one load, not a gather. */
 inline int8 opaque_texels(__global const uint* opaque, int8 t)
 {
-    const uint8 bits = gather_uint8(opaque, max(t, 0) >> 5);
+    const int8 w = max(t, 0) >> 5;
+    const uint8 bits = all(w == (int8)(w.s0)) ? (uint8)(opaque[w.s0]) : gather_uint8(opaque, w);
     return (t >= 0) & (((bits >> as_uint8(t & 31)) & 1u) != 0u);
 }
 
