@@ -602,11 +602,14 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
     set_args(tiles_, frame_buffer, state_[current_], list_, normals_, colors_, uvs_, texture_table_, texels_,
              triangles_buffer_, screen_vertices_, views, tile_offsets_, bins_, stack_v_, atlas_, opaque_,
              visibility, tile_marks_, tv_int(all_at_once), color, depth, normal, instance);
-    constexpr int kBlocksPerTile = CROWD_TILE / 8;  // a work-group per tile, a block of 8 x 8 pixels per item
-    queue.enqueueNDRangeKernel(
-        tiles_, cl::NullRange,
-        cl::NDRange(round_up((width + 7) / 8, kBlocksPerTile), round_up((height + 7) / 8, kBlocksPerTile)),
-        cl::NDRange(kBlocksPerTile, kBlocksPerTile));
+    // A block of 8 x 8 pixels per item, a work-group per row of blocks across a tile: its items
+    // share the tile's bins. Not the whole tile: a CPU driver running a group's items in turn
+    // keeps every item's private arrays at once, and 16 blocks' (40 KB) overflowed the L1
+    // cache (perf, tile pass at 64K 23.1 -> 19.8 CPU ms a frame).
+    constexpr int kBlocksPerTile = CROWD_TILE / 8;
+    queue.enqueueNDRangeKernel(tiles_, cl::NullRange,
+                               cl::NDRange(round_up((width + 7) / 8, kBlocksPerTile), (height + 7) / 8),
+                               cl::NDRange(kBlocksPerTile, 1));
     const double tiles_ms = lap(start_pass);
     if (!all_at_once) {  // the near triangles that did not fit shade the pixels they won
       start_pass = Clock::now();
