@@ -238,10 +238,11 @@ inline float4 sky_color(__constant CrowdFrame* f)
     return (float4)(f->background[0], f->background[1], f->background[2], f->background[3]);
 }
 
-inline void write_pixel(__constant CrowdFrame* f, int pixel, float3 d, int hit, float z, float3 albedo, float3 n,
-                        int character, CROWD_OUTPUTS)
+/* A pixel's outputs: a surface's lit colour `lit` at depth z with normal n, or sky. */
+inline void write_outputs(__constant CrowdFrame* f, int pixel, int hit, float z, float3 lit, float3 n, int character,
+                          CROWD_OUTPUTS)
 {
-    out_color[pixel] = hit ? (float4)(shade_surface(f, d, albedo, n), 1.0f) : sky_color(f);
+    out_color[pixel] = hit ? (float4)(lit, 1.0f) : sky_color(f);
 #if OUT_DEPTH
     out_depth[pixel] = hit ? (float2)(z, tv_gl_depth(z, f->near_plane, f->far_plane)) : (float2)(f->far_plane, 1.0f);
 #endif
@@ -251,6 +252,13 @@ inline void write_pixel(__constant CrowdFrame* f, int pixel, float3 d, int hit, 
 #if OUT_INSTANCE
     out_instance[pixel] = character;
 #endif
+}
+
+inline void write_pixel(__constant CrowdFrame* f, int pixel, float3 d, int hit, float z, float3 albedo, float3 n,
+                        int character, CROWD_OUTPUTS)
+{
+    write_outputs(f, pixel, hit, z, hit ? shade_surface(f, d, albedo, n) : (float3)(0.0f), n, character,
+                  CROWD_OUTPUT_ARGS);
 }
 
 inline float3 unpack_rgb8(uint c) { return (float3)(c & 255u, (c >> 8) & 255u, (c >> 16) & 255u) / 255.0f; }
@@ -751,8 +759,8 @@ inline void resolve_small_billboards(__constant CrowdFrame* f, __global const Cr
     }
 }
 
-/* The lit colours and world normals of a column's billboard pixels (the lanes `lit`) from
- * their atlas texels. A billboard's run of pixels shares its tint and heading, worked out
+/* The lit colours and world normals of a column's billboard pixels (the lanes `lit`, at least
+ * one) from their atlas texels. A billboard's run of pixels shares its tint and heading, worked out
  * once for the run. */
 inline void shade_billboard_lanes(__constant CrowdFrame* f, __global const uint2* atlas, int8 lit, uint8 id,
                                   int8 texel, uint8 pose, float x, float8 rows, CrowdLanes3* color,
@@ -824,16 +832,8 @@ inline void write_column(__constant CrowdFrame* f, int x, int y0, uint8 id, floa
         const int y = y0 + r, pixel = y * f->width + x;
         if (held_of[r] && !shade_geometry && !geometry_of[r]) visibility_clear(visibility, pixel);
         if (lit_of[r]) {
-            out_color[pixel] = (float4)(rgb[0][r], rgb[1][r], rgb[2][r], 1.0f);
-#if OUT_DEPTH
-            out_depth[pixel] = (float2)(z_of[r], tv_gl_depth(z_of[r], f->near_plane, f->far_plane));
-#endif
-#if OUT_NORMAL
-            out_normal[pixel] = (float4)(n[0][r], n[1][r], n[2][r], 0.0f);
-#endif
-#if OUT_INSTANCE
-            out_instance[pixel] = (int)id_of[r];
-#endif
+            write_outputs(f, pixel, 1, z_of[r], (float3)(rgb[0][r], rgb[1][r], rgb[2][r]),
+                          (float3)(n[0][r], n[1][r], n[2][r]), (int)id_of[r], CROWD_OUTPUT_ARGS);
         } else if (geometry_of[r] && ahead_of[r] && shade_geometry) {
             shade_geometry_pixel(f, (int)(id_of[r] & ~CROWD_GEOMETRY_BIT), z_of[r], x, y, CROWD_MESH_ARGS, triangles,
                                  screen, CROWD_OUTPUT_ARGS);
