@@ -25,11 +25,16 @@ std::string raw_source(std::string_view name) {
   throw RuntimeError("kernel file '" + std::string(name) + "' is not embedded in this build");
 }
 
-void expand(std::string_view name, std::set<std::string, std::less<>>& seen, std::string& out) {
+void expand(std::string_view name, bool named_lines, std::set<std::string, std::less<>>& seen,
+            std::string& out) {
   if (!seen.emplace(name).second) return;
   std::istringstream lines(raw_source(name));
   std::string line;
   int line_number = 0;
+  // Line markers, so that a build log's messages (and a profile's source lines) point into the
+  // file they came from, not into the expanded text; GLSL takes no file names in them.
+  const std::string marker = named_lines ? " \"" + std::string(name) + "\"\n" : "\n";
+  if (named_lines) out += "#line 1" + marker;
   while (std::getline(lines, line)) {
     ++line_number;
     const auto first = line.find_first_not_of(" \t");
@@ -42,8 +47,8 @@ void expand(std::string_view name, std::set<std::string, std::less<>>& seen, std
       if (close == std::string::npos)
         throw RuntimeError(std::string(name) + ":" + std::to_string(line_number) +
                            ": kernels may only include \"file\" from kernels/");
-      expand(std::string_view(line).substr(open + 1, close - open - 1), seen, out);
-      out += "#line " + std::to_string(line_number + 1) + "\n";
+      expand(std::string_view(line).substr(open + 1, close - open - 1), named_lines, seen, out);
+      out += "#line " + std::to_string(line_number + 1) + marker;
       continue;
     }
     // Inlined headers are deduplicated above; a `#pragma once` in the middle of one
@@ -59,7 +64,7 @@ void expand(std::string_view name, std::set<std::string, std::less<>>& seen, std
 std::string kernel_source(std::string_view name) {
   std::set<std::string, std::less<>> seen;
   std::string out;
-  expand(name, seen, out);
+  expand(name, name.ends_with(".cl"), seen, out);
   return out;
 }
 

@@ -62,6 +62,24 @@ TEST(ProgramCache, BuildFailureCarriesTheLog) {
   ::unsetenv("TRIVIEW_KERNEL_DIR");
 }
 
+TEST(ProgramCache, BuildErrorInAHeaderNamesItsFileAndLine) {
+  ClContext& cl = context();
+  ProgramCache cache;
+  const std::string dir = temp_dir("cache-broken-header");
+  ::setenv("TRIVIEW_KERNEL_DIR", dir.c_str(), 1);
+  std::ofstream(dir + "/main.cl") << "#include \"fine.h\"\n#include \"broken.h\"\n"
+                                  << "kernel void k(global int* a) { a[0] = fine() + broken(); }\n";
+  std::ofstream(dir + "/fine.h") << "inline int fine() { return 1; }\n";
+  std::ofstream(dir + "/broken.h") << "// a comment\n\ninline int broken() { return undeclared_name; }\n";
+  try {
+    cache.get(cl.context(), cl.device(), "main.cl", {});
+    ADD_FAILURE() << "expected KernelBuildError";
+  } catch (const KernelBuildError& e) {
+    EXPECT_NE(e.log().find("broken.h:3"), std::string::npos) << e.log();
+  }
+  ::unsetenv("TRIVIEW_KERNEL_DIR");
+}
+
 TEST(ClError, NamesCodes) {
   EXPECT_STREQ(cl_error_name(CL_OUT_OF_RESOURCES), "CL_OUT_OF_RESOURCES");
   EXPECT_STREQ(cl_error_name(CL_INVALID_WORK_GROUP_SIZE), "CL_INVALID_WORK_GROUP_SIZE");
