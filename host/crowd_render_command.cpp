@@ -67,8 +67,9 @@ int run_crowd_render(ClContext& cl, const Scene& scene, const RenderCommand& com
               crowd.count - counts.impostors - counts.geometry);
   std::printf(
       "memory      %.2f B per character over all per-character buffers (target 32); this frame's tile "
-      "bins: %u entries, %.2f B per character\n",
-      renderer.bytes_per_character(), renderer.bin_entries(), renderer.bin_bytes_per_character());
+      "bins: %u entries of %u billboards, %.2f B per character\n",
+      renderer.bytes_per_character(), renderer.bin_entries(), renderer.binned_billboards(),
+      renderer.bin_bytes_per_character());
   std::printf("passes      median of %d frames after a warm-up, ms:\n", command.repeat);
   const bool two_tiers = crowd.tiers == 2;
   std::printf("  1 update      %8.3f%s\n", pick(&CrowdPassTimes::update_ms),

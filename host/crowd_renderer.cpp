@@ -499,6 +499,7 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
     // for its tiles in the state buffer this frame's update did not write: nothing reads it
     // until the next update overwrites it.
     static_assert(sizeof(CrowdCharacter) == 3 * sizeof(tv_int));
+    static_assert(sizeof(CrowdBinned) == 64, "a binned billboard is one cache line");
     cl::Buffer& views = state_[1 - current_];
     cl::Buffer frame_buffer = upload(context, std::vector<CrowdFrame>{f});
     // Each frame's shading passes clear the pixels they shade; only a new buffer, or one a
@@ -512,12 +513,12 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
     const std::size_t tiles = std::size_t((width + CROWD_TILE - 1) / CROWD_TILE) *
                               std::size_t((height + CROWD_TILE - 1) / CROWD_TILE);
     if (tiles != tile_count_) {
-      tile_counts_ = device_buffer(context, tiles * 4);
-      tile_offsets_ = device_buffer(context, (tiles + 1) * 4);
+      tile_counts_ = device_buffer(context, 2 * tiles * 4);
+      tile_offsets_ = device_buffer(context, (2 * tiles + 2) * 4);
       tile_marks_ = device_buffer(context, tiles * 4);
       tile_count_ = tiles;
     }
-    queue.enqueueFillBuffer(tile_counts_, 0u, 0, tiles * 4);
+    queue.enqueueFillBuffer(tile_counts_, 0u, 0, 2 * tiles * 4);
     queue.enqueueFillBuffer(tile_marks_, 0u, 0, tiles * 4);
     // Pass 6: near triangles into the visibility buffer. Every near character's projected
     // vertices at once when they fit screen_bytes (then the vertices are projected once and
@@ -580,28 +581,37 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
         walk_batches(geometry_[pass], false);
       geometry_ms += lap(start_pass);
     }
-    // The bins: where each tile's starts, then every entry.
+    // The bins: where each tile's entries and records start, then every binned billboard's
+    // record and entries.
     auto start_pass = Clock::now();
-    std::uint32_t entries = 0;
+    std::uint32_t totals[2] = {0, 0};  // entries, binned billboards
     set_args(bin_offsets_, tv_int(tiles), tile_counts_, tile_offsets_);
     queue.enqueueNDRangeKernel(bin_offsets_, cl::NullRange, cl::NDRange(1), cl::NDRange(1));
-    queue.enqueueReadBuffer(tile_offsets_, CL_TRUE, tiles * 4, 4, &entries);
-    if (entries > bin_capacity_ || !bins_()) {  // grown by an eighth more, so it seldom grows again
+    queue.enqueueReadBuffer(tile_offsets_, CL_TRUE, tiles * 4, 8, totals);
+    const auto [entries, binned] = totals;
+    // Each grown by an eighth more, so that it seldom grows again.
+    if (entries > bin_capacity_ || !bins_()) {
       bin_capacity_ = std::max<std::uint32_t>(entries + entries / 8, 1);
       bins_ = device_buffer(context, std::size_t(bin_capacity_) * 4);
     }
+    if (binned > binned_capacity_ || !binned_()) {
+      binned_capacity_ = std::max<std::uint32_t>(binned + binned / 8, 1);
+      binned_ = device_buffer(context, std::size_t(binned_capacity_) * sizeof(CrowdBinned));
+    }
     if (entries) {
-      set_args(bin_fill_, frame_buffer, list_, views, tile_offsets_, tile_counts_, bins_);
+      set_args(bin_fill_, frame_buffer, state_[current_], list_, views, stack_v_, tile_offsets_, tile_counts_,
+               binned_, bins_);
       run_1d(queue, bin_fill_, counts.impostors, group);
     }
     billboards_ms += lap(start_pass);
     bin_entries_ = entries;
+    binned_count_ = binned;
 
     // The tiles: billboards rasterized, and every pixel shaded.
     start_pass = Clock::now();
     set_args(tiles_, frame_buffer, state_[current_], list_, normals_, colors_, uvs_, texture_table_, texels_,
-             triangles_buffer_, screen_vertices_, views, tile_offsets_, bins_, stack_v_, atlas_, opaque_,
-             visibility, tile_marks_, tv_int(all_at_once), color, depth, normal, instance);
+             triangles_buffer_, screen_vertices_, views, tile_offsets_, binned_, bins_, stack_v_, atlas_,
+             opaque_, visibility, tile_marks_, tv_int(all_at_once), color, depth, normal, instance);
     // A block of 8 x 8 pixels per item, a work-group per row of blocks across a tile: its items
     // share the tile's bins. Not the whole tile: a CPU driver running a group's items in turn
     // keeps every item's private arrays at once, and 16 blocks' (40 KB) overflowed the L1

@@ -80,7 +80,11 @@ class CrowdRenderer {
   // The last frame's entries in the tiles' bins (a billboard in each tile it covers), and
   // their bytes per character.
   std::uint32_t bin_entries() const { return bin_entries_; }
-  double bin_bytes_per_character() const { return count_ ? 4.0 * bin_entries_ / double(count_) : 0; }
+  std::uint32_t binned_billboards() const { return binned_count_; }
+  // The bins' entries and the binned billboards' records, per character.
+  double bin_bytes_per_character() const {
+    return count_ ? (4.0 * bin_entries_ + double(sizeof(CrowdBinned)) * binned_count_) / double(count_) : 0;
+  }
   const CrowdSpec& crowd() const { return crowd_; }
   const CrowdAssets& assets() const { return assets_; }
   int current_frame() const { return frame_; }
@@ -117,10 +121,13 @@ class CrowdRenderer {
   std::uint32_t screen_capacity_ = 0;        // characters screen_vertices_ holds
   cl::Buffer uvs_, texture_table_, texels_;  // the geometry's textures
   std::size_t tile_count_ = 0;               // screen tiles of the frame size
-  cl::Buffer tile_counts_, tile_offsets_;    // per tile: its bin's entries, and where its bin starts
-  cl::Buffer tile_marks_;                    // per tile: whether the visibility buffer holds fragments in it
-  cl::Buffer bins_;                          // the impostors of each tile, tile after tile
-  std::uint32_t bin_capacity_ = 0, bin_entries_ = 0;
+  // Per tile: its bin's entries and the binned billboards whose first tile it is, and where
+  // each starts (see crowd_bin_offsets).
+  cl::Buffer tile_counts_, tile_offsets_;
+  cl::Buffer tile_marks_;  // per tile: whether the visibility buffer holds fragments in it
+  cl::Buffer bins_;        // the records in binned_ of each tile, tile after tile
+  cl::Buffer binned_;      // CrowdBinned: each binned billboard set up once
+  std::uint32_t bin_capacity_ = 0, bin_entries_ = 0, binned_capacity_ = 0, binned_count_ = 0;
 };
 
 }  // namespace triview

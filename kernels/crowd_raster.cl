@@ -274,6 +274,10 @@ inline float3 billboard_tint(__constant CrowdFrame* f, uint id)
 
 /* Screen tiles across the frame. */
 inline int crowd_tiles_x(__constant CrowdFrame* f) { return (f->width + CROWD_TILE - 1) / CROWD_TILE; }
+inline int crowd_tile_count(__constant CrowdFrame* f)
+{
+    return crowd_tiles_x(f) * ((f->height + CROWD_TILE - 1) / CROWD_TILE);
+}
 
 /* The plane crossings of quads at (x, z) with normals (nx, 0, nz) showing atlas cell `cell`
  * (cell row * slices + slice), in lanes. */
@@ -290,11 +294,25 @@ inline CrowdSpans cell_spans(__constant CrowdFrame* f, __global const float2* st
  * CROWD_SMALL_BILLBOARD. */
 inline int small_billboard(int4 rect) { return (rect.y - rect.x + 1) * (rect.w - rect.z + 1) <= CROWD_SMALL_BILLBOARD; }
 
+/* Billboard `id`'s plane crossing (one billboard in every lane, as every pass sees it), from
+ * its character and the view its set-up kept; its pose in *pose. */
+inline CrowdSpans billboard_spans_of(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
+                                     __global const uint* views, __global const float2* stack_v, uint id, uint* pose)
+{
+    const CrowdCharacter ch = characters[id];
+    const float8 x = (float8)(ch.x), z = (float8)(ch.z);
+    float8 nx, nz;
+    crowd_billboard_normals(f, x, z, (uint8)(ch.pose), &nx, &nz);
+    *pose = ch.pose;
+    return cell_spans(f, stack_v, (int)views[3 * id], x, z, nx, nz);
+}
+
 /* Billboards, pass 5: each impostor's view (slice, stack) chosen from its heading and the
  * view direction, its quad placed and its screen rectangle found, eight impostors per
  * work-item in lanes. Then a small billboard is walked into the visibility buffer, column by
  * column with eight rows in lanes, and its tiles marked as holding fragments there; a
- * larger one counts in the bin of each tile it touches. Per impostor `views` keeps what the
+ * larger one counts in the bin of each tile it touches, and in tile_counts[tiles + t] of its
+ * first tile t (for its record, see crowd_bin_fill). Per impostor `views` keeps what the
  * tiles need: its atlas cell (cell row * slices + slice) and its rectangle (x0 | x1 << 16,
  * y0 | y1 << 16, inclusive; empty where x0 > x1). The fallback's id pass (DEPTH_PASS 2)
  * walks the small billboards again and counts nothing. */
@@ -358,6 +376,7 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
             for (int ty = rect.z / CROWD_TILE; ty <= rect.w / CROWD_TILE; ++ty)
                 for (int tx = rect.x / CROWD_TILE; tx <= rect.y / CROWD_TILE; ++tx)
                     atomic_inc(tile_counts + ty * tiles_x + tx);
+            atomic_inc(tile_counts + crowd_tile_count(f) + (rect.z / CROWD_TILE) * tiles_x + rect.x / CROWD_TILE);
 #endif
             continue;
         }
@@ -384,44 +403,70 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     }
 }
 
-/* A billboard's screen rectangle as crowd_billboards keeps it (x0, x1, y0, y1). */
+/* A screen rectangle (x0, x1, y0, y1) from its two words, x0 | x1 << 16 and y0 | y1 << 16. */
+inline int4 unpack_rect(uint x, uint y) { return (int4)(x & 0xffffu, x >> 16, y & 0xffffu, y >> 16); }
+
+/* A billboard's screen rectangle as crowd_billboards keeps it. */
 inline int4 billboard_rect(__global const uint* views, int id)
 {
-    const uint x = views[3 * id + 1], y = views[3 * id + 2];
-    return (int4)(x & 0xffffu, x >> 16, y & 0xffffu, y >> 16);
+    return unpack_rect(views[3 * id + 1], views[3 * id + 2]);
 }
 
-/* Each tile's first entry in the bins (an exclusive scan of the counts, entry `tiles` the
- * total), and the counts back to 0 to count the entries placed: a thousand or so tiles,
- * one work-item. */
+/* Each tile's first entry in the bins and first record of the billboards whose first tile it
+ * is (exclusive scans of the two counts: offsets[t] and offsets[tiles + 2 + t], the totals in
+ * offsets[tiles] and offsets[tiles + 1]), and the counts back to 0 to count what is placed:
+ * a thousand or so tiles, one work-item. */
 __kernel void crowd_bin_offsets(const int tiles, __global uint* tile_counts, __global uint* offsets)
 {
     if (get_global_id(0) != 0) return;
-    uint sum = 0;
+    uint entries = 0, records = 0;
     for (int t = 0; t < tiles; ++t) {
-        offsets[t] = sum;
-        sum += tile_counts[t];
+        offsets[t] = entries;
+        offsets[tiles + 2 + t] = records;
+        entries += tile_counts[t];
+        records += tile_counts[tiles + t];
         tile_counts[t] = 0;
+        tile_counts[tiles + t] = 0;
     }
-    offsets[tiles] = sum;
+    offsets[tiles] = entries;
+    offsets[tiles + 1] = records;
 }
 
-/* Every impostor not small into the bin of each tile its rectangle touches. The order within a
- * bin is the order the atomics ran in; nothing depends on it (see crowd_tiles). */
-__kernel void crowd_bin_fill(__constant CrowdFrame* f, __global const int* list, __global const uint* views,
-                             __global const uint* offsets, __global uint* placed, __global int* bins)
+/* Every impostor not small set up once in a record of `binned` (among those of its first
+ * tile), and the record's place put into the bin of each tile its rectangle touches. The
+ * order of the records and within a bin is the order the atomics ran in; nothing depends on
+ * it (see crowd_tiles). */
+__kernel void crowd_bin_fill(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
+                             __global const int* list, __global const uint* views, __global const float2* stack_v,
+                             __global const uint* offsets, __global uint* placed, __global CrowdBinned* binned,
+                             __global int* bins)
 {
     const int k = get_global_id(0);
     if (k >= f->impostor_count) return;
     const int id = list[k];
     const int4 rect = billboard_rect(views, id);
     if (rect.x > rect.y || small_billboard(rect)) return;
-    const int tiles_x = crowd_tiles_x(f);
+    const int tiles_x = crowd_tiles_x(f), tiles = crowd_tile_count(f);
+    const int first_tile = (rect.z / CROWD_TILE) * tiles_x + rect.x / CROWD_TILE;
+    const int place = (int)(offsets[tiles + 2 + first_tile] + atomic_inc(placed + tiles + first_tile));
     for (int ty = rect.z / CROWD_TILE; ty <= rect.w / CROWD_TILE; ++ty)
         for (int tx = rect.x / CROWD_TILE; tx <= rect.y / CROWD_TILE; ++tx) {
             const int t = ty * tiles_x + tx;
-            bins[offsets[t] + atomic_inc(placed + t)] = id;
+            bins[offsets[t] + atomic_inc(placed + t)] = place;
         }
+    uint pose;
+    const CrowdSpans s = billboard_spans_of(f, characters, views, stack_v, (uint)id, &pose);
+    binned[place] = (CrowdBinned){(uint)id, pose, views[3 * id + 1], views[3 * id + 2], s.den0.s0, s.den_x.s0,
+                                  s.den_y.s0, s.along0.s0, s.along_x.s0, s.along_y.s0, s.k.s0, s.u0.s0, s.v1.s0,
+                                  s.v_scale.s0, s.origin.s0, 0};
+}
+
+/* A binned billboard's plane crossing, in every lane. */
+inline CrowdSpans binned_spans(const CrowdBinned* b)
+{
+    return (CrowdSpans){(float8)(b->den0),   (float8)(b->den_x),   (float8)(b->den_y), (float8)(b->along0),
+                        (float8)(b->along_x), (float8)(b->along_y), (float8)(b->k),     (float8)(b->u0),
+                        (float8)(b->v1),      (float8)(b->v_scale), (int8)(b->origin)};
 }
 
 /* Near geometry, the paper's per-frame display lists instanced, as a vertex pass and a
@@ -654,19 +699,6 @@ inline void write_backdrop(__constant CrowdFrame* f, int pixel, float3 d, float 
                 (float3)(0.0f, 1.0f, 0.0f), -1, CROWD_OUTPUT_ARGS);
 }
 
-/* Billboard `id`'s plane crossing (one billboard in every lane, as every pass sees it), from
- * its character and the view its set-up kept; its pose in *pose. */
-inline CrowdSpans billboard_spans_of(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
-                                     __global const uint* views, __global const float2* stack_v, uint id, uint* pose)
-{
-    const CrowdCharacter ch = characters[id];
-    const float8 x = (float8)(ch.x), z = (float8)(ch.z);
-    float8 nx, nz;
-    crowd_billboard_normals(f, x, z, (uint8)(ch.pose), &nx, &nz);
-    *pose = ch.pose;
-    return cell_spans(f, stack_v, (int)views[3 * id], x, z, nx, nz);
-}
-
 /* Where eight texels t are opaque (-1; 0 where t < 0). A column of pixels mostly sees one
  * column of its cell, whose bits share a word: then one load, not a gather. */
 inline int8 opaque_texels(__global const uint* opaque, int8 t)
@@ -861,9 +893,9 @@ inline void write_flat_backdrop(__constant CrowdFrame* f, int bx, int by, const 
 
 /* Pass 5's rasterization of the binned billboards and the shading of every pixel, a block of
  * 8 x 8 pixels per work-item: each walks the billboards of its tile's bin that cover its
- * block, column by column with the eight rows in lanes, and keeps per pixel the fragment
- * that wins: the smallest (depth, id), so the image does not depend on the order of the
- * bins. No atomics and no second walk: a pixel's winner comes with its texel. The alpha test
+ * block (each set up once, in `binned`, by the bin fill), column by column with the eight
+ * rows in lanes, and keeps per pixel the fragment that wins: the smallest (depth, id), so the
+ * image does not depend on the order of the bins. No atomics and no second walk: a pixel's winner comes with its texel. The alpha test
  * reads `opaque`, one bit per atlas texel (alpha at least 0.5), not the 8-byte texels: 64
  * times less memory to miss in. In the tiles `tile_marks` names, the visibility buffer's
  * fragments (small billboards, near triangles) compete too: a small billboard's texel is
@@ -874,9 +906,9 @@ inline void write_flat_backdrop(__constant CrowdFrame* f, int bx, int by, const 
  * flat backdrop, a block nothing but ground and sky reached is written row by row. */
 __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
                           __global const float4* screen, __global const uint* views, __global const uint* offsets,
-                          __global const int* bins, __global const float2* stack_v, __global const uint2* atlas,
-                          __global const uint* opaque, __global uint* visibility, __global const uint* tile_marks,
-                          const int shade_geometry, CROWD_OUTPUTS)
+                          __global const CrowdBinned* binned, __global const int* bins, __global const float2* stack_v,
+                          __global const uint2* atlas, __global const uint* opaque, __global uint* visibility,
+                          __global const uint* tile_marks, const int shade_geometry, CROWD_OUTPUTS)
 {
     const int bx = 8 * get_global_id(0), by = 8 * get_global_id(1);
     if (bx >= f->width || by >= f->height) return;
@@ -929,12 +961,13 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
                     visibility_clear(visibility, (by + r) * f->width + bx + c);
     }
     for (uint e = first; e < last; ++e) {
-        const uint id = (uint)bins[e];
-        const int4 rect = billboard_rect(views, id);
+        __global const CrowdBinned* const b = binned + bins[e];
+        const int4 rect = unpack_rect(b->rect_x, b->rect_y);
         const int x0 = max(rect.x, bx), x1 = min(rect.y, bx + 7);
         if (x0 > x1 || rect.z > by + 7 || rect.w < by) continue; /* misses this block */
-        uint pose;
-        const CrowdSpans s = billboard_spans_of(f, characters, views, stack_v, id, &pose);
+        const CrowdBinned record = *b;
+        const uint id = record.id, pose = record.pose;
+        const CrowdSpans s = binned_spans(&record);
         const int8 in_rows = (rows >= (float)rect.z) & (rows <= (float)rect.w);
         for (int px = x0; px <= x1; ++px) {
             float8 z8;
