@@ -41,11 +41,12 @@ TV_INLINE vec2 crowd_heading_cs(tv_uint pose)
     const vec2 a = TV_VEC2(r, 1.57079632679489662f - r), a2 = a * a;
     const vec2 sc = CROWD_SIN_HALF_PI(a, a2);
     const float sq = sc.x, cq = sc.y;
+    /* Turned by the quadrant: a quarter turn for the odd ones, a half turn (a sign, exact) for
+     * the last two. Selects and a product, not a branch per quadrant: headings are random. */
     const tv_uint quadrant = h >> 14;
-    return quadrant == 0u   ? TV_VEC2(cq, sq)
-           : quadrant == 1u ? TV_VEC2(-sq, cq)
-           : quadrant == 2u ? TV_VEC2(-cq, -sq)
-                            : TV_VEC2(sq, -cq);
+    const bool quarter = (quadrant & 1u) != 0u;
+    const vec2 turned = TV_VEC2(quarter ? -sq : cq, quarter ? cq : sq);
+    return turned * (1.0f - 2.0f * TV_FLOAT(quadrant >> 1));
 }
 TV_INLINE vec3 crowd_to_world(vec2 cs, vec3 m) { return TV_VEC3(m.x * cs.x + m.z * cs.y, m.y, -m.x * cs.y + m.z * cs.x); }
 TV_INLINE vec3 crowd_to_model(vec2 cs, vec3 w) { return TV_VEC3(w.x * cs.x - w.z * cs.y, w.y, w.x * cs.y + w.z * cs.x); }
