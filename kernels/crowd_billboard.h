@@ -54,12 +54,9 @@ inline void crowd_billboard_normals(__constant CrowdFrame* f, float8 x, float8 z
     *nz = vload8(0, zs);
 }
 
-/* The first texel of the atlas cell of view `slice` in the cell row `row` (frame * stacks +
- * stack). On the device the atlas is stored cell after cell, each cell's columns in turn. */
-inline int crowd_cell_origin(__constant CrowdFrame* f, int slice, int row)
-{
-    return (row * f->slices + slice) * f->cell * f->cell;
-}
+/* The first texel of atlas cell `cell` ((frame * stacks + stack) * slices + slice). On the
+ * device the atlas is stored cell after cell, each cell's columns in turn. */
+inline int crowd_cell_origin(__constant CrowdFrame* f, int cell) { return cell * f->cell * f->cell; }
 
 /* Billboards' plane crossings as linear forms in pixel coordinates, in lanes (eight
  * billboards, or one in every lane): with the pixel ray d(x, y) = ray0 + x ray_dx + y ray_dy,

@@ -279,15 +279,20 @@ inline int crowd_tile_count(__constant CrowdFrame* f)
     return crowd_tiles_x(f) * ((f->height + CROWD_TILE - 1) / CROWD_TILE);
 }
 
-/* The plane crossings of quads at (x, z) with normals (nx, 0, nz) showing atlas cell `cell`
- * (cell row * slices + slice), in lanes. */
-inline CrowdSpans cell_spans(__constant CrowdFrame* f, __global const float2* stack_v, int cell, float8 x, float8 z,
+/* A billboard's view as the passes keep it: its atlas cell in the low 24 bits (an atlas has at
+ * most 2^24 cells, see check_atlas_parameters) and its stack in the high 8, so that no pass
+ * divides to find the stack's rows (three integer divisions were a fifth of a small
+ * billboard's set-up in the tiles). */
+inline uint view_word(int cell, int stack) { return (uint)cell | (uint)stack << 24; }
+
+/* The plane crossings of quads at (x, z) with normals (nx, 0, nz) showing the view `view`
+ * (view_word), in lanes. */
+inline CrowdSpans cell_spans(__constant CrowdFrame* f, __global const float2* stack_v, uint view, float8 x, float8 z,
                              float8 nx, float8 nz)
 {
-    const int slice = cell % f->slices, row = cell / f->slices;
-    const float2 v = stack_v[row % f->stacks]; /* the stack's rows */
+    const float2 v = stack_v[view >> 24]; /* the stack's rows */
     return crowd_billboard_spans(f, x, z, nx, nz, (float8)(v.x), (float8)(v.y),
-                                 (int8)(crowd_cell_origin(f, slice, row)));
+                                 (int8)(crowd_cell_origin(f, (int)(view & 0xffffffu))));
 }
 
 /* Whether a billboard's screen rectangle (x0, x1, y0, y1; not empty) is small: see
@@ -304,7 +309,7 @@ inline CrowdSpans billboard_spans_of(__constant CrowdFrame* f, __global const Cr
     float8 nx, nz;
     crowd_billboard_normals(f, x, z, (uint8)(ch.pose), &nx, &nz);
     *pose = ch.pose;
-    return cell_spans(f, stack_v, (int)views[3 * id], x, z, nx, nz);
+    return cell_spans(f, stack_v, views[3 * id], x, z, nx, nz);
 }
 
 /* Billboards, pass 5: each impostor's view (slice, stack) chosen from its heading and the
@@ -313,7 +318,7 @@ inline CrowdSpans billboard_spans_of(__constant CrowdFrame* f, __global const Cr
  * column with eight rows in lanes, and its tiles marked as holding fragments there; a
  * larger one counts in the bin of each tile it touches, and in tile_counts[tiles + t] of its
  * first tile t (for its record, see crowd_bin_fill). Per impostor `views` keeps what the
- * tiles need: its atlas cell (cell row * slices + slice) and its rectangle (x0 | x1 << 16,
+ * tiles need: its view (view_word: atlas cell and stack) and its rectangle (x0 | x1 << 16,
  * y0 | y1 << 16, inclusive; empty where x0 > x1). The fallback's id pass (DEPTH_PASS 2)
  * walks the small billboards again and counts nothing. */
 __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
@@ -339,9 +344,11 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
                               f->position[0] - x, (float8)(f->position[1] - f->center_y), f->position[2] - z),
             0, slice_stack);
     int cell[8];
+    uint view[8];
     for (int i = 0; i < 8; ++i) {
         const int slice = slice_stack[i] % f->slices, stack = slice_stack[i] / f->slices;
         cell[i] = (crowd_frame_of(f, poses[i]) * f->stacks + stack) * f->slices + slice;
+        view[i] = view_word(cell[i], stack);
     }
     __global const uint* const box_words = (__global const uint*)cell_boxes;
     const int8 first_box_word = 4 * vload8(0, cell);
@@ -368,7 +375,7 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
             rect = cut_quad_rect(f, &q, (float2)(box[0][i], box[1][i]), (float2)(box[2][i], box[3][i]));
         }
         if (rect.x > rect.y || rect.z > rect.w) rect = (int4)(1, 0, 1, 0); /* covers no pixel centre */
-        vstore3((uint3)((uint)cell[i], (uint)rect.x | (uint)rect.y << 16, (uint)rect.z | (uint)rect.w << 16), ids[i],
+        vstore3((uint3)(view[i], (uint)rect.x | (uint)rect.y << 16, (uint)rect.z | (uint)rect.w << 16), ids[i],
                 views);
         if (rect.x > rect.y) continue;
         if (!small_billboard(rect)) {
@@ -382,7 +389,7 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
         }
         for (int ty = rect.z / CROWD_TILE; ty <= rect.w / CROWD_TILE; ++ty) /* a race of equal stores */
             for (int tx = rect.x / CROWD_TILE; tx <= rect.y / CROWD_TILE; ++tx) tile_marks[ty * tiles_x + tx] = 1u;
-        const CrowdSpans span = cell_spans(f, stack_v, cell[i], (float8)(xs[i]), (float8)(zs[i]), (float8)(nxs[i]),
+        const CrowdSpans span = cell_spans(f, stack_v, view[i], (float8)(xs[i]), (float8)(zs[i]), (float8)(nxs[i]),
                                            (float8)(nzs[i])); /* this billboard in every lane */
         const float8 lane_rows = (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
         for (int px = rect.x; px <= rect.y; ++px)
@@ -895,15 +902,16 @@ inline void write_flat_backdrop(__constant CrowdFrame* f, int bx, int by, const 
  * 8 x 8 pixels per work-item: each walks the billboards of its tile's bin that cover its
  * block (each set up once, in `binned`, by the bin fill), column by column with the eight
  * rows in lanes, and keeps per pixel the fragment that wins: the smallest (depth, id), so the
- * image does not depend on the order of the bins. No atomics and no second walk: a pixel's winner comes with its texel. The alpha test
- * reads `opaque`, one bit per atlas texel (alpha at least 0.5), not the 8-byte texels: 64
- * times less memory to miss in. In the tiles `tile_marks` names, the visibility buffer's
- * fragments (small billboards, near triangles) compete too: a small billboard's texel is
- * worked out again for the pixel it won; a near triangle's pixel is shaded here from its id
- * with shade_geometry (every near character's projected vertices in `screen`), else by the
- * triangles' shade walk after this pass, which finds it still in the visibility buffer.
- * The block is then shaded column by column with the rows in lanes, as it was walked; with a
- * flat backdrop, a block nothing but ground and sky reached is written row by row. */
+ * image does not depend on the order of the bins. No atomics and no second walk: a pixel's
+ * winner comes with its texel. The alpha test reads `opaque`, one bit per atlas texel (alpha
+ * at least 0.5), not the 8-byte texels: 64 times less memory to miss in. In the tiles
+ * `tile_marks` names, the visibility buffer's fragments (small billboards, near triangles)
+ * compete too: a small billboard's texel is worked out again for the pixel it won; a near
+ * triangle's pixel is shaded here from its id with shade_geometry (every near character's
+ * projected vertices in `screen`), else by the triangles' shade walk after this pass, which
+ * finds it still in the visibility buffer. The block is then shaded column by column with the
+ * rows in lanes, as it was walked; with a flat backdrop, a block nothing but ground and sky
+ * reached is written row by row. */
 __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
                           __global const float4* screen, __global const uint* views, __global const uint* offsets,
                           __global const CrowdBinned* binned, __global const int* bins, __global const float2* stack_v,
