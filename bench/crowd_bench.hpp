@@ -17,7 +17,7 @@ namespace triview::bench {
 struct CrowdBenchOptions {
   std::vector<long long> counts = {16384, 65536, 262144, 524288, 1048576};
   int width = 1280, height = 1024;
-  int frames = 8;  // timed frames along the path, after one warm-up
+  int frames = 24;  // timed frames along the path, after one warm-up
   std::string model = "builtin:walker";
   float magnification = CrowdSpec{}.magnification;  // 0: the paper's LOD threshold alone
   std::filesystem::path csv;
