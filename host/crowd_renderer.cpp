@@ -495,7 +495,7 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
             cl::Buffer(context, CL_MEM_WRITE_ONLY | CL_MEM_USE_HOST_PTR, pixels * 4, fb.instance_id.data());
       }
     }
-    // The billboards' set-up leaves each impostor's atlas cell and screen rectangle (12 bytes)
+    // The billboards' set-up leaves each impostor's view and screen rectangle (12 bytes)
     // for its tiles in the state buffer this frame's update did not write: nothing reads it
     // until the next update overwrites it.
     static_assert(sizeof(CrowdCharacter) == 3 * sizeof(tv_int));
