@@ -160,6 +160,22 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
   if (two_tiers && !assets_.closed)
     skipped_.push_back("back-face culling: the mesh is not closed (both sides of every triangle drawn)");
 
+  // A small billboard's key in the visibility buffer: its id over its texel within the cell,
+  // where both fit below bit 31 (which marks near triangles).
+  auto bits_for = [](std::uint64_t values) {
+    int bits = 0;
+    while ((std::uint64_t(1) << bits) < values) ++bits;
+    return bits;
+  };
+  const int texel_bits =
+      bits_for(std::uint64_t(atlas.parameters.cell) * std::uint64_t(atlas.parameters.cell));
+  const int id_bits = bits_for(std::max<std::uint64_t>(count_, 1));
+  const int key_texel_bits = options.texel_keys && id_bits + texel_bits <= 31 ? texel_bits : 0;
+  if (!key_texel_bits)
+    skipped_.push_back("texel keys: " + std::to_string(id_bits) + "-bit ids and " +
+                       std::to_string(texel_bits) +
+                       "-bit texels exceed 31 bits (the tiles set small billboards up again)");
+
   const Outputs& out = scene_.effects.outputs;
   BuildOptions raster;
   raster.define("ANIMATED", animated ? 1 : 0)
@@ -168,7 +184,8 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
       .define("OUT_DEPTH", out.depth ? 1 : 0)
       .define("OUT_NORMAL", out.normal ? 1 : 0)
       .define("OUT_INSTANCE", out.instance_id ? 1 : 0)
-      .define("CROWD_SMALL_BILLBOARD", std::max(0, options.small_billboard_pixels));
+      .define("CROWD_SMALL_BILLBOARD", std::max(0, options.small_billboard_pixels))
+      .define("CROWD_TEXEL_BITS", key_texel_bits);
   BuildOptions lod;
   lod.define("LOD_MAP", two_tiers ? 1 : 0);
   update_ = cl.kernel("crowd_update.cl", "crowd_update");

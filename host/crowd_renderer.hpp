@@ -35,6 +35,9 @@ class CrowdRenderer {
     // Billboards of at most this many pixels of screen rectangle go straight into the
     // visibility buffer, the others to the tiles' bins (0: every one binned).
     int small_billboard_pixels = CROWD_SMALL_BILLBOARD;
+    // A small billboard's texel kept beside its id in the visibility buffer where both fit
+    // (CROWD_TEXEL_BITS), so the tiles need not set the billboard up again (false: never).
+    bool texel_keys = true;
   };
   CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets assets, Options options);
   CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets assets)

@@ -39,6 +39,14 @@
 #ifndef OUT_INSTANCE
 #define OUT_INSTANCE 0
 #endif
+/* A billboard's entry in the visibility buffer, and the id its fragments are ordered by: its
+ * id shifted up by CROWD_TEXEL_BITS, a small billboard's texel within its cell below. Where the
+ * host finds ids and texels fit in 31 bits it sets the bits (2 log2 cell), and the tiles read a
+ * small billboard's texel there instead of setting the billboard up again; 0 keeps plain ids.
+ * Fragments still order by depth, then id (the texel of one billboard's pixel is one). */
+#ifndef CROWD_TEXEL_BITS
+#define CROWD_TEXEL_BITS 0
+#endif
 
 #include "crowd_billboard.h"
 
@@ -295,6 +303,17 @@ inline CrowdSpans cell_spans(__constant CrowdFrame* f, __global const float2* st
                                  (int8)(crowd_cell_origin(f, (int)(view & 0xffffffu))));
 }
 
+/* A small billboard's fragment as the visibility buffer keeps it: id `id`, the texel `t`
+ * within its cell (see CROWD_TEXEL_BITS). */
+inline uint small_billboard_key(uint id, int t)
+{
+#if CROWD_TEXEL_BITS
+    return id << CROWD_TEXEL_BITS | (uint)t;
+#else
+    return id;
+#endif
+}
+
 /* Whether a billboard's screen rectangle (x0, x1, y0, y1; not empty) is small: see
  * CROWD_SMALL_BILLBOARD. */
 inline int small_billboard(int4 rect) { return (rect.y - rect.x + 1) * (rect.w - rect.z + 1) <= CROWD_SMALL_BILLBOARD; }
@@ -404,7 +423,8 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
                 for (int j = 0; j < lanes; ++j) {
                     const int texel = texels[j];
                     if (texel >= 0 && ((opaque[texel >> 5] >> (texel & 31)) & 1u))
-                        visibility_write(visibility, (y0 + j) * f->width + px, depths[j], (uint)ids[i]);
+                        visibility_write(visibility, (y0 + j) * f->width + px, depths[j],
+                                         small_billboard_key((uint)ids[i], texel - span.origin.s0));
                 }
             }
     }
@@ -771,6 +791,21 @@ typedef struct {
     CrowdSpans spans;
 } CrowdSpansCache;
 
+#if CROWD_TEXEL_BITS
+/* The texels and poses of the lanes `redo` of a column that small billboards won, from their
+ * keys in the visibility buffer (small_billboard_key): the texel within the cell is there, the
+ * cell in the view the billboard pass kept. No set-up, and no loop over the billboards. */
+inline void resolve_small_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
+                                     __global const uint* views, int8 redo, uint8 key, int8* texel, uint8* pose)
+{
+    if (!any(redo)) return;
+    const int8 id = as_int8(select((uint8)(0u), key >> CROWD_TEXEL_BITS, redo));
+    const uint8 view = gather_uint8(views, 3 * id);
+    const int8 origin = as_int8(view & 0xffffffu) * f->cell * f->cell;
+    *texel = select(*texel, origin + as_int8(key & ((1u << CROWD_TEXEL_BITS) - 1u)), redo);
+    *pose = select(*pose, gather_uint8((__global const uint*)characters, 3 * id + 2), redo);
+}
+#else
 /* The texels and poses of the lanes `redo` of a column at x (rows in lanes) that small
  * billboards won in the visibility buffer, which keeps no texel: each billboard's quad again,
  * once for all the lanes it won, and once for the columns it covers while no other small
@@ -797,6 +832,7 @@ inline void resolve_small_billboards(__constant CrowdFrame* f, __global const Cr
         redo &= ~mine;
     }
 }
+#endif
 
 /* The lit colours and world normals of a column's billboard pixels (the lanes `lit`, at least
  * one) from their atlas texels. A billboard's run of pixels shares its tint and heading, worked out
@@ -935,13 +971,14 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
         return;
     }
 #endif
-    /* Per column of the block, its eight rows in lanes, the winning fragment: its depth, id,
-     * texel and character's pose (for the shading, which then reads no character). */
+    /* Per column of the block, its eight rows in lanes, the winning fragment: its depth, key
+     * (as the visibility buffer keeps it: see CROWD_TEXEL_BITS), texel and character's pose
+     * (for the shading, which then reads no character). */
     float8 best_z[8];
-    uint8 best_id[8], best_pose[8];
+    uint8 best_key[8], best_pose[8];
     int8 best_texel[8];
     for (int c = 0; c < 8; ++c)
-        best_z[c] = (float8)(INFINITY), best_id[c] = (uint8)(CROWD_NO_HIT), best_pose[c] = (uint8)(0u),
+        best_z[c] = (float8)(INFINITY), best_key[c] = (uint8)(CROWD_NO_HIT), best_pose[c] = (uint8)(0u),
         best_texel[c] = (int8)(-1);
     /* Per column, the rows whose pixel held a fragment in the visibility buffer. When this
      * pass shades geometry it clears the buffer once read (for the next frame); else the
@@ -957,9 +994,9 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
         const int8 first_word = 2 * (select((int8)(by), row_of, in_frame) * f->width + bx);
         for (int c = 0; c < 8 && bx + c < f->width; ++c) {
             const int8 w = first_word + 2 * c;
-            const uint8 id = gather_uint8(visibility, w), z = gather_uint8(visibility, w + 1);
-            held[c] = in_frame & (id != (uint8)(CROWD_NO_HIT));
-            best_id[c] = select((uint8)(CROWD_NO_HIT), id, held[c]);
+            const uint8 key = gather_uint8(visibility, w), z = gather_uint8(visibility, w + 1);
+            held[c] = in_frame & (key != (uint8)(CROWD_NO_HIT));
+            best_key[c] = select((uint8)(CROWD_NO_HIT), key, held[c]);
             best_z[c] = select((float8)(INFINITY), as_float8(z), held[c]);
             held_any |= any(held[c]);
         }
@@ -974,7 +1011,7 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
         const int x0 = max(rect.x, bx), x1 = min(rect.y, bx + 7);
         if (x0 > x1 || rect.z > by + 7 || rect.w < by) continue; /* misses this block */
         const CrowdBinned record = *b;
-        const uint id = record.id, pose = record.pose;
+        const uint key = record.id << CROWD_TEXEL_BITS, pose = record.pose; /* ordered as the buffer's keys */
         const CrowdSpans s = binned_spans(&record);
         const int8 in_rows = (rows >= (float)rect.z) & (rows <= (float)rect.w);
         for (int px = x0; px <= x1; ++px) {
@@ -984,11 +1021,11 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
             if (!any(inside)) continue;
             const int c = px - bx;
             const float8 z_best = best_z[c];
-            const uint8 id_best = best_id[c];
+            const uint8 key_best = best_key[c];
             const int8 better = inside & opaque_texels(opaque, select((int8)(-1), texel8, inside)) &
-                                ((z8 < z_best) | ((z8 == z_best) & ((uint8)(id) < id_best)));
+                                ((z8 < z_best) | ((z8 == z_best) & ((uint8)(key) < key_best)));
             best_z[c] = select(z_best, z8, better);
-            best_id[c] = select(id_best, (uint8)(id), better);
+            best_key[c] = select(key_best, (uint8)(key), better);
             best_texel[c] = select(best_texel[c], texel8, better);
             best_pose[c] = select(best_pose[c], (uint8)(pose), better);
             won_any |= any(better);
@@ -1001,15 +1038,24 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
         return;
     }
 #endif
+#if !CROWD_TEXEL_BITS
     CrowdSpansCache small;
     small.id = CROWD_NO_HIT;
+#endif
     for (int c = 0; c < 8 && bx + c < f->width; ++c) {
         const int x = bx + c;
-        const uint8 id = best_id[c];
-        const int8 geometry = (id != (uint8)(CROWD_NO_HIT)) & ((id & CROWD_GEOMETRY_BIT) != 0u);
-        const int8 billboard = (id != (uint8)(CROWD_NO_HIT)) & ~geometry;
-        resolve_small_billboards(f, characters, views, stack_v, billboard & (best_texel[c] < 0), id, (float)x, rows,
+        const uint8 key = best_key[c];
+        const int8 geometry = (key != (uint8)(CROWD_NO_HIT)) & ((key & CROWD_GEOMETRY_BIT) != 0u);
+        const int8 billboard = (key != (uint8)(CROWD_NO_HIT)) & ~geometry;
+#if CROWD_TEXEL_BITS
+        resolve_small_billboards(f, characters, views, billboard & (best_texel[c] < 0), key, &best_texel[c],
+                                 &best_pose[c]);
+        const uint8 id = select(key, key >> CROWD_TEXEL_BITS, billboard); /* the characters' ids */
+#else
+        resolve_small_billboards(f, characters, views, stack_v, billboard & (best_texel[c] < 0), key, (float)x, rows,
                                  &best_texel[c], &best_pose[c], &small);
+        const uint8 id = key;
+#endif
         const int8 ahead = ~(zg[c] < best_z[c]); /* of the ground */
         const int8 lit_billboard = billboard & (best_texel[c] >= 0) & ahead;
         CrowdLanes3 color = {0.0f, 0.0f, 0.0f}, normal = color;

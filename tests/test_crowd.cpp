@@ -414,7 +414,8 @@ Framebuffer render_after_a_detour(CrowdRenderer& renderer, const Scene& scene) {
 // The same image twice, with the two-pass depth test, and with the near geometry in batches
 // (walked again to shade instead of shaded by the tile pass), and with every billboard binned
 // to the tiles or every one drawn into the visibility buffer (two rasterizations of a
-// billboard, which must agree to the bit); each also after another view.
+// billboard, which must agree to the bit), and with small billboards set up again in the
+// tiles instead of their texels read from the visibility buffer; each also after another view.
 void expect_same_image_every_way(const Scene& scene, std::uint32_t min_geometry,
                                  std::uint32_t min_impostors) {
   CrowdRenderer a = make_renderer(scene);
@@ -430,9 +431,15 @@ void expect_same_image_every_way(const Scene& scene, std::uint32_t min_geometry,
   all_binned.small_billboard_pixels = 0;
   none_binned.small_billboard_pixels = 1 << 30;
   CrowdRenderer d = make_renderer(scene, all_binned), e = make_renderer(scene, none_binned);
+  CrowdRenderer::Options no_texel_keys;
+  no_texel_keys.texel_keys = false;
+  CrowdRenderer g = make_renderer(scene, no_texel_keys);
+  EXPECT_FALSE(contains(a.variant(), "-DCROWD_TEXEL_BITS=0")) << a.variant();
+  EXPECT_TRUE(contains(g.variant(), "-DCROWD_TEXEL_BITS=0")) << g.variant();
   const Framebuffer fa = a.render(5), fa2 = render_after_a_detour(a, scene),
                     fb = render_after_a_detour(b, scene), fc = render_after_a_detour(c, scene),
-                    fd = render_after_a_detour(d, scene), fe = render_after_a_detour(e, scene);
+                    fd = render_after_a_detour(d, scene), fe = render_after_a_detour(e, scene),
+                    fg = render_after_a_detour(g, scene);
   if (min_impostors) {  // by default some billboards go each way
     EXPECT_GT(a.bin_entries(), 0u) << "no billboard binned by default";
     EXPECT_GT(d.bin_entries(), a.bin_entries()) << "no billboard small by default";
@@ -455,6 +462,23 @@ void expect_same_image_every_way(const Scene& scene, std::uint32_t min_geometry,
     ASSERT_EQ(fa.instance_id[i], fd.instance_id[i]) << "pixel " << i;
     ASSERT_EQ(fa.color[i], fe.color[i]) << "pixel " << i << ": no billboard binned differs";
     ASSERT_EQ(fa.depth[i], fe.depth[i]) << "pixel " << i;
+    ASSERT_EQ(fa.color[i], fg.color[i]) << "pixel " << i << ": small billboards set up again differ";
+    ASSERT_EQ(fa.depth[i], fg.depth[i]) << "pixel " << i;
+    ASSERT_EQ(fa.instance_id[i], fg.instance_id[i]) << "pixel " << i;
+  }
+}
+
+// A small billboard's texel rides in the visibility buffer beside its id only where both fit
+// below bit 31: a one-view atlas of 512-texel cells needs 18 bits a texel, leaving 13 for ids.
+TEST(CrowdRender, TexelKeysOnlyWhereIdsAndTexelsFit) {
+  const std::string atlas = R"(, "atlas": {"slices": 1, "stacks": 1, "frames": 1, "cell": 512})";
+  for (const auto& [count, bits] : {std::pair{8192, 18}, {8193, 0}}) {
+    CrowdRenderer renderer = make_renderer(crowd_scene(R"("count": )" + std::to_string(count) + atlas));
+    EXPECT_TRUE(contains(renderer.variant(), "-DCROWD_TEXEL_BITS=" + std::to_string(bits) + " "))
+        << count << ": " << renderer.variant();
+    bool said = false;
+    for (const std::string& s : renderer.skipped()) said |= contains(s, "texel keys");
+    EXPECT_EQ(said, bits == 0) << count;
   }
 }
 
