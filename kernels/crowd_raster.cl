@@ -292,6 +292,7 @@ inline int crowd_tile_count(__constant CrowdFrame* f)
  * divides to find the stack's rows (three integer divisions were a fifth of a small
  * billboard's set-up in the tiles). */
 inline uint view_word(int cell, int stack) { return (uint)cell | (uint)stack << 24; }
+#define VIEW_CELL(view) ((view)&0xffffffu)
 
 /* The plane crossings of quads at (x, z) with normals (nx, 0, nz) showing the view `view`
  * (view_word), in lanes. */
@@ -300,7 +301,7 @@ inline CrowdSpans cell_spans(__constant CrowdFrame* f, __global const float2* st
 {
     const float2 v = stack_v[view >> 24]; /* the stack's rows */
     return crowd_billboard_spans(f, x, z, nx, nz, (float8)(v.x), (float8)(v.y),
-                                 (int8)(crowd_cell_origin(f, (int)(view & 0xffffffu))));
+                                 (int8)(crowd_cell_origin(f, (int)VIEW_CELL(view))));
 }
 
 /* A small billboard's fragment as the visibility buffer keeps it: id `id`, the texel `t`
@@ -785,12 +786,6 @@ inline CrowdLanes3 shade_surface_lanes(__constant CrowdFrame* f, CrowdLanes3 d, 
 #endif
 }
 
-/* A billboard's plane crossing kept from one column to the next (id CROWD_NO_HIT: none). */
-typedef struct {
-    uint id, pose;
-    CrowdSpans spans;
-} CrowdSpansCache;
-
 #if CROWD_TEXEL_BITS
 /* The texels and poses of the lanes `redo` of a column that small billboards won, from their
  * keys in the visibility buffer (small_billboard_key): the texel within the cell is there, the
@@ -801,11 +796,17 @@ inline void resolve_small_billboards(__constant CrowdFrame* f, __global const Cr
     if (!any(redo)) return;
     const int8 id = as_int8(select((uint8)(0u), key >> CROWD_TEXEL_BITS, redo));
     const uint8 view = gather_uint8(views, 3 * id);
-    const int8 origin = as_int8(view & 0xffffffu) * f->cell * f->cell;
+    const int8 origin = as_int8(VIEW_CELL(view)) * f->cell * f->cell; /* as crowd_cell_origin */
     *texel = select(*texel, origin + as_int8(key & ((1u << CROWD_TEXEL_BITS) - 1u)), redo);
     *pose = select(*pose, gather_uint8((__global const uint*)characters, 3 * id + 2), redo);
 }
 #else
+/* A billboard's plane crossing kept from one column to the next (id CROWD_NO_HIT: none). */
+typedef struct {
+    uint id, pose;
+    CrowdSpans spans;
+} CrowdSpansCache;
+
 /* The texels and poses of the lanes `redo` of a column at x (rows in lanes) that small
  * billboards won in the visibility buffer, which keeps no texel: each billboard's quad again,
  * once for all the lanes it won, and once for the columns it covers while no other small
@@ -935,19 +936,19 @@ inline void write_flat_backdrop(__constant CrowdFrame* f, int bx, int by, const 
 }
 
 /* Pass 5's rasterization of the binned billboards and the shading of every pixel, a block of
- * 8 x 8 pixels per work-item: each walks the billboards of its tile's bin that cover its
- * block (each set up once, in `binned`, by the bin fill), column by column with the eight
- * rows in lanes, and keeps per pixel the fragment that wins: the smallest (depth, id), so the
- * image does not depend on the order of the bins. No atomics and no second walk: a pixel's
- * winner comes with its texel. The alpha test reads `opaque`, one bit per atlas texel (alpha
- * at least 0.5), not the 8-byte texels: 64 times less memory to miss in. In the tiles
- * `tile_marks` names, the visibility buffer's fragments (small billboards, near triangles)
- * compete too: a small billboard's texel is worked out again for the pixel it won; a near
- * triangle's pixel is shaded here from its id with shade_geometry (every near character's
- * projected vertices in `screen`), else by the triangles' shade walk after this pass, which
- * finds it still in the visibility buffer. The block is then shaded column by column with the
- * rows in lanes, as it was walked; with a flat backdrop, a block nothing but ground and sky
- * reached is written row by row. */
+ * 8 x 8 pixels per work-item: each walks the billboards of its tile's bin that cover its block
+ * (each set up once, in `binned`, by the bin fill), column by column with the eight rows in
+ * lanes, and keeps per pixel the fragment that wins: the smallest (depth, id), so the image
+ * does not depend on the order of the bins. No atomics and no second walk: a pixel's winner
+ * comes with its texel. The alpha test reads `opaque`, one bit per atlas texel (alpha at least
+ * 0.5), not the 8-byte texels: 64 times less memory to miss in. In the tiles `tile_marks`
+ * names, the visibility buffer's fragments (small billboards, near triangles) compete too: a
+ * small billboard's texel comes from its key (or, where keys hold no texel, is worked out
+ * again for the pixel it won); a near triangle's pixel is shaded here from its id with
+ * shade_geometry (every near character's projected vertices in `screen`), else by the
+ * triangles' shade walk after this pass, which finds it still in the visibility buffer. The
+ * block is then shaded column by column with the rows in lanes, as it was walked; with a flat
+ * backdrop, a block nothing but ground and sky reached is written row by row. */
 __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
                           __global const float4* screen, __global const uint* views, __global const uint* offsets,
                           __global const CrowdBinned* binned, __global const int* bins, __global const float2* stack_v,
