@@ -3,6 +3,8 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <utility>
+#include <vector>
 
 #include "host/cl_error.hpp"
 #include "host/program_cache.hpp"
@@ -45,39 +47,42 @@ TEST(ProgramCache, ChangedSourceIsANewEntry) {
   EXPECT_EQ(cache.counters().builds, 2);
 }
 
-TEST(ProgramCache, BuildFailureCarriesTheLog) {
-  ClContext& cl = context();
+// The error building `main` from kernel files (name, text) in a directory of their own.
+KernelBuildError build_error(const std::string& dir_name, const std::string& main,
+                             const std::vector<std::pair<std::string, std::string>>& files) {
   ProgramCache cache;
-  const std::string dir = temp_dir("cache-broken");
+  const std::string dir = temp_dir(dir_name);
+  for (const auto& [name, text] : files) std::ofstream(dir + "/" + name) << text;
   ::setenv("TRIVIEW_KERNEL_DIR", dir.c_str(), 1);
-  std::ofstream(dir + "/broken.cl") << "kernel void k(global int* a) { a[0] = undeclared_name; }\n";
   try {
-    cache.get(cl.context(), cl.device(), "broken.cl", {});
-    ADD_FAILURE() << "expected KernelBuildError";
+    cache.get(context().context(), context().device(), main, {});
   } catch (const KernelBuildError& e) {
-    EXPECT_NE(e.log().find("undeclared_name"), std::string::npos) << e.log();
-    EXPECT_NE(std::string(e.what()).find("CL_BUILD_PROGRAM_FAILURE"), std::string::npos) << e.what();
-    EXPECT_NE(std::string(e.what()).find("broken.cl"), std::string::npos) << e.what();
+    ::unsetenv("TRIVIEW_KERNEL_DIR");
+    return e;
   }
   ::unsetenv("TRIVIEW_KERNEL_DIR");
+  ADD_FAILURE() << main << " built";
+  return KernelBuildError("", "");
+}
+
+TEST(ProgramCache, BuildFailureCarriesTheLog) {
+  const KernelBuildError e =
+      build_error("cache-broken", "broken.cl",
+                  {{"broken.cl", "kernel void k(global int* a) { a[0] = undeclared_name; }\n"}});
+  EXPECT_NE(e.log().find("undeclared_name"), std::string::npos) << e.log();
+  EXPECT_NE(std::string(e.what()).find("CL_BUILD_PROGRAM_FAILURE"), std::string::npos) << e.what();
+  EXPECT_NE(std::string(e.what()).find("broken.cl"), std::string::npos) << e.what();
 }
 
 TEST(ProgramCache, BuildErrorInAHeaderNamesItsFileAndLine) {
-  ClContext& cl = context();
-  ProgramCache cache;
-  const std::string dir = temp_dir("cache-broken-header");
-  ::setenv("TRIVIEW_KERNEL_DIR", dir.c_str(), 1);
-  std::ofstream(dir + "/main.cl") << "#include \"fine.h\"\n#include \"broken.h\"\n"
-                                  << "kernel void k(global int* a) { a[0] = fine() + broken(); }\n";
-  std::ofstream(dir + "/fine.h") << "inline int fine() { return 1; }\n";
-  std::ofstream(dir + "/broken.h") << "// a comment\n\ninline int broken() { return undeclared_name; }\n";
-  try {
-    cache.get(cl.context(), cl.device(), "main.cl", {});
-    ADD_FAILURE() << "expected KernelBuildError";
-  } catch (const KernelBuildError& e) {
-    EXPECT_NE(e.log().find("broken.h:3"), std::string::npos) << e.log();
-  }
-  ::unsetenv("TRIVIEW_KERNEL_DIR");
+  const KernelBuildError e =
+      build_error("cache-broken-header", "main.cl",
+                  {{"main.cl",
+                    "#include \"fine.h\"\n#include \"broken.h\"\nkernel void k(global int* a) { a[0] = "
+                    "fine() + broken(); }\n"},
+                   {"fine.h", "inline int fine() { return 1; }\n"},
+                   {"broken.h", "// a comment\n\ninline int broken() { return undeclared_name; }\n"}});
+  EXPECT_NE(e.log().find("broken.h:3"), std::string::npos) << e.log();
 }
 
 TEST(ClError, NamesCodes) {
