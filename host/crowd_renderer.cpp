@@ -1,6 +1,7 @@
 #include "host/crowd_renderer.hpp"
 
 #include <algorithm>
+#include <bit>
 #include <chrono>
 #include <cmath>
 #include <cstring>
@@ -162,11 +163,7 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
 
   // A small billboard's key in the visibility buffer: its id over its texel within the cell,
   // where both fit below bit 31 (which marks near triangles).
-  auto bits_for = [](std::uint64_t values) {
-    int bits = 0;
-    while ((std::uint64_t(1) << bits) < values) ++bits;
-    return bits;
-  };
+  auto bits_for = [](std::uint64_t values) { return int(std::bit_width(values - 1)); };  // values >= 1
   const int texel_bits =
       bits_for(std::uint64_t(atlas.parameters.cell) * std::uint64_t(atlas.parameters.cell));
   const int id_bits = bits_for(std::max<std::uint64_t>(count_, 1));

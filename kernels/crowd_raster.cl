@@ -287,6 +287,9 @@ inline int crowd_tile_count(__constant CrowdFrame* f)
     return crowd_tiles_x(f) * ((f->height + CROWD_TILE - 1) / CROWD_TILE);
 }
 
+/* The tile of a screen rectangle's first pixel (x0, y0), whose records hold its billboard's. */
+inline int first_tile(int4 rect, int tiles_x) { return (rect.z / CROWD_TILE) * tiles_x + rect.x / CROWD_TILE; }
+
 /* A billboard's view as the passes keep it: its atlas cell in the low 24 bits (an atlas has at
  * most 2^24 cells, see check_atlas_parameters) and its stack in the high 8, so that no pass
  * divides to find the stack's rows (three integer divisions were a fifth of a small
@@ -387,7 +390,7 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     vstore8(r.y0, 0, rects[2]);
     vstore8(r.y1, 0, rects[3]);
     vstore8(r.cut, 0, rects[4]);
-    const int tiles_x = crowd_tiles_x(f);
+    const int tiles_x = crowd_tiles_x(f), tiles = crowd_tile_count(f);
     for (int i = 0; i < n; ++i) {
         int4 rect = (int4)(rects[0][i], rects[1][i], rects[2][i], rects[3][i]);
         if (rects[4][i]) { /* the near plane cuts it */
@@ -403,7 +406,7 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
             for (int ty = rect.z / CROWD_TILE; ty <= rect.w / CROWD_TILE; ++ty)
                 for (int tx = rect.x / CROWD_TILE; tx <= rect.y / CROWD_TILE; ++tx)
                     atomic_inc(tile_counts + ty * tiles_x + tx);
-            atomic_inc(tile_counts + crowd_tile_count(f) + (rect.z / CROWD_TILE) * tiles_x + rect.x / CROWD_TILE);
+            atomic_inc(tile_counts + tiles + first_tile(rect, tiles_x));
 #endif
             continue;
         }
@@ -475,8 +478,8 @@ __kernel void crowd_bin_fill(__constant CrowdFrame* f, __global const CrowdChara
     const int4 rect = billboard_rect(views, id);
     if (rect.x > rect.y || small_billboard(rect)) return;
     const int tiles_x = crowd_tiles_x(f), tiles = crowd_tile_count(f);
-    const int first_tile = (rect.z / CROWD_TILE) * tiles_x + rect.x / CROWD_TILE;
-    const int place = (int)(offsets[tiles + 2 + first_tile] + atomic_inc(placed + tiles + first_tile));
+    const int first = first_tile(rect, tiles_x);
+    const int place = (int)(offsets[tiles + 2 + first] + atomic_inc(placed + tiles + first));
     for (int ty = rect.z / CROWD_TILE; ty <= rect.w / CROWD_TILE; ++ty)
         for (int tx = rect.x / CROWD_TILE; tx <= rect.y / CROWD_TILE; ++tx) {
             const int t = ty * tiles_x + tx;
