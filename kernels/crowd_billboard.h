@@ -36,7 +36,7 @@ inline void crowd_billboard_normals(__constant CrowdFrame* f, float8 x, float8 z
     *nx = fx * inv;
     *nz = fz * inv;
     const int8 level = horizontal > 1e-6f;
-    if (all(level)) return;
+    if (lanes_all(level)) return;
     int levels[8];
     uint poses[8];
     float xs[8], zs[8];

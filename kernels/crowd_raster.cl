@@ -735,7 +735,7 @@ inline void write_backdrop(__constant CrowdFrame* f, int pixel, float3 d, float 
 inline int8 opaque_texels(__global const uint* opaque, int8 t)
 {
     const int8 w = max(t, 0) >> 5;
-    const uint8 bits = all(w == (int8)(w.s0)) ? (uint8)(opaque[w.s0]) : gather_uint8(opaque, w);
+    const uint8 bits = lanes_all(w == (int8)(w.s0)) ? (uint8)(opaque[w.s0]) : gather_uint8(opaque, w);
     return (t >= 0) & (((bits >> as_uint8(t & 31)) & 1u) != 0u);
 }
 
@@ -796,7 +796,7 @@ inline CrowdLanes3 shade_surface_lanes(__constant CrowdFrame* f, CrowdLanes3 d, 
 inline void resolve_small_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
                                      __global const uint* views, int8 redo, uint8 key, int8* texel, uint8* pose)
 {
-    if (!any(redo)) return;
+    if (!lanes_any(redo)) return;
     const int8 id = as_int8(select((uint8)(0u), key >> CROWD_TEXEL_BITS, redo));
     const uint8 view = gather_uint8(views, 3 * id);
     const int8 origin = as_int8(VIEW_CELL(view)) * f->cell * f->cell; /* as crowd_cell_origin */
@@ -818,7 +818,7 @@ inline void resolve_small_billboards(__constant CrowdFrame* f, __global const Cr
                                      __global const uint* views, __global const float2* stack_v, int8 redo, uint8 id,
                                      float x, float8 rows, int8* texel, uint8* pose, CrowdSpansCache* cache)
 {
-    while (any(redo)) {
+    while (lanes_any(redo)) {
         int lanes[8];
         uint ids[8];
         vstore8(redo, 0, lanes);
@@ -858,7 +858,7 @@ inline void shade_billboard_lanes(__constant CrowdFrame* f, __global const uint2
     int first = 0;
     while (!lit_of[first]) ++first;
     float8 tint_r, tint_g, tint_b, hc, hs;
-    if (all(~lit | (id == (uint8)(id_of[first])))) {
+    if (lanes_all(~lit | (id == (uint8)(id_of[first])))) {
         const float3 tint = billboard_tint(f, id_of[first]);
         const float2 cs = crowd_heading_cs(pose_of[first]);
         tint_r = tint.x, tint_g = tint.y, tint_b = tint.z, hc = cs.x, hs = cs.y;
@@ -1002,7 +1002,7 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
             held[c] = in_frame & (key != (uint8)(CROWD_NO_HIT));
             best_key[c] = select((uint8)(CROWD_NO_HIT), key, held[c]);
             best_z[c] = select((float8)(INFINITY), as_float8(z), held[c]);
-            held_any |= any(held[c]);
+            held_any |= lanes_any(held[c]);
         }
         if (shade_geometry)
             for (int r = 0; r < 8 && by + r < f->height; ++r)
@@ -1022,7 +1022,7 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
             float8 z8;
             const int8 texel8 = crowd_billboard_texels(f, &s, (float8)((float)px), rows, &z8);
             const int8 inside = in_rows & (texel8 >= 0) & (z8 >= f->near_plane) & (z8 <= f->far_plane);
-            if (!any(inside)) continue;
+            if (!lanes_any(inside)) continue;
             const int c = px - bx;
             const float8 z_best = best_z[c];
             const uint8 key_best = best_key[c];
@@ -1032,7 +1032,7 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
             best_key[c] = select(key_best, (uint8)(key), better);
             best_texel[c] = select(best_texel[c], texel8, better);
             best_pose[c] = select(best_pose[c], (uint8)(pose), better);
-            won_any |= any(better);
+            won_any |= lanes_any(better);
         }
     }
     /* Every pixel of the block, column by column, its eight rows in lanes. */
@@ -1063,7 +1063,7 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
         const int8 ahead = ~(zg[c] < best_z[c]); /* of the ground */
         const int8 lit_billboard = billboard & (best_texel[c] >= 0) & ahead;
         CrowdLanes3 color = {0.0f, 0.0f, 0.0f}, normal = color;
-        if (any(lit_billboard))
+        if (lanes_any(lit_billboard))
             shade_billboard_lanes(f, atlas, lit_billboard, id, best_texel[c], best_pose[c], (float)x, rows, &color,
                                   &normal);
         write_column(f, x, by, id, best_z[c], zg[c], lit_billboard, geometry, ahead, color, normal, ground, sky,
