@@ -271,12 +271,13 @@ inline void write_pixel(__constant CrowdFrame* f, int pixel, float3 d, int hit, 
 
 inline float3 unpack_rgb8(uint c) { return (float3)(c & 255u, (c >> 8) & 255u, (c >> 16) & 255u) / 255.0f; }
 
-inline float3 billboard_tint(__constant CrowdFrame* f, uint id)
+/* The tints of eight billboards (ids `id`), in lanes. */
+inline CrowdTintLanes billboard_tints(__constant CrowdFrame* f, uint8 id)
 {
 #if TINT
-    return crowd_tint(f->seed, id);
+    return crowd_tint_lanes(f->seed, id);
 #else
-    return (float3)(1.0f);
+    return (CrowdTintLanes){1.0f, 1.0f, 1.0f};
 #endif
 }
 
@@ -839,8 +840,7 @@ inline void resolve_small_billboards(__constant CrowdFrame* f, __global const Cr
 #endif
 
 /* The lit colours and world normals of a column's billboard pixels (the lanes `lit`, at least
- * one) from their atlas texels. A billboard's run of pixels shares its tint and heading, worked out
- * once for the run. */
+ * one) from their atlas texels, every step in lanes. */
 inline void shade_billboard_lanes(__constant CrowdFrame* f, __global const uint2* atlas, int8 lit, uint8 id,
                                   int8 texel, uint8 pose, float x, float8 rows, CrowdLanes3* color,
                                   CrowdLanes3* normal)
@@ -849,41 +849,16 @@ inline void shade_billboard_lanes(__constant CrowdFrame* f, __global const uint2
     __global const uint* const words = (__global const uint*)atlas;
     const int8 w = 2 * select((int8)(0), texel, lit);
     const uint8 colors = gather_uint8(words, w), normals = gather_uint8(words, w + 1);
-    /* Tint and heading: most columns show one billboard; else per run of pixels. */
-    int lit_of[8];
-    uint id_of[8], pose_of[8];
-    vstore8(lit, 0, lit_of);
-    vstore8(id, 0, id_of);
-    vstore8(pose, 0, pose_of);
-    int first = 0;
-    while (!lit_of[first]) ++first;
-    float8 tint_r, tint_g, tint_b, hc, hs;
-    if (lanes_all(~lit | (id == (uint8)(id_of[first])))) {
-        const float3 tint = billboard_tint(f, id_of[first]);
-        const float2 cs = crowd_heading_cs(pose_of[first]);
-        tint_r = tint.x, tint_g = tint.y, tint_b = tint.z, hc = cs.x, hs = cs.y;
-    } else {
-        float tint_of[3][8], heading_of[2][8];
-        uint shaded = CROWD_NO_HIT;
-        float3 tint = (float3)(1.0f);
-        float2 cs = (float2)(1.0f, 0.0f);
-        for (int r = 0; r < 8; ++r) {
-            if (lit_of[r] && id_of[r] != shaded) {
-                tint = billboard_tint(f, id_of[r]);
-                cs = crowd_heading_cs(pose_of[r]);
-                shaded = id_of[r];
-            }
-            tint_of[0][r] = tint.x, tint_of[1][r] = tint.y, tint_of[2][r] = tint.z;
-            heading_of[0][r] = cs.x, heading_of[1][r] = cs.y;
-        }
-        tint_r = vload8(0, tint_of[0]), tint_g = vload8(0, tint_of[1]), tint_b = vload8(0, tint_of[2]);
-        hc = vload8(0, heading_of[0]), hs = vload8(0, heading_of[1]);
-    }
+    /* Tint and heading in lanes, whichever billboards the column shows: no branch per run of
+     * pixels, which mispredicted. */
+    const CrowdTintLanes tint = billboard_tints(f, id);
+    const CrowdHeadingLanes heading = crowd_heading_lanes(pose);
     CrowdLanes3 albedo = lanes_unpack_rgb8(colors);
-    albedo.x *= tint_r, albedo.y *= tint_g, albedo.z *= tint_b;
+    albedo.x *= tint.r, albedo.y *= tint.g, albedo.z *= tint.b;
     CrowdLanes3 m = lanes_unpack_rgb8(normals);
     m = lanes_normalize((CrowdLanes3){m.x * 2.0f - 1.0f, m.y * 2.0f - 1.0f, m.z * 2.0f - 1.0f});
-    *normal = (CrowdLanes3){m.x * hc + m.z * hs, m.y, -m.x * hs + m.z * hc}; /* as crowd_to_world */
+    *normal = (CrowdLanes3){m.x * heading.c + m.z * heading.s, m.y,
+                            -m.x * heading.s + m.z * heading.c}; /* as crowd_to_world */
     const CrowdLanes3 d = {f->ray0[0] + x * f->ray_dx[0] + rows * f->ray_dy[0],
                            f->ray0[1] + x * f->ray_dx[1] + rows * f->ray_dy[1],
                            f->ray0[2] + x * f->ray_dx[2] + rows * f->ray_dy[2]};

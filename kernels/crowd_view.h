@@ -34,19 +34,33 @@ TV_INLINE TV_LF crowd_cos_pi(TV_LF x)
 
 /* Heading h turns model +z towards world +x: world = (x c + z s, y, -x s + z c). The quadrant
  * is exact in the 16-bit heading, the rest a polynomial. */
-TV_INLINE vec2 crowd_heading_cs(tv_uint pose)
+TV_STRUCT_BEGIN(CrowdHeadingLanes)
+TV_LF c;
+TV_LF s;
+TV_STRUCT_END(CrowdHeadingLanes)
+
+/* The heading's cosine and sine, in lanes: the tile pass shades eight pixels of a column at
+ * once, often of several billboards. */
+TV_INLINE CrowdHeadingLanes crowd_heading_lanes(TV_LU pose)
 {
-    const tv_uint h = CROWD_HEADING(pose);
-    const float r = TV_FLOAT(h & 0x3fffu) * (CROWD_TWO_PI / 65536.0f); /* [0, pi/2) */
-    const vec2 a = TV_VEC2(r, 1.57079632679489662f - r), a2 = a * a;
-    const vec2 sc = CROWD_SIN_HALF_PI(a, a2);
-    const float sq = sc.x, cq = sc.y;
+    const TV_LU h = CROWD_HEADING(pose);
+    const TV_LF r = TV_LFLOAT(h & 0x3fffu) * (CROWD_TWO_PI / 65536.0f); /* [0, pi/2) */
+    const TV_LF q = 1.57079632679489662f - r, r2 = r * r, q2 = q * q;
+    const TV_LF sq = CROWD_SIN_HALF_PI(r, r2), cq = CROWD_SIN_HALF_PI(q, q2);
     /* Turned by the quadrant: a quarter turn for the odd ones, a half turn (a sign, exact) for
      * the last two. Selects and a product, not a branch per quadrant: headings are random. */
-    const tv_uint quadrant = h >> 14;
-    const bool quarter = (quadrant & 1u) != 0u;
-    const vec2 turned = TV_VEC2(quarter ? -sq : cq, quarter ? cq : sq);
-    return turned * (1.0f - 2.0f * TV_FLOAT(quadrant >> 1));
+    const TV_LU quadrant = h >> 14;
+    const TV_LF sign = 1.0f - 2.0f * TV_LFLOAT(quadrant >> 1);
+    CrowdHeadingLanes cs;
+    cs.c = TV_LSELECT(cq, -sq, (quadrant & 1u) != 0u) * sign;
+    cs.s = TV_LSELECT(sq, cq, (quadrant & 1u) != 0u) * sign;
+    return cs;
+}
+
+TV_INLINE vec2 crowd_heading_cs(tv_uint pose)
+{
+    const CrowdHeadingLanes cs = crowd_heading_lanes(TV_LUSPLAT(pose));
+    return TV_VEC2(TV_LANE0(cs.c), TV_LANE0(cs.s));
 }
 TV_INLINE vec3 crowd_to_world(vec2 cs, vec3 m) { return TV_VEC3(m.x * cs.x + m.z * cs.y, m.y, -m.x * cs.y + m.z * cs.x); }
 TV_INLINE vec3 crowd_to_model(vec2 cs, vec3 w) { return TV_VEC3(w.x * cs.x - w.z * cs.y, w.y, w.x * cs.y + w.z * cs.x); }
@@ -102,15 +116,43 @@ TV_INLINE TV_LI crowd_view_toward(int slices, int stacks, float elevation_min, f
 /* The atlas frame of an animation phase (units of one cycle / 65536). */
 TV_INLINE int crowd_frame_index(tv_uint phase, int frames) { return TV_INT((phase * TV_UINT(frames)) >> 16); }
 
-/* The per-character colour: a hue from the character's id and the crowd's seed. */
+/* crowd_variation in lanes. */
+TV_INLINE TV_LU crowd_variation_lanes(tv_uint seed, TV_LU id, tv_uint what)
+{
+    CROWD_VARIATION_STEPS(id, seed, what);
+    return id;
+}
+
+TV_STRUCT_BEGIN(CrowdTintLanes)
+TV_LF r;
+TV_LF g;
+TV_LF b;
+TV_STRUCT_END(CrowdTintLanes)
+
+/* A tint channel: 0.55 + 0.45 cos(2 pi t), from t less its nearest whole turn. */
+TV_INLINE TV_LF crowd_tint_channel(TV_LF t)
+{
+    const TV_LF r = CROWD_TWO_PI * (t - floor(t + 0.5f));
+    const TV_LF a = 0.5f * r, a2 = a * a;
+    const TV_LF s = CROWD_SIN_HALF_PI(a, a2); /* cos r = 1 - 2 sin^2(r / 2), as crowd_cos_pi */
+    return 0.55f + 0.45f * (1.0f - 2.0f * s * s);
+}
+
+/* The per-character colour, in lanes: a hue h from the character's id and the crowd's seed, the
+ * channels at t = h + k / 3. */
+TV_INLINE CrowdTintLanes crowd_tint_lanes(tv_uint seed, TV_LU id)
+{
+    const TV_LF h = TV_LFLOAT(crowd_variation_lanes(seed, id, CROWD_VARY_COLOR) & 0xffffu) / 65536.0f;
+    CrowdTintLanes tint;
+    tint.r = crowd_tint_channel(h);
+    tint.g = crowd_tint_channel(h + 0.333333f);
+    tint.b = crowd_tint_channel(h + 0.666667f);
+    return tint;
+}
+
 TV_INLINE vec3 crowd_tint(tv_uint seed, tv_uint id)
 {
-    const float h = TV_FLOAT(crowd_variation(seed, id, CROWD_VARY_COLOR) & 0xffffu) / 65536.0f;
-    /* cos(2 pi t) of each channel's t = h + k / 3, from t less its nearest whole turn. */
-    const vec3 t = h + TV_VEC3(0.0f, 0.333333f, 0.666667f);
-    const vec3 r = CROWD_TWO_PI * (t - floor(t + 0.5f));
-    const vec3 a = 0.5f * r, a2 = a * a;
-    const vec3 s = CROWD_SIN_HALF_PI(a, a2); /* cos r = 1 - 2 sin^2(r / 2), as crowd_cos_pi */
-    return 0.55f + 0.45f * (1.0f - 2.0f * s * s);
+    const CrowdTintLanes tint = crowd_tint_lanes(seed, TV_LUSPLAT(id));
+    return TV_VEC3(TV_LANE0(tint.r), TV_LANE0(tint.g), TV_LANE0(tint.b));
 }
 #endif

@@ -29,6 +29,8 @@ typedef int3 ivec3;
 #define TV_LI int8
 #define TV_LU uint8
 #define TV_LSPLAT(x) ((float8)(x))
+#define TV_LUSPLAT(x) ((uint8)(x))
+#define TV_LANE0(x) ((x).s0)
 #define TV_LSELECT(a, b, c) select((a), (b), (c))
 #define TV_LFLOAT(x) convert_float8(x)
 #define TV_LFLOOR_INT(x) convert_int8(floor(x))

@@ -22,6 +22,8 @@
 #define TV_LI int
 #define TV_LU uint
 #define TV_LSPLAT(x) (x)
+#define TV_LUSPLAT(x) (x)
+#define TV_LANE0(x) (x)
 #define TV_LSELECT(a, b, c) ((c) ? (b) : (a))
 #define TV_LFLOAT(x) float(x)
 #define TV_LFLOOR_INT(x) int(floor(x))
