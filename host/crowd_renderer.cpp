@@ -607,6 +607,8 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
     if (entries > bin_capacity_ || !bins_()) {
       bin_capacity_ = std::max<std::uint32_t>(entries + entries / 8, 1);
       bins_ = device_buffer(context, std::size_t(bin_capacity_) * 4);
+      // The tiles read the rectangles eight at a time, past a bin's end into the next (or here).
+      bin_rects_ = device_buffer(context, (std::size_t(bin_capacity_) + 8) * 8);
     }
     if (binned > binned_capacity_ || !binned_()) {
       binned_capacity_ = std::max<std::uint32_t>(binned + binned / 8, 1);
@@ -614,7 +616,7 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
     }
     if (entries) {
       set_args(bin_fill_, frame_buffer, state_[current_], list_, views, stack_v_, tile_offsets_, tile_counts_,
-               binned_, bins_);
+               binned_, bins_, bin_rects_);
       run_1d(queue, bin_fill_, counts.impostors, group);
     }
     billboards_ms += lap(start_pass);
@@ -624,8 +626,8 @@ void CrowdRenderer::render_into(int frame, Framebuffer& fb, CrowdPassTimes* time
     // The tiles: billboards rasterized, and every pixel shaded.
     start_pass = Clock::now();
     set_args(tiles_, frame_buffer, state_[current_], list_, normals_, colors_, uvs_, texture_table_, texels_,
-             triangles_buffer_, screen_vertices_, views, tile_offsets_, binned_, bins_, stack_v_, atlas_,
-             opaque_, visibility, tile_marks_, tv_int(all_at_once), color, depth, normal, instance);
+             triangles_buffer_, screen_vertices_, views, tile_offsets_, binned_, bins_, bin_rects_, stack_v_,
+             atlas_, opaque_, visibility, tile_marks_, tv_int(all_at_once), color, depth, normal, instance);
     // A block of 8 x 8 pixels per item, a work-group per row of blocks across a tile: its items
     // share the tile's bins. Not the whole tile: a CPU driver running a group's items in turn
     // keeps every item's private arrays at once, and 16 blocks' (40 KB) overflowed the L1

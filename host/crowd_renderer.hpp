@@ -86,7 +86,9 @@ class CrowdRenderer {
   std::uint32_t binned_billboards() const { return binned_count_; }
   // The bins' entries and the binned billboards' records, per character.
   double bin_bytes_per_character() const {
-    return count_ ? (4.0 * bin_entries_ + double(sizeof(CrowdBinned)) * binned_count_) / double(count_) : 0;
+    return count_ ? (double(kBinEntryBytes) * bin_entries_ + double(sizeof(CrowdBinned)) * binned_count_) /
+                        double(count_)
+                  : 0;
   }
   const CrowdSpec& crowd() const { return crowd_; }
   const CrowdAssets& assets() const { return assets_; }
@@ -129,7 +131,9 @@ class CrowdRenderer {
   cl::Buffer tile_counts_, tile_offsets_;
   cl::Buffer tile_marks_;  // per tile: whether the visibility buffer holds fragments in it
   cl::Buffer bins_;        // the records in binned_ of each tile, tile after tile
+  cl::Buffer bin_rects_;   // beside each entry, its billboard's screen rectangle (two words)
   cl::Buffer binned_;      // CrowdBinned: each binned billboard set up once
+  static constexpr int kBinEntryBytes = 12;  // bins_ and bin_rects_: a record's place and its rectangle
   std::uint32_t bin_capacity_ = 0, bin_entries_ = 0, binned_capacity_ = 0, binned_count_ = 0;
 };
 

@@ -465,13 +465,14 @@ __kernel void crowd_bin_offsets(const int tiles, __global uint* tile_counts, __g
 }
 
 /* Every impostor not small set up once in a record of `binned` (among those of its first
- * tile), and the record's place put into the bin of each tile its rectangle touches. The
+ * tile), and the record's place put into the bin of each tile its rectangle touches, its
+ * rectangle beside it in `bin_rects` (so that a block tests eight entries at once). The
  * order of the records and within a bin is the order the atomics ran in; nothing depends on
  * it (see crowd_tiles). */
 __kernel void crowd_bin_fill(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
                              __global const int* list, __global const uint* views, __global const float2* stack_v,
                              __global const uint* offsets, __global uint* placed, __global CrowdBinned* binned,
-                             __global int* bins)
+                             __global int* bins, __global uint2* bin_rects)
 {
     const int k = get_global_id(0);
     if (k >= f->impostor_count) return;
@@ -481,16 +482,19 @@ __kernel void crowd_bin_fill(__constant CrowdFrame* f, __global const CrowdChara
     const int tiles_x = crowd_tiles_x(f), tiles = crowd_tile_count(f);
     const int first = first_tile(rect, tiles_x);
     const int place = (int)(offsets[tiles + 2 + first] + atomic_inc(placed + tiles + first));
+    const uint2 rect_words = (uint2)(views[3 * id + 1], views[3 * id + 2]);
     for (int ty = rect.z / CROWD_TILE; ty <= rect.w / CROWD_TILE; ++ty)
         for (int tx = rect.x / CROWD_TILE; tx <= rect.y / CROWD_TILE; ++tx) {
             const int t = ty * tiles_x + tx;
-            bins[offsets[t] + atomic_inc(placed + t)] = place;
+            const uint entry = offsets[t] + atomic_inc(placed + t);
+            bins[entry] = place;
+            bin_rects[entry] = rect_words;
         }
     uint pose;
     const CrowdSpans s = billboard_spans_of(f, characters, views, stack_v, (uint)id, &pose);
-    binned[place] = (CrowdBinned){(uint)id, pose, views[3 * id + 1], views[3 * id + 2], s.den0.s0, s.den_x.s0,
-                                  s.den_y.s0, s.along0.s0, s.along_x.s0, s.along_y.s0, s.k.s0, s.u0.s0, s.v1.s0,
-                                  s.v_scale.s0, s.origin.s0, 0};
+    binned[place] = (CrowdBinned){(uint)id,     pose,        s.den0.s0, s.den_x.s0, s.den_y.s0,  s.along0.s0,
+                                  s.along_x.s0, s.along_y.s0, s.k.s0,    s.u0.s0,    s.v1.s0,     s.v_scale.s0,
+                                  s.origin.s0,  {0, 0, 0}};
 }
 
 /* A binned billboard's plane crossing, in every lane. */
@@ -865,6 +869,37 @@ inline void shade_billboard_lanes(__constant CrowdFrame* f, __global const uint2
     *color = shade_surface_lanes(f, d, albedo, *normal);
 }
 
+/* A binned billboard (its record and screen rectangle) walked over the columns of the block at
+ * bx (rows `rows`) that it covers: a pixel's fragment replaces the best so far (depth, key,
+ * texel and pose, per column in lanes) where it is opaque and nearer, or as near with a
+ * smaller key. Whether any did. */
+inline int walk_binned(__constant CrowdFrame* f, const CrowdBinned* record, int4 rect, int bx, float8 rows,
+                       __global const uint* opaque, float8* best_z, uint8* best_key, int8* best_texel,
+                       uint8* best_pose)
+{
+    const uint key = record->id << CROWD_TEXEL_BITS, pose = record->pose; /* ordered as the buffer's keys */
+    const CrowdSpans s = binned_spans(record);
+    const int8 in_rows = (rows >= (float)rect.z) & (rows <= (float)rect.w);
+    int won = 0;
+    for (int px = max(rect.x, bx); px <= min(rect.y, bx + 7); ++px) {
+        float8 z8;
+        const int8 texel8 = crowd_billboard_texels(f, &s, (float8)((float)px), rows, &z8);
+        const int8 inside = in_rows & (texel8 >= 0) & (z8 >= f->near_plane) & (z8 <= f->far_plane);
+        if (!lanes_any(inside)) continue;
+        const int c = px - bx;
+        const float8 z_best = best_z[c];
+        const uint8 key_best = best_key[c];
+        const int8 better = inside & opaque_texels(opaque, select((int8)(-1), texel8, inside)) &
+                            ((z8 < z_best) | ((z8 == z_best) & ((uint8)(key) < key_best)));
+        best_z[c] = select(z_best, z8, better);
+        best_key[c] = select(key_best, (uint8)(key), better);
+        best_texel[c] = select(best_texel[c], texel8, better);
+        best_pose[c] = select(best_pose[c], (uint8)(pose), better);
+        won |= lanes_any(better);
+    }
+    return won;
+}
+
 /* A column's pixels at x from row y0 on: a lit billboard's colour, a near triangle's ahead of
  * the ground (when this pass shades them), else ground or sky (with a flat backdrop, the
  * colours `ground` and `sky`). Where the triangles' shade walk follows, the visibility
@@ -929,9 +964,10 @@ inline void write_flat_backdrop(__constant CrowdFrame* f, int bx, int by, const 
  * backdrop, a block nothing but ground and sky reached is written row by row. */
 __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
                           __global const float4* screen, __global const uint* views, __global const uint* offsets,
-                          __global const CrowdBinned* binned, __global const int* bins, __global const float2* stack_v,
-                          __global const uint2* atlas, __global const uint* opaque, __global uint* visibility,
-                          __global const uint* tile_marks, const int shade_geometry, CROWD_OUTPUTS)
+                          __global const CrowdBinned* binned, __global const int* bins, __global const uint* bin_rects,
+                          __global const float2* stack_v, __global const uint2* atlas, __global const uint* opaque,
+                          __global uint* visibility, __global const uint* tile_marks, const int shade_geometry,
+                          CROWD_OUTPUTS)
 {
     const int bx = 8 * get_global_id(0), by = 8 * get_global_id(1);
     if (bx >= f->width || by >= f->height) return;
@@ -984,30 +1020,19 @@ __kernel void crowd_tiles(__constant CrowdFrame* f, CROWD_MESH_DECL, __global co
                 for (int c = 0; c < 8 && bx + c < f->width; ++c)
                     visibility_clear(visibility, (by + r) * f->width + bx + c);
     }
-    for (uint e = first; e < last; ++e) {
-        __global const CrowdBinned* const b = binned + bins[e];
-        const int4 rect = unpack_rect(b->rect_x, b->rect_y);
-        const int x0 = max(rect.x, bx), x1 = min(rect.y, bx + 7);
-        if (x0 > x1 || rect.z > by + 7 || rect.w < by) continue; /* misses this block */
-        const CrowdBinned record = *b;
-        const uint key = record.id << CROWD_TEXEL_BITS, pose = record.pose; /* ordered as the buffer's keys */
-        const CrowdSpans s = binned_spans(&record);
-        const int8 in_rows = (rows >= (float)rect.z) & (rows <= (float)rect.w);
-        for (int px = x0; px <= x1; ++px) {
-            float8 z8;
-            const int8 texel8 = crowd_billboard_texels(f, &s, (float8)((float)px), rows, &z8);
-            const int8 inside = in_rows & (texel8 >= 0) & (z8 >= f->near_plane) & (z8 <= f->far_plane);
-            if (!lanes_any(inside)) continue;
-            const int c = px - bx;
-            const float8 z_best = best_z[c];
-            const uint8 key_best = best_key[c];
-            const int8 better = inside & opaque_texels(opaque, select((int8)(-1), texel8, inside)) &
-                                ((z8 < z_best) | ((z8 == z_best) & ((uint8)(key) < key_best)));
-            best_z[c] = select(z_best, z8, better);
-            best_key[c] = select(key_best, (uint8)(key), better);
-            best_texel[c] = select(best_texel[c], texel8, better);
-            best_pose[c] = select(best_pose[c], (uint8)(pose), better);
-            won_any |= lanes_any(better);
+    /* The bin's entries eight at a time: their rectangles tested against the block in lanes
+     * (most miss it, and a branch per entry mispredicted), then the ones that meet it walked. */
+    for (uint e0 = first; e0 < last; e0 += 8) {
+        const uint16 words = vload16(0, bin_rects + 2 * e0); /* (x0 | x1 << 16, y0 | y1 << 16) each */
+        const uint8 rx = words.even, ry = words.odd;
+        const int8 meets = ((rx & 0xffffu) <= (uint)(bx + 7)) & ((rx >> 16) >= (uint)bx) &
+                           ((ry & 0xffffu) <= (uint)(by + 7)) & ((ry >> 16) >= (uint)by) &
+                           ((uint8)(e0) + (uint8)(0u, 1u, 2u, 3u, 4u, 5u, 6u, 7u) < (uint8)(last));
+        for (uint lanes = lanes_bits(meets); lanes; lanes &= lanes - 1u) {
+            const uint e = e0 + 31u - clz(lanes & (0u - lanes)); /* the lowest lane left */
+            const CrowdBinned record = binned[bins[e]];
+            won_any |= walk_binned(f, &record, unpack_rect(bin_rects[2 * e], bin_rects[2 * e + 1]), bx, rows, opaque,
+                                   best_z, best_key, best_texel, best_pose);
         }
     }
     /* Every pixel of the block, column by column, its eight rows in lanes. */

@@ -49,18 +49,16 @@ typedef struct {
 } CrowdCharacter;
 
 /* A binned billboard as the bin fill sets it up once for every tile that walks it: its id and
- * pose, its screen rectangle (x0 | x1 << 16, y0 | y1 << 16) and its plane crossing's forms
- * (CrowdSpans, one billboard). 64 bytes: one cache line per billboard a tile walks. */
+ * pose and its plane crossing's forms (CrowdSpans, one billboard); its screen rectangle is in
+ * each of its bin entries. 64 bytes: one cache line per billboard a tile walks. */
 typedef struct {
     tv_uint id;
     tv_uint pose;
-    tv_uint rect_x;
-    tv_uint rect_y;
     tv_float den0, den_x, den_y;
     tv_float along0, along_x, along_y;
     tv_float k, u0, v1, v_scale;
     tv_int origin;
-    tv_int unused;
+    tv_int unused[3];
 } CrowdBinned;
 
 /* The update pass's inputs, fixed for a crowd. */

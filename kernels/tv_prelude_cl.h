@@ -50,4 +50,12 @@ inline int lanes_all(int8 m)
     const int2 b = a.lo & a.hi;
     return (b.x & b.y) < 0;
 }
+/* The lanes of a mask that are set, as bits 0-7. */
+inline uint lanes_bits(int8 m)
+{
+    const int8 bits = m & (int8)(1, 2, 4, 8, 16, 32, 64, 128);
+    const int4 a = bits.lo | bits.hi;
+    const int2 b = a.lo | a.hi;
+    return (uint)(b.x | b.y);
+}
 #endif
