@@ -900,6 +900,18 @@ inline int walk_binned(__constant CrowdFrame* f, const CrowdBinned* record, int4
     return won;
 }
 
+/* Eight pixels' RGBA, in lanes (r, g, b, a), as eight float4 pixels. */
+inline void lanes_to_pixels(float8 r, float8 g, float8 b, float8 a, float4* pixels)
+{
+    const uint8 low = (uint8)(0, 8, 1, 9, 2, 10, 3, 11), high = low + 4u; /* lanes of the first, second */
+    const float8 rg_low = shuffle2(r, g, low), rg_high = shuffle2(r, g, high);
+    const float8 ba_low = shuffle2(b, a, low), ba_high = shuffle2(b, a, high);
+    pixels[0] = (float4)(rg_low.s01, ba_low.s01), pixels[1] = (float4)(rg_low.s23, ba_low.s23);
+    pixels[2] = (float4)(rg_low.s45, ba_low.s45), pixels[3] = (float4)(rg_low.s67, ba_low.s67);
+    pixels[4] = (float4)(rg_high.s01, ba_high.s01), pixels[5] = (float4)(rg_high.s23, ba_high.s23);
+    pixels[6] = (float4)(rg_high.s45, ba_high.s45), pixels[7] = (float4)(rg_high.s67, ba_high.s67);
+}
+
 /* A column's pixels at x from row y0 on: a lit billboard's colour, a near triangle's ahead of
  * the ground (when this pass shades them), else ground or sky (with a flat backdrop, the
  * colours `ground` and `sky`). Where the triangles' shade walk follows, the visibility
@@ -909,6 +921,23 @@ inline void write_column(__constant CrowdFrame* f, int x, int y0, uint8 id, floa
                          float4 sky, int8 held, int shade_geometry, __global uint* visibility, CROWD_MESH_DECL,
                          __global const int4* triangles, __global const float4* screen, CROWD_OUTPUTS)
 {
+    const int rows = min(8, f->height - y0);
+#if FLAT_BACKDROP
+    /* Colour alone out: every pixel's colour picked in lanes and the column written with no
+     * branch per pixel (one mispredicted at each change of what the column shows: tiles 7.0 ->
+     * 6.6 ms a frame at 64K characters), then near triangles' pixels and clears one by one. */
+    const int8 on_ground = zg < INFINITY;
+    float4 pixels[8];
+    lanes_to_pixels(select(select((float8)(sky.x), (float8)(ground.x), on_ground), color.x, lit),
+                    select(select((float8)(sky.y), (float8)(ground.y), on_ground), color.y, lit),
+                    select(select((float8)(sky.z), (float8)(ground.z), on_ground), color.z, lit),
+                    select(select((float8)(sky.w), (float8)(ground.w), on_ground), (float8)(1.0f), lit), pixels);
+    for (int r = 0; r < rows; ++r) out_color[(y0 + r) * f->width + x] = pixels[r];
+    held &= ~geometry & (int8)(shade_geometry - 1); /* the pixels to clear here */
+    geometry &= ahead & (int8)(-shade_geometry);    /* the near triangles' pixels to shade here */
+    if (!lanes_any(geometry | held)) return;
+    lit = (int8)(0);
+#endif
     int lit_of[8], geometry_of[8], ahead_of[8], held_of[8];
     uint id_of[8];
     float z_of[8], zg_of[8], rgb[3][8], n[3][8];
@@ -917,7 +946,7 @@ inline void write_column(__constant CrowdFrame* f, int x, int y0, uint8 id, floa
     vstore8(z, 0, z_of), vstore8(zg, 0, zg_of);
     vstore8(color.x, 0, rgb[0]), vstore8(color.y, 0, rgb[1]), vstore8(color.z, 0, rgb[2]);
     vstore8(normal.x, 0, n[0]), vstore8(normal.y, 0, n[1]), vstore8(normal.z, 0, n[2]);
-    for (int r = 0; r < 8 && y0 + r < f->height; ++r) {
+    for (int r = 0; r < rows; ++r) {
         const int y = y0 + r, pixel = y * f->width + x;
         if (held_of[r] && !shade_geometry && !geometry_of[r]) visibility_clear(visibility, pixel);
         if (lit_of[r]) {
@@ -926,12 +955,8 @@ inline void write_column(__constant CrowdFrame* f, int x, int y0, uint8 id, floa
         } else if (geometry_of[r] && ahead_of[r] && shade_geometry) {
             shade_geometry_pixel(f, (int)(id_of[r] & ~CROWD_GEOMETRY_BIT), z_of[r], x, y, CROWD_MESH_ARGS, triangles,
                                  screen, CROWD_OUTPUT_ARGS);
-        } else {
-#if FLAT_BACKDROP
-            out_color[pixel] = zg_of[r] < INFINITY ? ground : sky;
-#else
+        } else if (!FLAT_BACKDROP) {
             write_backdrop(f, pixel, crowd_pixel_ray(f, x, y), zg_of[r], CROWD_OUTPUT_ARGS);
-#endif
         }
     }
 }

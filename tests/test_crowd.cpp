@@ -455,17 +455,29 @@ void expect_same_image_every_way(const Scene& scene, std::uint32_t min_geometry,
   for (std::size_t i = 0; i < fa.color.size(); ++i) {
     ASSERT_EQ(fa.color[i], fa2.color[i]) << "pixel " << i;
     ASSERT_EQ(fa.color[i], fb.color[i]) << "pixel " << i;
-    ASSERT_EQ(fa.instance_id[i], fb.instance_id[i]) << "pixel " << i;
     ASSERT_EQ(fa.color[i], fc.color[i]) << "pixel " << i << ": batched near geometry differs";
-    ASSERT_EQ(fa.depth[i], fc.depth[i]) << "pixel " << i;
     ASSERT_EQ(fa.color[i], fd.color[i]) << "pixel " << i << ": every billboard binned differs";
-    ASSERT_EQ(fa.instance_id[i], fd.instance_id[i]) << "pixel " << i;
     ASSERT_EQ(fa.color[i], fe.color[i]) << "pixel " << i << ": no billboard binned differs";
-    ASSERT_EQ(fa.depth[i], fe.depth[i]) << "pixel " << i;
     ASSERT_EQ(fa.color[i], fg.color[i]) << "pixel " << i << ": small billboards set up again differ";
-    ASSERT_EQ(fa.depth[i], fg.depth[i]) << "pixel " << i;
+  }
+  for (std::size_t i = 0; i < fa.instance_id.size(); ++i) {  // where the scene asks for them
+    ASSERT_EQ(fa.instance_id[i], fb.instance_id[i]) << "pixel " << i;
+    ASSERT_EQ(fa.instance_id[i], fd.instance_id[i]) << "pixel " << i;
     ASSERT_EQ(fa.instance_id[i], fg.instance_id[i]) << "pixel " << i;
   }
+  for (std::size_t i = 0; i < fa.depth.size(); ++i) {
+    ASSERT_EQ(fa.depth[i], fc.depth[i]) << "pixel " << i;
+    ASSERT_EQ(fa.depth[i], fe.depth[i]) << "pixel " << i;
+    ASSERT_EQ(fa.depth[i], fg.depth[i]) << "pixel " << i;
+  }
+}
+
+// The close crowd of the next test; `effects` as given.
+Scene close_crowd_scene(const std::string& effects) {
+  return parse_scene(std::string(R"({"camera": )") + kCloseCamera + effects + R"(,
+    "crowd": {"count": 3000, "area": {"min": [-15, -40], "max": [15, 12]}, )" +
+                         kSmallAtlas + "}}",
+                     "crowd.json");
 }
 
 // A small billboard's texel rides in the visibility buffer beside its id only where both fit
@@ -483,12 +495,22 @@ TEST(CrowdRender, TexelKeysOnlyWhereIdsAndTexelsFit) {
 }
 
 TEST(CrowdRender, SameImageEveryRunWithTheFallbackDepthTestAndInBatches) {
-  expect_same_image_every_way(parse_scene(std::string(R"({"camera": )") + kCloseCamera +
-                                              R"(, "effects": {"outputs": ["instance_id", "depth"]},
-    "crowd": {"count": 3000, "area": {"min": [-15, -40], "max": [15, 12]}, )" +
-                                              kSmallAtlas + "}}",
-                                          "crowd.json"),
-                              10, 100);
+  expect_same_image_every_way(close_crowd_scene(R"(, "effects": {"outputs": ["instance_id", "depth"]})"), 10,
+                              100);
+}
+
+TEST(CrowdRender, ColourAloneIsTheSameEveryWayAndAsWithEveryOutput) {
+  // Colour alone out, the tile pass writes a column's pixels from lanes and ground and sky as
+  // one colour each (the flat backdrop): every way through the passes, and the same colours as
+  // where every pixel is written with its depth and id.
+  const Scene colour = close_crowd_scene("");
+  expect_same_image_every_way(colour, 10, 100);
+  const Framebuffer alone = make_renderer(colour).render(5);
+  const Framebuffer all =
+      make_renderer(close_crowd_scene(R"(, "effects": {"outputs": ["instance_id", "depth"]})")).render(5);
+  ASSERT_EQ(alone.color.size(), all.color.size());
+  for (std::size_t i = 0; i < alone.color.size(); ++i)
+    ASSERT_EQ(alone.color[i], all.color[i]) << "pixel " << i;
 }
 
 TEST(CrowdRender, GeometryCutByTheNearPlaneIsTheSameEveryWay) {
