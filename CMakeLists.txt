@@ -96,7 +96,7 @@ target_link_libraries(triview_core PUBLIC OpenCL::OpenCL OpenCL::HeadersCpp Open
                                           nlohmann_json::nlohmann_json)
 
 add_library(triview_bench STATIC bench/bake_bench.cpp bench/bench_stats.cpp bench/crowd_bench.cpp bench/edt_bench.cpp
-                               bench/raster_bench.cpp bench/trace_bench.cpp)
+                               bench/kernel_ab_bench.cpp bench/raster_bench.cpp bench/trace_bench.cpp)
 target_link_libraries(triview_bench PUBLIC triview_core)
 if(OpenCV_FOUND)
   target_compile_definitions(triview_bench PRIVATE TRIVIEW_HAVE_OPENCV)

@@ -9,6 +9,7 @@
 #include "bench/bake_bench.hpp"
 #include "bench/crowd_bench.hpp"
 #include "bench/edt_bench.hpp"
+#include "bench/kernel_ab_bench.hpp"
 #include "bench/raster_bench.hpp"
 #include "bench/trace_bench.hpp"
 #include "display/compare_command.hpp"
@@ -286,6 +287,18 @@ int run(int argc, char** argv) {
       ->capture_default_str()
       ->check(CLI::Range(0.0f, 1e6f));
   bench_crowd->add_option("--csv", crowd_csv, "Also write the results as CSV to this file");
+  CLI::App* bench_kernels = bench->add_subcommand(
+      "kernels",
+      "Two kernel directories on one crowd scene, frame by frame in turn: per-pass medians and images");
+  bench::KernelAbOptions kernels_options;
+  std::string kernels_scene, kernels_a, kernels_b, kernels_csv;
+  bench_kernels->add_option("scene", kernels_scene, "Scene file with a crowd")->required();
+  bench_kernels->add_option("a", kernels_a, "Kernel directory A (as TRIVIEW_KERNEL_DIR)")->required();
+  bench_kernels->add_option("b", kernels_b, "Kernel directory B")->required();
+  bench_kernels->add_option("--frames", kernels_options.frames, "Timed frames each (after one warm-up)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  bench_kernels->add_option("--csv", kernels_csv, "Also write the results as CSV to this file");
 
   try {
     app.parse(argc, argv);
@@ -364,6 +377,14 @@ int run(int argc, char** argv) {
   if (*bench_crowd) {
     crowd_options.csv = crowd_csv;
     return bench::run_crowd_bench(cl, crowd_options, std::cout);
+  }
+  if (*bench_kernels) {
+    kernels_options.scene = kernels_scene;
+    kernels_options.a = kernels_a;
+    kernels_options.b = kernels_b;
+    kernels_options.device = device_spec;
+    kernels_options.csv = kernels_csv;
+    return bench::run_kernel_ab_bench(kernels_options, std::cout);
   }
   if (*bench_edt) {
     edt_options.csv = edt_csv;

@@ -5,6 +5,7 @@
 #include <filesystem>
 
 #include "bake/billboard_atlas.hpp"
+#include "host/kernel_source.hpp"
 #include "tests/test_support.hpp"
 
 namespace triview::test {
@@ -95,6 +96,45 @@ TEST(CrowdCli, StatsShowPassesSkipsAndBytes) {
                            "animation sampling: not animated", "1 update"})
     EXPECT_TRUE(contains(lean.output, part)) << part << "\n" << lean.output;
   EXPECT_TRUE(contains(lean.output, "-DTINT=0")) << lean.output;
+}
+
+// The embedded kernels written out as a kernel directory, `edit` applied to crowd_view.h.
+std::string write_kernel_dir(const std::string& dir, const std::string& from = "",
+                             const std::string& to = "") {
+  std::filesystem::create_directories(dir);
+  for (const EmbeddedKernel& kernel : embedded_kernels()) {
+    std::string text = kernel.text;
+    if (!from.empty() && std::string(kernel.name) == "crowd_view.h") {
+      const std::size_t at = text.find(from);
+      EXPECT_NE(at, std::string::npos) << from;
+      if (at != std::string::npos) text.replace(at, from.size(), to);
+    }
+    write_file(dir + "/" + kernel.name, text);
+  }
+  return dir;
+}
+
+TEST(CrowdCli, BenchKernelsTimesTwoKernelDirectoriesAndComparesTheirImages) {
+  const std::string dir = temp_dir("crowd-bench-kernels"), scene = write_crowd_scene(dir, "");
+  const std::string same = write_kernel_dir(dir + "/same");
+  // Another tint: the same work, another colour in every frame.
+  const std::string other = write_kernel_dir(dir + "/other", "0.55f + 0.45f", "0.5f + 0.45f");
+  const Process p = run_triview("bench kernels " + scene + " " + same + " " + same + " --frames 3 --csv " +
+                                dir + "/ab.csv");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  for (const char* part :
+       {"billboards", "tiles", "frame", "of 3 frames", "images: the same colour in every frame"})
+    EXPECT_TRUE(contains(p.output, part)) << part << "\n" << p.output;
+  EXPECT_TRUE(contains(read_file(dir + "/ab.csv"), "pass,a_median_ms,b_median_ms,b_over_a\n"));
+  const Process q = run_triview("bench kernels " + scene + " " + same + " " + other + " --frames 2");
+  ASSERT_EQ(q.exit_code, 0) << q.output;
+  EXPECT_TRUE(contains(q.output, "images: the colour differs in 2 of 2 frames (first frame 1)")) << q.output;
+  for (const std::string& bad :
+       {scene + " " + same + " " + dir + "/none", dir + "/none.json " + same + " " + same}) {
+    const Process r = run_triview("bench kernels " + bad);
+    EXPECT_EQ(r.exit_code, 2) << bad << "\n" << r.output;
+    EXPECT_TRUE(contains(r.output, "none")) << r.output;
+  }
 }
 
 TEST(CrowdCli, BatchIsTheSameAtAnyThreadCountAndAnySharding) {
