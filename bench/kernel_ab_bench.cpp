@@ -1,6 +1,5 @@
 #include "bench/kernel_ab_bench.hpp"
 
-#include <algorithm>
 #include <array>
 #include <cstdio>
 #include <cstdlib>

@@ -903,7 +903,8 @@ inline int walk_binned(__constant CrowdFrame* f, const CrowdBinned* record, int4
 /* Eight pixels' RGBA, in lanes (r, g, b, a), as eight float4 pixels. */
 inline void lanes_to_pixels(float8 r, float8 g, float8 b, float8 a, float4* pixels)
 {
-    const uint8 low = (uint8)(0, 8, 1, 9, 2, 10, 3, 11), high = low + 4u; /* lanes of the first, second */
+    /* r and g (b and a) interleaved: pixels 0-3 from the low lanes, 4-7 from the high. */
+    const uint8 low = (uint8)(0, 8, 1, 9, 2, 10, 3, 11), high = low + 4u;
     const float8 rg_low = shuffle2(r, g, low), rg_high = shuffle2(r, g, high);
     const float8 ba_low = shuffle2(b, a, low), ba_high = shuffle2(b, a, high);
     pixels[0] = (float4)(rg_low.s01, ba_low.s01), pixels[1] = (float4)(rg_low.s23, ba_low.s23);
