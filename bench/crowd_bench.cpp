@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <glm/gtc/constants.hpp>
 #include <memory>
+#include <vector>
 
 #include "bench/bench_stats.hpp"
 #include "display/gl_context.hpp"
@@ -88,14 +89,17 @@ RasterCrowdFrame raster_crowd_frame(ClContext& cl, const CrowdAssets& assets) {
 
 int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostream& out) {
   if (options.frames < 1) throw InputError("--frames: must be at least 1");
+  if (options.laps < 1) throw InputError("--laps: must be at least 1");
   for (long long count : options.counts)
     if (count < 0) throw InputError("--counts: must not be negative, got " + std::to_string(count));
-  CsvTable csv({"count", "path", "width", "height", "frames", "min_fps", "median_fps", "max_fps", "median_ms",
-                "impostors", "geometry", "bytes_per_character"});
+  CsvTable csv({"count", "path", "width", "height", "frames", "laps", "min_fps", "median_fps", "max_fps",
+                "median_ms", "impostors", "geometry", "bytes_per_character"});
   char line[256];
   std::snprintf(line, sizeof line,
-                "crowd bench on %s, %dx%d, %d frames along the path after a warm-up, lod magnification %g\n",
-                cl.info().name.c_str(), options.width, options.height, options.frames, options.magnification);
+                "crowd bench on %s, %dx%d, %d frames along the path after a warm-up, each the fastest of %d "
+                "lap%s, lod magnification %g\n",
+                cl.info().name.c_str(), options.width, options.height, options.frames, options.laps,
+                options.laps == 1 ? "" : "s", options.magnification);
   out << line;
   out << "      count  path      min fps  median fps   max fps  median ms  impostors  geometry  target\n";
   // One atlas for every N: it depends on the model only.
@@ -110,14 +114,43 @@ int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostrea
   }
   for (long long count : options.counts) {
     const Scene scene = crowd_bench_scene(count, options);
-    double bytes_per_character = 0;
-    // Frame 0 is the warm-up (kernel and shader builds); then `frames` timed frames.
-    auto row = [&](const char* path, const std::function<double(int)>& render_ms, CrowdCounts counts) {
-      std::vector<double> ms;
-      for (int k = 0; k <= options.frames; ++k) {
-        const double elapsed = render_ms(k);
-        if (k > 0) ms.push_back(elapsed);
-      }
+    CrowdRenderer renderer(cl, scene, assets);
+    // The counts of the middle of the path, the same passes on both paths.
+    renderer.set_camera(crowd_bench_camera(scene, options.frames / 2, options.frames));
+    const CrowdCounts counts = renderer.select();
+    const double bytes_per_character = renderer.bytes_per_character();
+    Framebuffer frame;  // one for the whole path, as a viewer or a batch would keep it
+    // Each path renders camera position k (0 the warm-up, 1 to `frames` timed) at scene frame
+    // `number`, and returns its milliseconds.
+    using PathFrame = std::function<double(int k, int number)>;
+    const PathFrame compute = [&](int k, int number) {
+      renderer.set_camera(crowd_bench_camera(scene, k, options.frames));
+      const auto start = std::chrono::steady_clock::now();
+      renderer.render_into(number, frame);
+      return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+    };
+    PathFrame raster_path;
+    if (raster)
+      raster_path = [&](int k, int number) {
+        Scene at = scene;
+        at.camera = crowd_bench_camera(scene, k, options.frames);
+        return raster(at, number);
+      };
+    // The warm-up (kernel and shader builds), then the laps, the paths in turn, so that a slow
+    // phase of the machine (its speed moves by up to 2x, and only ever adds time) lands on few
+    // of a position's laps. The scene's frame goes on one step a frame through the laps.
+    std::vector<double> compute_ms(options.frames, INFINITY), raster_ms(options.frames, INFINITY);
+    compute(0, 0);
+    if (raster_path) raster_path(0, 0);
+    auto run_lap = [&](const PathFrame& path, int lap, std::vector<double>& ms) {
+      for (int k = 1; k <= options.frames; ++k)
+        ms[k - 1] = std::min(ms[k - 1], path(k, lap * options.frames + k));
+    };
+    for (int lap = 0; lap < options.laps; ++lap) {
+      run_lap(compute, lap, compute_ms);
+      if (raster_path) run_lap(raster_path, lap, raster_ms);
+    }
+    auto row = [&](const char* path, std::vector<double> ms) {
       std::ranges::sort(ms);
       const double median =
           ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
@@ -129,41 +162,16 @@ int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostrea
                     counts.geometry, verdict.c_str());
       out << line;
       csv.add_row({std::to_string(count), path, std::to_string(options.width), std::to_string(options.height),
-                   std::to_string(options.frames), format_fps(1000 / ms.back()), format_fps(1000 / median),
-                   format_fps(1000 / ms.front()), format_ms(median), std::to_string(counts.impostors),
-                   std::to_string(counts.geometry), format_fps(bytes_per_character)});
+                   std::to_string(options.frames), std::to_string(options.laps), format_fps(1000 / ms.back()),
+                   format_fps(1000 / median), format_fps(1000 / ms.front()), format_ms(median),
+                   std::to_string(counts.impostors), std::to_string(counts.geometry),
+                   format_fps(bytes_per_character)});
     };
-    CrowdCounts counts;
-    {
-      CrowdRenderer renderer(cl, scene, assets);
-      // The counts of the middle of the path, the same passes on both paths.
-      renderer.set_camera(crowd_bench_camera(scene, options.frames / 2, options.frames));
-      counts = renderer.select();
-      bytes_per_character = renderer.bytes_per_character();
-      Framebuffer frame;  // one for the whole path, as a viewer or a batch would keep it
-      row(
-          "compute",
-          [&](int k) {
-            renderer.set_camera(crowd_bench_camera(scene, k, options.frames));
-            const auto start = std::chrono::steady_clock::now();
-            renderer.render_into(k, frame);
-            return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start)
-                .count();
-          },
-          counts);
-    }
-    if (!raster) {
+    row("compute", compute_ms);
+    if (raster_path)
+      row("raster", raster_ms);
+    else
       out << "           " << count << "  raster   (no GL context: " << no_raster << ")\n";
-      continue;
-    }
-    row(
-        "raster",
-        [&](int k) {
-          Scene at = scene;
-          at.camera = crowd_bench_camera(scene, k, options.frames);
-          return raster(at, k);
-        },
-        counts);
   }
   if (!options.csv.empty()) csv.write(options.csv);
   return kExitOk;

@@ -1,7 +1,8 @@
 #pragma once
 // `triview bench crowd`: the crowd paper's figure 5. N spinning characters at 1280x1024
-// along a fixed camera path, min / median / max fps per N, on the compute path and on the
-// raster path (the same passes 1-4 on OpenCL, passes 5-6 drawn by GL) side by side.
+// along a fixed camera path, min / median / max fps per N (each frame's time the fastest of a
+// few laps), on the compute path and on the raster path (the same passes 1-4 on OpenCL, passes
+// 5-6 drawn by GL) side by side.
 #include <filesystem>
 #include <functional>
 #include <ostream>
@@ -18,6 +19,7 @@ struct CrowdBenchOptions {
   std::vector<long long> counts = {16384, 65536, 262144, 524288, 1048576};
   int width = 1280, height = 1024;
   int frames = 24;  // timed frames along the path, after one warm-up
+  int laps = 3;     // times along the path; each frame's time is its fastest lap's
   std::string model = "builtin:walker";
   float magnification = CrowdSpec{}.magnification;  // 0: the paper's LOD threshold alone
   std::filesystem::path csv;

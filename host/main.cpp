@@ -278,6 +278,11 @@ int run(int argc, char** argv) {
   bench_crowd->add_option("--frames", crowd_options.frames, "Timed frames along the path (after one warm-up)")
       ->capture_default_str()
       ->check(CLI::Range(1, 10000));
+  bench_crowd
+      ->add_option("--laps", crowd_options.laps,
+                   "Times along the path, both paths in turn; each frame's time is the fastest of its laps")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100));
   bench_crowd->add_option("--model", crowd_options.model, "Character model (a glTF file or builtin:walker)")
       ->capture_default_str();
   bench_crowd

@@ -3,7 +3,11 @@
 // without GL.
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <filesystem>
+#include <sstream>
+#include <string>
+#include <vector>
 
 #include "tests/test_support.hpp"
 
@@ -162,6 +166,44 @@ TEST(GlCli, BenchRasterPrintsRatiosAndWritesCsv) {
       0u)
       << csv;
   EXPECT_TRUE(contains(csv, "builtin:torus x4,raster_threeview")) << csv;
+}
+
+// The crowd bench on both paths: a row per path and count, the tier counts of the scene, fps
+// ordered min <= median <= max, the laps it was asked for; a lap count of 0 is refused.
+TEST(GlCli, BenchCrowdTimesBothPathsOverItsLaps) {
+  const std::string dir = temp_dir("gl-bench-crowd");
+  const Process p = run_triview(
+      "bench crowd --counts 0,300 --frames 2 --laps 2 --width 64 --height 48 --csv " + dir + "/crowd.csv",
+      cache(dir));
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_TRUE(contains(p.output, "each the fastest of 2 laps")) << p.output;
+  std::istringstream csv(read_file(dir + "/crowd.csv"));
+  std::string line;
+  std::getline(csv, line);
+  EXPECT_EQ(line,
+            "count,path,width,height,frames,laps,min_fps,median_fps,max_fps,median_ms,impostors,geometry,"
+            "bytes_per_character");
+  std::vector<std::string> rows;
+  while (std::getline(csv, line)) {
+    std::vector<std::string> cells;
+    std::istringstream row(line);
+    for (std::string cell; std::getline(row, cell, ',');) cells.push_back(cell);
+    ASSERT_EQ(cells.size(), 13u) << line;
+    rows.push_back(cells[0] + " " + cells[1]);
+    EXPECT_EQ(cells[2] + "x" + cells[3] + " " + cells[4] + " " + cells[5], "64x48 2 2") << line;
+    const double min_fps = std::stod(cells[6]), median_fps = std::stod(cells[7]),
+                 max_fps = std::stod(cells[8]);
+    EXPECT_TRUE(std::isfinite(max_fps)) << line;
+    EXPECT_GT(min_fps, 0) << line;
+    EXPECT_LE(min_fps, median_fps) << line;
+    EXPECT_LE(median_fps, max_fps) << line;
+    EXPECT_NEAR(std::stod(cells[9]), 1000 / median_fps, 0.01 * std::stod(cells[9]) + 0.002) << line;
+    EXPECT_EQ(cells[10] == "0", cells[0] == "0") << line;  // impostors: none in an empty crowd only
+  }
+  EXPECT_EQ(rows, (std::vector<std::string>{"0 compute", "0 raster", "300 compute", "300 raster"}));
+  const Process bad = run_triview("bench crowd --laps 0 --counts 0", cache(dir));
+  EXPECT_EQ(bad.exit_code, 2) << bad.output;
+  EXPECT_TRUE(contains(bad.output, "--laps")) << bad.output;
 }
 
 }  // namespace
