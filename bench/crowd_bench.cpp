@@ -146,10 +146,18 @@ int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostrea
       for (int k = 1; k <= options.frames; ++k)
         ms[k - 1] = std::min(ms[k - 1], path(k, lap * options.frames + k));
     };
+    auto show = [&](const char* path, int lap) {
+      if (options.progress)
+        std::fprintf(stderr, "\r%11lld  %-7s lap %d of %d ", count, path, lap + 1, options.laps);
+    };
     for (int lap = 0; lap < options.laps; ++lap) {
+      show("compute", lap);
       run_lap(compute, lap, compute_ms);
-      if (raster_path) run_lap(raster_path, lap, raster_ms);
+      if (!raster_path) continue;
+      show("raster", lap);
+      run_lap(raster_path, lap, raster_ms);
     }
+    if (options.progress) std::fprintf(stderr, "\r%40s\r", "");
     auto row = [&](const char* path, std::vector<double> ms) {
       std::ranges::sort(ms);
       const double median =
@@ -160,7 +168,7 @@ int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostrea
       std::snprintf(line, sizeof line, "%11lld  %-7s %9.2f %11.2f %9.2f %10.1f %10u %9u  %s\n", count, path,
                     1000 / ms.back(), 1000 / median, 1000 / ms.front(), median, counts.impostors,
                     counts.geometry, verdict.c_str());
-      out << line;
+      out << line << std::flush;
       csv.add_row({std::to_string(count), path, std::to_string(options.width), std::to_string(options.height),
                    std::to_string(options.frames), std::to_string(options.laps), format_fps(1000 / ms.back()),
                    format_fps(1000 / median), format_fps(1000 / ms.front()), format_ms(median),

@@ -23,6 +23,7 @@ struct CrowdBenchOptions {
   std::string model = "builtin:walker";
   float magnification = CrowdSpec{}.magnification;  // 0: the paper's LOD threshold alone
   std::filesystem::path csv;
+  bool progress = false;  // which lap of which N runs, on stderr (a terminal's)
 };
 
 // The scene and the camera of frame k of n for N characters, shared by both paths.

@@ -1,5 +1,7 @@
 // The `triview` command line. Exit codes: 0 done, 1 runtime failure (OpenCL, GL, I/O),
 // 2 bad input or usage.
+#include <unistd.h>
+
 #include <CLI/CLI.hpp>
 #include <cstdio>
 #include <iostream>
@@ -381,6 +383,7 @@ int run(int argc, char** argv) {
   }
   if (*bench_crowd) {
     crowd_options.csv = crowd_csv;
+    crowd_options.progress = ::isatty(STDERR_FILENO);
     return bench::run_crowd_bench(cl, crowd_options, std::cout);
   }
   if (*bench_kernels) {
