@@ -7,6 +7,7 @@
 
 #include "host/atomic_file.hpp"
 #include "host/errors.hpp"
+#include "host/median.hpp"
 
 namespace triview::bench {
 
@@ -19,13 +20,12 @@ Timing time_runs(int repeats, const std::function<void()>& work) {
     times.push_back(
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
   }
-  std::ranges::sort(times);
   Timing timing;
   timing.repeats = repeats;
-  timing.min_ms = times.front();
-  timing.max_ms = times.back();
-  const std::size_t n = times.size();
-  timing.median_ms = n % 2 ? times[n / 2] : 0.5 * (times[n / 2 - 1] + times[n / 2]);
+  const auto [fastest, slowest] = std::ranges::minmax(times);
+  timing.min_ms = fastest;
+  timing.max_ms = slowest;
+  timing.median_ms = median(times);
   return timing;
 }
 

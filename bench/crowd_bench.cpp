@@ -13,6 +13,7 @@
 #include "display/raster_crowd.hpp"
 #include "host/crowd_renderer.hpp"
 #include "host/errors.hpp"
+#include "host/median.hpp"
 
 namespace triview::bench {
 namespace {
@@ -158,20 +159,20 @@ int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostrea
       run_lap(raster_path, lap, raster_ms);
     }
     if (options.progress) std::fprintf(stderr, "\r%40s\r", "");
-    auto row = [&](const char* path, std::vector<double> ms) {
-      std::ranges::sort(ms);
-      const double median =
-          ms.size() % 2 ? ms[ms.size() / 2] : 0.5 * (ms[ms.size() / 2 - 1] + ms[ms.size() / 2]);
+    auto row = [&](const char* path, const std::vector<double>& ms) {
+      const auto [fastest, slowest] = std::ranges::minmax(ms);
+      const double median_ms = median(ms);
       const double target = std::string(path) == "compute" ? target_fps(count) : 0;
       const std::string verdict =
-          target == 0 ? "" : (1000 / median >= target ? "met (" : "missed (") + format_fps(target) + " fps)";
+          target == 0 ? ""
+                      : (1000 / median_ms >= target ? "met (" : "missed (") + format_fps(target) + " fps)";
       std::snprintf(line, sizeof line, "%11lld  %-7s %9.2f %11.2f %9.2f %10.1f %10u %9u  %s\n", count, path,
-                    1000 / ms.back(), 1000 / median, 1000 / ms.front(), median, counts.impostors,
+                    1000 / slowest, 1000 / median_ms, 1000 / fastest, median_ms, counts.impostors,
                     counts.geometry, verdict.c_str());
       out << line << std::flush;
       csv.add_row({std::to_string(count), path, std::to_string(options.width), std::to_string(options.height),
-                   std::to_string(options.frames), std::to_string(options.laps), format_fps(1000 / ms.back()),
-                   format_fps(1000 / median), format_fps(1000 / ms.front()), format_ms(median),
+                   std::to_string(options.frames), std::to_string(options.laps), format_fps(1000 / slowest),
+                   format_fps(1000 / median_ms), format_fps(1000 / fastest), format_ms(median_ms),
                    std::to_string(counts.impostors), std::to_string(counts.geometry),
                    format_fps(bytes_per_character)});
     };
