@@ -40,64 +40,74 @@ find_package(OpenCV QUIET COMPONENTS core imgproc)
 find_package(embree 3 QUIET)
 
 include(cmake/EmbedKernels.cmake)
-file(GLOB TRIVIEW_KERNEL_FILES CONFIGURE_DEPENDS
+include(cmake/TriviewLayer.cmake)
+file(GLOB_RECURSE TRIVIEW_KERNEL_FILES CONFIGURE_DEPENDS
      ${PROJECT_SOURCE_DIR}/kernels/*.cl ${PROJECT_SOURCE_DIR}/kernels/*.h
      ${PROJECT_SOURCE_DIR}/kernels/*.glsl)
-triview_embed_kernels(${PROJECT_BINARY_DIR}/generated/embedded_kernels.cpp ${TRIVIEW_KERNEL_FILES})
+triview_embed_kernels(${PROJECT_BINARY_DIR}/generated/embedded_kernels.cpp ${PROJECT_SOURCE_DIR}/kernels
+                      ${TRIVIEW_KERNEL_FILES})
 
-configure_file(host/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.hpp @ONLY)
+configure_file(host/core/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.hpp @ONLY)
 
-add_library(triview_core STATIC
-  bake/bake.cpp
-  bake/billboard_atlas.cpp
-  bake/billboard_command.cpp
-  bake/commands.cpp
-  bake/gltf_read.cpp
-  bake/impostor_file.cpp
-  bake/mesh.cpp
-  bake/mesh_closure.cpp
-  bake/mesh_loader.cpp
-  bake/mesh_normals.cpp
-  bake/procedural.cpp
-  bake/skinned_model.cpp
-  bake/walker.cpp
-  bake/true_impostor.cpp
-  bake/true_impostor_file.cpp
-  host/atomic_file.cpp
-  host/batch.cpp
-  host/cl_context.cpp
-  host/cl_devices.cpp
-  host/cl_error.cpp
-  host/compute_renderer.cpp
-  host/crowd_assets.cpp
-  host/crowd_render_command.cpp
-  host/crowd_renderer.cpp
-  host/crowd_scene.cpp
-  host/demo.cpp
-  host/edt.cpp
-  host/frame_compare.cpp
-  host/frame_readback.cpp
-  host/framebuffer.cpp
-  host/image_io.cpp
-  host/kernel_source.cpp
-  host/program_cache.cpp
-  host/render_command.cpp
-  host/scene.cpp
-  host/scene_assets.cpp
-  host/trace_assets.cpp
-  host/tile_binning.cpp
-  ${PROJECT_BINARY_DIR}/generated/embedded_kernels.cpp)
-target_include_directories(triview_core PUBLIC
-  ${PROJECT_SOURCE_DIR} ${PROJECT_SOURCE_DIR}/kernels ${PROJECT_BINARY_DIR}/generated)
-target_compile_definitions(triview_core PUBLIC
+# The layers, lowest first: core <- cl <- mesh <- bake <- scene <- render <- gl <- display <-
+# bench <- cli. Each folder's README.md says what it holds.
+triview_layer(triview_core FOLDERS host/core
+  SOURCES host/core/atomic_file.cpp host/core/frame_compare.cpp host/core/framebuffer.cpp
+          host/core/image_io.cpp
+  LIBRARIES glm::glm Threads::Threads PRIVATE_LIBRARIES OpenImageIO::OpenImageIO)
+
+triview_layer(triview_cl FOLDERS host/cl
+  SOURCES host/cl/cl_context.cpp host/cl/cl_devices.cpp host/cl/cl_error.cpp host/cl/kernel_source.cpp
+          host/cl/program_cache.cpp ${PROJECT_BINARY_DIR}/generated/embedded_kernels.cpp
+  DEPENDS triview_core LIBRARIES OpenCL::OpenCL OpenCL::HeadersCpp)
+target_compile_definitions(triview_cl PUBLIC
   CL_HPP_ENABLE_EXCEPTIONS CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120)
-target_link_libraries(triview_core PUBLIC OpenCL::OpenCL OpenCL::HeadersCpp OpenImageIO::OpenImageIO
-                                          Threads::Threads glm::glm TinyGLTF::TinyGLTF assimp::assimp
-                                          nlohmann_json::nlohmann_json)
 
-add_library(triview_bench STATIC bench/bake_bench.cpp bench/bench_stats.cpp bench/crowd_bench.cpp bench/edt_bench.cpp
-                               bench/kernel_ab_bench.cpp bench/raster_bench.cpp bench/trace_bench.cpp)
-target_link_libraries(triview_bench PUBLIC triview_core)
+triview_layer(triview_mesh FOLDERS bake/mesh
+  SOURCES bake/mesh/gltf_read.cpp bake/mesh/mesh.cpp bake/mesh/mesh_closure.cpp bake/mesh/mesh_loader.cpp
+          bake/mesh/mesh_normals.cpp bake/mesh/procedural.cpp bake/mesh/skinned_model.cpp bake/mesh/walker.cpp
+  DEPENDS triview_core PRIVATE_LIBRARIES TinyGLTF::TinyGLTF assimp::assimp)
+
+triview_layer(triview_bake FOLDERS bake
+  SOURCES bake/bake.cpp bake/billboard_atlas.cpp bake/edt.cpp bake/impostor_file.cpp bake/true_impostor.cpp
+          bake/true_impostor_file.cpp
+  DEPENDS triview_mesh triview_cl PRIVATE_LIBRARIES OpenImageIO::OpenImageIO)
+
+triview_layer(triview_scene FOLDERS host/scene
+  SOURCES host/scene/crowd_assets.cpp host/scene/crowd_scene.cpp host/scene/scene.cpp
+          host/scene/scene_assets.cpp host/scene/trace_assets.cpp
+  DEPENDS triview_bake LIBRARIES nlohmann_json::nlohmann_json)
+
+triview_layer(triview_render FOLDERS host/render
+  SOURCES host/render/batch.cpp host/render/compute_renderer.cpp host/render/crowd_renderer.cpp
+          host/render/frame_readback.cpp host/render/iteration_stats.cpp
+          host/render/tile_binning.cpp
+  DEPENDS triview_scene)
+
+# The GL display layer and raster path. EGL and OSMesa are opened at run time (only their
+# headers are needed here); GLFW, for `triview view`, is linked when found.
+find_package(glfw3 3.3 QUIET)
+triview_layer(triview_gl FOLDERS display/gl
+  SOURCES display/gl/frame_target.cpp display/gl/gl_api.cpp display/gl/gl_context.cpp
+          display/gl/gl_objects.cpp display/gl/hud_text.cpp display/gl/presenter.cpp
+  DEPENDS triview_cl PRIVATE_LIBRARIES ${CMAKE_DL_LIBS})
+
+triview_layer(triview_display FOLDERS display
+  SOURCES display/raster/raster_crowd.cpp display/raster/raster_frame.cpp display/raster/raster_geometry.cpp
+          display/raster/raster_threeview.cpp display/viewer.cpp
+  DEPENDS triview_render triview_gl)
+if(glfw3_FOUND)
+  target_compile_definitions(triview_display PRIVATE TRIVIEW_HAVE_GLFW)
+  target_link_libraries(triview_display PRIVATE glfw)
+  message(STATUS "GLFW ${glfw3_VERSION} found: `triview view` opens windows")
+else()
+  message(STATUS "GLFW not found: `triview view` will say so")
+endif()
+
+triview_layer(triview_bench FOLDERS bench
+  SOURCES bench/bake_bench.cpp bench/bench_stats.cpp bench/crowd_bench.cpp bench/edt_bench.cpp
+          bench/kernel_ab_bench.cpp bench/raster_bench.cpp bench/trace_bench.cpp
+  DEPENDS triview_display)
 if(OpenCV_FOUND)
   target_compile_definitions(triview_bench PRIVATE TRIVIEW_HAVE_OPENCV)
   target_link_libraries(triview_bench PRIVATE opencv_core opencv_imgproc)
@@ -105,7 +115,6 @@ if(OpenCV_FOUND)
 else()
   message(STATUS "OpenCV not found: `triview bench edt` will run without its peer")
 endif()
-
 if(embree_FOUND)
   target_compile_definitions(triview_bench PRIVATE TRIVIEW_HAVE_EMBREE)
   target_link_libraries(triview_bench PRIVATE embree)
@@ -114,36 +123,16 @@ else()
   message(STATUS "Embree not found: `triview bench trace` will run without its peer")
 endif()
 
-# The GL display layer and raster path. EGL and OSMesa are opened at run time (only their
-# headers are needed here); GLFW, for `triview view`, is linked when found.
-find_package(glfw3 3.3 QUIET)
-add_library(triview_display STATIC
-  display/compare_command.cpp
-  display/frame_target.cpp
-  display/gl_api.cpp
-  display/gl_context.cpp
-  display/gl_objects.cpp
-  display/presenter.cpp
-  display/gl_render_command.cpp
-  display/hud_text.cpp
-  display/raster_crowd.cpp
-  display/raster_crowd_command.cpp
-  display/raster_frame.cpp
-  display/raster_geometry.cpp
-  display/raster_threeview.cpp
-  display/viewer.cpp)
-target_link_libraries(triview_display PUBLIC triview_core ${CMAKE_DL_LIBS})
-if(glfw3_FOUND)
-  target_compile_definitions(triview_display PRIVATE TRIVIEW_HAVE_GLFW)
-  target_link_libraries(triview_display PRIVATE glfw)
-  message(STATUS "GLFW ${glfw3_VERSION} found: `triview view` opens windows")
-else()
-  message(STATUS "GLFW not found: `triview view` will say so")
-endif()
-target_link_libraries(triview_bench PUBLIC triview_display)
+# The commands: everything that parses flags or prints for a person.
+triview_layer(triview_cli FOLDERS host/cli
+  SOURCES host/cli/bake_command.cpp host/cli/billboard_command.cpp host/cli/compare_command.cpp
+          host/cli/crowd_render_command.cpp host/cli/demo.cpp host/cli/gl_render_command.cpp
+          host/cli/raster_crowd_command.cpp host/cli/render_command.cpp
+  DEPENDS triview_bench LIBRARIES CLI11::CLI11)
+target_include_directories(triview_cli PUBLIC ${PROJECT_BINARY_DIR}/generated)
 
-add_executable(triview host/main.cpp)
-target_link_libraries(triview PRIVATE triview_core triview_display triview_bench CLI11::CLI11)
+add_executable(triview host/cli/main.cpp)
+target_link_libraries(triview PRIVATE triview_cli)
 
 if(TRIVIEW_BUILD_TESTS)
   enable_testing()

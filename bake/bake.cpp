@@ -4,11 +4,11 @@
 #include <cmath>
 #include <cstring>
 
-#include "bake_shared.h"
-#include "host/cl_error.hpp"
-#include "host/edt.hpp"
-#include "host/errors.hpp"
-#include "host/units.hpp"
+#include "bake/bake_shared.h"
+#include "bake/edt.hpp"
+#include "host/cl/cl_error.hpp"
+#include "host/core/errors.hpp"
+#include "host/core/units.hpp"
 
 namespace triview {
 namespace {
@@ -155,11 +155,11 @@ Impostor bake_impostor(ClContext& cl, const Mesh& mesh, const BakeParameters& pa
     for (int k = 0; k < 3; ++k) indices[3 * t + k] = mesh.triangles[t][k];
 
   DistanceTransform edt(cl);
-  cl::Kernel intervals = cl.kernel("bake.cl", "bake_intervals");
-  cl::Kernel centers = cl.kernel("bake.cl", "bake_centers");
-  cl::Kernel cylinder_rows = cl.kernel("bake.cl", "cylinder_rows");
-  cl::Kernel cylinder_columns = cl.kernel("bake.cl", "cylinder_columns");
-  cl::Kernel cylinder_finish = cl.kernel("bake.cl", "cylinder_finish");
+  cl::Kernel intervals = cl.kernel("bake/bake.cl", "bake_intervals");
+  cl::Kernel centers = cl.kernel("bake/bake.cl", "bake_centers");
+  cl::Kernel cylinder_rows = cl.kernel("bake/bake.cl", "cylinder_rows");
+  cl::Kernel cylinder_columns = cl.kernel("bake/bake.cl", "cylinder_columns");
+  cl::Kernel cylinder_finish = cl.kernel("bake/bake.cl", "cylinder_finish");
   const float diagonal = glm::length(layout.box.extent());
   try {
     const cl::Context& context = cl.context();

@@ -4,7 +4,7 @@
 #include <string>
 
 #include "bake/impostor.hpp"
-#include "host/cl_context.hpp"
+#include "host/cl/cl_context.hpp"
 
 namespace triview {
 

@@ -8,10 +8,10 @@
 #include <glm/gtc/constants.hpp>
 #include <thread>
 
-#include "host/atomic_file.hpp"
-#include "host/errors.hpp"
-#include "host/file_extension.hpp"
-#include "host/srgb.hpp"
+#include "host/core/atomic_file.hpp"
+#include "host/core/errors.hpp"
+#include "host/core/file_extension.hpp"
+#include "host/core/srgb.hpp"
 
 namespace triview {
 namespace {

@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-#include "bake/mesh.hpp"
+#include "bake/mesh/mesh.hpp"
 
 namespace triview {
 

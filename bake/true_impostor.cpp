@@ -4,9 +4,9 @@
 #include <cmath>
 
 #include "bake/bake.hpp"
-#include "edge_function.h"
-#include "host/errors.hpp"
-#include "host/units.hpp"
+#include "common/edge_function.h"
+#include "host/core/errors.hpp"
+#include "host/core/units.hpp"
 
 namespace triview {
 namespace {

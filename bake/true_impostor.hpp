@@ -7,8 +7,8 @@
 #include <string>
 #include <vector>
 
-#include "bake/mesh.hpp"
-#include "host/cl_devices.hpp"
+#include "bake/mesh/mesh.hpp"
+#include "host/cl/cl_devices.hpp"
 
 namespace triview {
 

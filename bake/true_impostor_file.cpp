@@ -4,8 +4,8 @@
 
 #include <cmath>
 
-#include "host/atomic_file.hpp"
-#include "host/errors.hpp"
+#include "host/core/atomic_file.hpp"
+#include "host/core/errors.hpp"
 
 namespace triview {
 namespace {

@@ -6,10 +6,10 @@
 #include <map>
 
 #include "bake/bake.hpp"
-#include "bake/mesh_loader.hpp"
+#include "bake/mesh/mesh_loader.hpp"
 #include "bench/bench_stats.hpp"
-#include "host/errors.hpp"
-#include "host/median.hpp"
+#include "host/core/errors.hpp"
+#include "host/core/median.hpp"
 
 namespace triview::bench {
 namespace {

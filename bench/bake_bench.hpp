@@ -4,7 +4,7 @@
 #include <ostream>
 #include <vector>
 
-#include "host/cl_context.hpp"
+#include "host/cl/cl_context.hpp"
 
 namespace triview::bench {
 

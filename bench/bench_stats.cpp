@@ -5,9 +5,9 @@
 #include <cstdio>
 #include <fstream>
 
-#include "host/atomic_file.hpp"
-#include "host/errors.hpp"
-#include "host/median.hpp"
+#include "host/core/atomic_file.hpp"
+#include "host/core/errors.hpp"
+#include "host/core/median.hpp"
 
 namespace triview::bench {
 

@@ -9,11 +9,11 @@
 #include <vector>
 
 #include "bench/bench_stats.hpp"
-#include "display/gl_context.hpp"
-#include "display/raster_crowd.hpp"
-#include "host/crowd_renderer.hpp"
-#include "host/errors.hpp"
-#include "host/median.hpp"
+#include "display/gl/gl_context.hpp"
+#include "display/raster/raster_crowd.hpp"
+#include "host/core/errors.hpp"
+#include "host/core/median.hpp"
+#include "host/render/crowd_renderer.hpp"
 
 namespace triview::bench {
 namespace {

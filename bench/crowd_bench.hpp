@@ -9,9 +9,9 @@
 #include <string>
 #include <vector>
 
-#include "host/cl_context.hpp"
-#include "host/crowd_assets.hpp"
-#include "host/scene.hpp"
+#include "host/cl/cl_context.hpp"
+#include "host/scene/crowd_assets.hpp"
+#include "host/scene/scene.hpp"
 
 namespace triview::bench {
 

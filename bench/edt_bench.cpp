@@ -5,8 +5,8 @@
 #include <random>
 #include <string>
 
+#include "bake/edt.hpp"
 #include "bench/bench_stats.hpp"
-#include "host/edt.hpp"
 
 #ifdef TRIVIEW_HAVE_OPENCV
 #include <opencv2/imgproc.hpp>

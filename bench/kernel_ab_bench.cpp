@@ -8,12 +8,12 @@
 #include <vector>
 
 #include "bench/bench_stats.hpp"
-#include "host/cl_context.hpp"
-#include "host/crowd_assets.hpp"
-#include "host/crowd_renderer.hpp"
-#include "host/errors.hpp"
-#include "host/median.hpp"
-#include "host/scene.hpp"
+#include "host/cl/cl_context.hpp"
+#include "host/core/errors.hpp"
+#include "host/core/median.hpp"
+#include "host/render/crowd_renderer.hpp"
+#include "host/scene/crowd_assets.hpp"
+#include "host/scene/scene.hpp"
 
 namespace triview::bench {
 namespace {

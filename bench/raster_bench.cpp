@@ -5,14 +5,14 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "bake/bake.hpp"
-#include "bake/procedural.hpp"
+#include "bake/mesh/procedural.hpp"
 #include "bench/bench_stats.hpp"
-#include "display/raster_geometry.hpp"
-#include "display/raster_threeview.hpp"
-#include "host/compute_renderer.hpp"
-#include "host/errors.hpp"
-#include "host/frame_compare.hpp"
-#include "host/trace_assets.hpp"
+#include "display/raster/raster_geometry.hpp"
+#include "display/raster/raster_threeview.hpp"
+#include "host/core/errors.hpp"
+#include "host/core/frame_compare.hpp"
+#include "host/render/compute_renderer.hpp"
+#include "host/scene/trace_assets.hpp"
 
 namespace triview::bench {
 namespace {

@@ -6,8 +6,8 @@
 #include <ostream>
 #include <vector>
 
-#include "display/gl_context.hpp"
-#include "host/cl_context.hpp"
+#include "display/gl/gl_context.hpp"
+#include "host/cl/cl_context.hpp"
 
 namespace triview::bench {
 

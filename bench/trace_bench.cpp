@@ -8,13 +8,13 @@
 #include <thread>
 
 #include "bake/bake.hpp"
-#include "bake/mesh_loader.hpp"
+#include "bake/mesh/mesh_loader.hpp"
 #include "bake/true_impostor.hpp"
 #include "bench/bench_stats.hpp"
-#include "host/compute_renderer.hpp"
-#include "host/errors.hpp"
-#include "host/frame_fields.hpp"
-#include "host/render_command.hpp"
+#include "host/core/errors.hpp"
+#include "host/render/compute_renderer.hpp"
+#include "host/render/iteration_stats.hpp"
+#include "host/scene/frame_fields.hpp"
 
 #ifdef TRIVIEW_HAVE_EMBREE
 #include <embree3/rtcore.h>

@@ -7,7 +7,7 @@
 #include <vector>
 
 #include "bake/impostor.hpp"
-#include "host/cl_context.hpp"
+#include "host/cl/cl_context.hpp"
 
 namespace triview::bench {
 

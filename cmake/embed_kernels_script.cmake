@@ -1,8 +1,9 @@
-# Run as `cmake -DOUTPUT=file.cpp -DINPUTS=a.cl;b.h -P embed_kernels_script.cmake`.
+# Run as `cmake -DOUTPUT=file.cpp -DROOT=kernels -DINPUTS=a.cl;b.h -P embed_kernels_script.cmake`.
+# Each file is named by its path under ROOT ("crowd/crowd_lod.cl"), as kernels include it.
 string(REPLACE "|" ";" INPUTS "${INPUTS}")
 set(body "")
 foreach(input IN LISTS INPUTS)
-  get_filename_component(name ${input} NAME)
+  file(RELATIVE_PATH name ${ROOT} ${input})
   file(READ ${input} text)
   string(FIND "${text}" ")TRIVIEW_KERNEL\"" clash)
   if(NOT clash EQUAL -1)
@@ -11,7 +12,7 @@ foreach(input IN LISTS INPUTS)
   string(APPEND body "    {\"${name}\", R\"TRIVIEW_KERNEL(${text})TRIVIEW_KERNEL\"},\n")
 endforeach()
 set(content "// Generated from kernels/ by cmake/embed_kernels_script.cmake: do not edit.
-#include \"host/kernel_source.hpp\"
+#include \"host/cl/kernel_source.hpp\"
 
 namespace triview {
 

@@ -1,6 +1,6 @@
 #include "display/viewer.hpp"
 
-#include "display/gl_api.hpp"
+#include "display/gl/gl_api.hpp"
 // clang-format off
 #ifdef TRIVIEW_HAVE_GLFW
 #define GLFW_INCLUDE_NONE
@@ -15,19 +15,19 @@
 #include <memory>
 #include <optional>
 
-#include "bake/procedural.hpp"
-#include "display/hud_text.hpp"
-#include "display/presenter.hpp"
-#include "display/raster_crowd.hpp"
-#include "display/raster_geometry.hpp"
-#include "display/raster_threeview.hpp"
-#include "host/compute_renderer.hpp"
-#include "host/crowd_assets.hpp"
-#include "host/crowd_renderer.hpp"
-#include "host/errors.hpp"
-#include "host/image_io.hpp"
-#include "host/scene.hpp"
-#include "host/scene_assets.hpp"
+#include "bake/mesh/procedural.hpp"
+#include "display/gl/hud_text.hpp"
+#include "display/gl/presenter.hpp"
+#include "display/raster/raster_crowd.hpp"
+#include "display/raster/raster_geometry.hpp"
+#include "display/raster/raster_threeview.hpp"
+#include "host/core/errors.hpp"
+#include "host/core/image_io.hpp"
+#include "host/render/compute_renderer.hpp"
+#include "host/render/crowd_renderer.hpp"
+#include "host/scene/crowd_assets.hpp"
+#include "host/scene/scene.hpp"
+#include "host/scene/scene_assets.hpp"
 
 namespace triview {
 

@@ -6,7 +6,7 @@
 #include <filesystem>
 #include <string>
 
-#include "host/cl_context.hpp"
+#include "host/cl/cl_context.hpp"
 
 namespace triview {
 

@@ -14,7 +14,7 @@ root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 packages=(
   cmake ninja-build g++ pkg-config
   pocl-opencl-icd ocl-icd-opencl-dev opencl-c-headers opencl-clhpp-headers clinfo
-  libopenimageio-dev libcli11-dev libgtest-dev libglm-dev libtinygltf-dev libstb-dev nlohmann-json3-dev libassimp-dev
+  libopenimageio-dev openimageio-tools libcli11-dev libgtest-dev libglm-dev libtinygltf-dev libstb-dev nlohmann-json3-dev libassimp-dev  # OIIO's CMake config names its tools
   libgl-dev libegl-dev libegl-mesa0 libosmesa6-dev libgl1-mesa-dri libglfw3-dev # GL display layer
   xvfb xauth # the test of `triview view` under a virtual display
   libopencv-dev libembree-dev # benchmark peers only

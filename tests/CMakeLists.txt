@@ -21,7 +21,8 @@ add_executable(triview_tests
   test_view.cpp
   trace_support.cpp
   test_main.cpp)
-target_link_libraries(triview_tests PRIVATE triview_core triview_display GTest::gtest)
+target_link_libraries(triview_tests PRIVATE triview_cli GTest::gtest)
+target_include_directories(triview_tests PRIVATE ${PROJECT_SOURCE_DIR})
 target_compile_definitions(triview_tests PRIVATE TRIVIEW_EXE="$<TARGET_FILE:triview>"
                                                  TRIVIEW_SHARED_MODELS="${PROJECT_SOURCE_DIR}/../shared/models"
                                                  TRIVIEW_SCENES="${PROJECT_SOURCE_DIR}/scenes")

@@ -3,7 +3,7 @@
 #include <string>
 #include <vector>
 
-#include "host/edt.hpp"
+#include "bake/edt.hpp"
 
 namespace triview::test {
 

@@ -9,11 +9,11 @@
 
 #include "bake/bake.hpp"
 #include "bake/impostor_file.hpp"
-#include "bake/mesh_closure.hpp"
-#include "bake/mesh_loader.hpp"
-#include "bake/procedural.hpp"
-#include "bake/skinned_model.hpp"
-#include "host/errors.hpp"
+#include "bake/mesh/mesh_closure.hpp"
+#include "bake/mesh/mesh_loader.hpp"
+#include "bake/mesh/procedural.hpp"
+#include "bake/mesh/skinned_model.hpp"
+#include "host/core/errors.hpp"
 #include "tests/test_support.hpp"
 
 namespace triview::test {

@@ -5,9 +5,9 @@
 #include <filesystem>
 #include <fstream>
 
-#include "bake/mesh_loader.hpp"
-#include "bake/procedural.hpp"
-#include "host/errors.hpp"
+#include "bake/mesh/mesh_loader.hpp"
+#include "bake/mesh/procedural.hpp"
+#include "host/core/errors.hpp"
 #include "tests/test_support.hpp"
 
 namespace triview::test {

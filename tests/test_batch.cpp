@@ -3,8 +3,8 @@
 
 #include <set>
 
-#include "host/batch.hpp"
-#include "host/errors.hpp"
+#include "host/core/errors.hpp"
+#include "host/render/batch.hpp"
 #include "tests/test_support.hpp"
 
 namespace triview::test {

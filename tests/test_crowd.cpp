@@ -11,12 +11,12 @@
 #include <random>
 
 #include "bake/billboard_atlas.hpp"
-#include "bake/procedural.hpp"
-#include "bake/skinned_model.hpp"
-#include "host/crowd_renderer.hpp"
-#include "host/errors.hpp"
-#include "host/frame_compare.hpp"
-#include "host/scene.hpp"
+#include "bake/mesh/procedural.hpp"
+#include "bake/mesh/skinned_model.hpp"
+#include "host/core/errors.hpp"
+#include "host/core/frame_compare.hpp"
+#include "host/render/crowd_renderer.hpp"
+#include "host/scene/scene.hpp"
 #include "tests/test_support.hpp"
 #include "tests/trace_support.hpp"
 

@@ -5,7 +5,7 @@
 #include <filesystem>
 
 #include "bake/billboard_atlas.hpp"
-#include "host/kernel_source.hpp"
+#include "host/cl/kernel_source.hpp"
 #include "tests/test_support.hpp"
 
 namespace triview::test {
@@ -104,12 +104,14 @@ std::string write_kernel_dir(const std::string& dir, const std::string& from = "
   std::filesystem::create_directories(dir);
   for (const EmbeddedKernel& kernel : embedded_kernels()) {
     std::string text = kernel.text;
-    if (!from.empty() && std::string(kernel.name) == "crowd_view.h") {
+    if (!from.empty() && std::string(kernel.name) == "crowd/crowd_view.h") {
       const std::size_t at = text.find(from);
       EXPECT_NE(at, std::string::npos) << from;
       if (at != std::string::npos) text.replace(at, from.size(), to);
     }
-    write_file(dir + "/" + kernel.name, text);
+    const std::filesystem::path path = std::filesystem::path(dir) / kernel.name;
+    std::filesystem::create_directories(path.parent_path());
+    write_file(path.string(), text);
   }
   return dir;
 }

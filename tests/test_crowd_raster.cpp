@@ -7,10 +7,10 @@
 #include <cmath>
 #include <filesystem>
 
-#include "display/raster_crowd.hpp"
-#include "host/crowd_renderer.hpp"
-#include "host/frame_compare.hpp"
-#include "host/scene.hpp"
+#include "display/raster/raster_crowd.hpp"
+#include "host/core/frame_compare.hpp"
+#include "host/render/crowd_renderer.hpp"
+#include "host/scene/scene.hpp"
 #include "tests/gl_support.hpp"
 #include "tests/test_support.hpp"
 #include "tests/trace_support.hpp"

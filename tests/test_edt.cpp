@@ -1,7 +1,7 @@
 // The OpenCL distance and feature transforms against a brute-force oracle.
 #include <gtest/gtest.h>
 
-#include "host/errors.hpp"
+#include "host/core/errors.hpp"
 #include "tests/test_support.hpp"
 
 namespace triview::test {

@@ -10,14 +10,14 @@
 #include <map>
 
 #include "bake/bake.hpp"
-#include "bake/mesh_loader.hpp"
-#include "bake/procedural.hpp"
-#include "display/presenter.hpp"
-#include "display/raster_geometry.hpp"
-#include "display/raster_threeview.hpp"
-#include "host/compute_renderer.hpp"
-#include "host/frame_compare.hpp"
-#include "host/trace_assets.hpp"
+#include "bake/mesh/mesh_loader.hpp"
+#include "bake/mesh/procedural.hpp"
+#include "display/gl/presenter.hpp"
+#include "display/raster/raster_geometry.hpp"
+#include "display/raster/raster_threeview.hpp"
+#include "host/core/frame_compare.hpp"
+#include "host/render/compute_renderer.hpp"
+#include "host/scene/trace_assets.hpp"
 #include "tests/gl_support.hpp"
 #include "tests/test_support.hpp"
 

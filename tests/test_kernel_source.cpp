@@ -4,8 +4,8 @@
 #include <cstdlib>
 #include <fstream>
 
-#include "host/errors.hpp"
-#include "host/kernel_source.hpp"
+#include "host/cl/kernel_source.hpp"
+#include "host/core/errors.hpp"
 #include "tests/test_support.hpp"
 
 namespace triview::test {
@@ -24,15 +24,15 @@ class ScopedEnv {
 TEST(KernelSource, EveryKernelFileIsEmbedded) {
   bool edt = false, shared = false;
   for (const EmbeddedKernel& kernel : embedded_kernels()) {
-    edt = edt || std::string(kernel.name) == "edt.cl";
-    shared = shared || std::string(kernel.name) == "edt_shared.h";
+    edt = edt || std::string(kernel.name) == "bake/edt.cl";
+    shared = shared || std::string(kernel.name) == "bake/edt_shared.h";
   }
   EXPECT_TRUE(edt);
   EXPECT_TRUE(shared);
 }
 
 TEST(KernelSource, IncludesAreInlined) {
-  const std::string source = kernel_source("edt.cl");
+  const std::string source = kernel_source("bake/edt.cl");
   EXPECT_NE(source.find("#define TRIVIEW_EDT_NO_SITE"), std::string::npos);
   EXPECT_EQ(source.find("#include"), std::string::npos);
 }

@@ -6,8 +6,8 @@
 #include <utility>
 #include <vector>
 
-#include "host/cl_error.hpp"
-#include "host/program_cache.hpp"
+#include "host/cl/cl_error.hpp"
+#include "host/cl/program_cache.hpp"
 #include "tests/test_support.hpp"
 
 namespace triview::test {
@@ -27,9 +27,9 @@ TEST(ProgramCache, SameKeyBuildsOnceDifferentOptionsBuildAgain) {
   ProgramCache cache;
   BuildOptions plain, variant;
   variant.define("TRIVIEW_TEST_VARIANT", 1);
-  cache.get(cl.context(), cl.device(), "edt.cl", plain);
-  cache.get(cl.context(), cl.device(), "edt.cl", plain);
-  cache.get(cl.context(), cl.device(), "edt.cl", variant);
+  cache.get(cl.context(), cl.device(), "bake/edt.cl", plain);
+  cache.get(cl.context(), cl.device(), "bake/edt.cl", plain);
+  cache.get(cl.context(), cl.device(), "bake/edt.cl", variant);
   EXPECT_EQ(cache.counters().builds, 2);
   EXPECT_EQ(cache.counters().hits, 1);
 }

@@ -3,8 +3,8 @@
 
 #include <filesystem>
 
-#include "host/errors.hpp"
-#include "host/scene.hpp"
+#include "host/core/errors.hpp"
+#include "host/scene/scene.hpp"
 #include "tests/test_support.hpp"
 
 namespace triview::test {

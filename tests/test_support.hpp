@@ -5,8 +5,8 @@
 #include <string>
 #include <vector>
 
-#include "host/cl_context.hpp"
-#include "host/edt.hpp"
+#include "bake/edt.hpp"
+#include "host/cl/cl_context.hpp"
 
 namespace triview::test {
 

@@ -6,11 +6,11 @@
 #include <glm/gtc/matrix_transform.hpp>
 
 #include "bake/bake.hpp"
-#include "bake/procedural.hpp"
-#include "host/compute_renderer.hpp"
-#include "host/errors.hpp"
-#include "host/render_command.hpp"
-#include "host/scene.hpp"
+#include "bake/mesh/procedural.hpp"
+#include "host/core/errors.hpp"
+#include "host/render/compute_renderer.hpp"
+#include "host/render/iteration_stats.hpp"
+#include "host/scene/scene.hpp"
 #include "tests/test_support.hpp"
 #include "tests/trace_support.hpp"
 

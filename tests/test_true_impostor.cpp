@@ -9,12 +9,12 @@
 
 #include "bake/bake.hpp"
 #include "bake/impostor_file.hpp"
-#include "bake/procedural.hpp"
+#include "bake/mesh/procedural.hpp"
 #include "bake/true_impostor.hpp"
 #include "bake/true_impostor_file.hpp"
-#include "host/compute_renderer.hpp"
-#include "host/errors.hpp"
-#include "host/render_command.hpp"
+#include "host/cli/render_command.hpp"
+#include "host/core/errors.hpp"
+#include "host/render/compute_renderer.hpp"
 #include "tests/test_support.hpp"
 #include "tests/trace_support.hpp"
 

@@ -4,9 +4,9 @@
 #include <glm/glm.hpp>
 #include <utility>
 
-#include "bake/mesh.hpp"
-#include "host/framebuffer.hpp"
-#include "host/scene.hpp"
+#include "bake/mesh/mesh.hpp"
+#include "host/core/framebuffer.hpp"
+#include "host/scene/scene.hpp"
 
 namespace triview::test {
 

@@ -1,0 +1,86 @@
+#include "bake/mesh/mesh.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "bake/mesh/mesh_normals.hpp"
+#include "host/core/errors.hpp"
+
+namespace triview {
+
+glm::vec4 Texture::sample(glm::vec2 uv) const {
+  if (width <= 0 || height <= 0) return glm::vec4(1.0f);
+  const float x = uv.x * width - 0.5f, y = uv.y * height - 0.5f;
+  const float fx = std::floor(x), fy = std::floor(y);
+  const float ax = x - fx, ay = y - fy;
+  auto texel = [this](long i, long j) {
+    i = ((i % width) + width) % width;
+    j = ((j % height) + height) % height;
+    return texels[std::size_t(j) * width + i];
+  };
+  const long i = long(fx), j = long(fy);
+  return glm::mix(glm::mix(texel(i, j), texel(i + 1, j), ax),
+                  glm::mix(texel(i, j + 1), texel(i + 1, j + 1), ax), ay);
+}
+
+glm::vec4 Mesh::albedo(std::size_t t, glm::vec3 b) const {
+  const glm::uvec3 tri = triangles[t];
+  const glm::vec4 color = b.x * colors[tri.x] + b.y * colors[tri.y] + b.z * colors[tri.z];
+  const Material& material = materials[triangle_material[t]];
+  glm::vec4 result = material.base_color * color;
+  if (material.texture >= 0) {
+    const glm::vec2 uv = b.x * uvs[tri.x] + b.y * uvs[tri.y] + b.z * uvs[tri.z];
+    result *= textures[material.texture].sample(uv);
+  }
+  return result;
+}
+
+glm::vec3 Mesh::normal(std::size_t t, glm::vec3 b) const {
+  const glm::uvec3 tri = triangles[t];
+  const glm::vec3 n = b.x * normals[tri.x] + b.y * normals[tri.y] + b.z * normals[tri.z];
+  const float length = glm::length(n);
+  if (length > 1e-20f) return n / length;
+  const glm::vec3 face = glm::cross(positions[tri.y] - positions[tri.x], positions[tri.z] - positions[tri.x]);
+  const float face_length = glm::length(face);
+  return face_length > 0 ? face / face_length : glm::vec3(0, 0, 1);
+}
+
+Bounds bounds_of(const Mesh& mesh) {
+  Bounds bounds{glm::vec3(INFINITY), glm::vec3(-INFINITY)};
+  for (const glm::uvec3& tri : mesh.triangles)
+    for (int k = 0; k < 3; ++k) {
+      bounds.min = glm::min(bounds.min, mesh.positions[tri[k]]);
+      bounds.max = glm::max(bounds.max, mesh.positions[tri[k]]);
+    }
+  return bounds;
+}
+
+void finish_and_validate(Mesh& mesh) {
+  const std::string& name = mesh.source;
+  if (mesh.triangles.empty()) throw InputError(name + ": the mesh has no triangles");
+  const std::size_t n = mesh.positions.size();
+  for (std::size_t i = 0; i < n; ++i)
+    if (!std::isfinite(mesh.positions[i].x) || !std::isfinite(mesh.positions[i].y) ||
+        !std::isfinite(mesh.positions[i].z))
+      throw InputError(name + ": vertex " + std::to_string(i) +
+                       " has a position that is not finite (NaN or Inf)");
+  for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
+    for (int k = 0; k < 3; ++k)
+      if (mesh.triangles[t][k] >= n)
+        throw InputError(name + ": triangle " + std::to_string(t) + " uses vertex " +
+                         std::to_string(mesh.triangles[t][k]) + " but there are " + std::to_string(n));
+
+  if (mesh.uvs.size() != n) mesh.uvs.assign(n, glm::vec2(0.0f));
+  if (mesh.colors.size() != n) mesh.colors.assign(n, glm::vec4(1.0f));
+  if (mesh.materials.empty()) mesh.materials.push_back(Material{});
+  if (mesh.triangle_material.size() != mesh.triangles.size())
+    mesh.triangle_material.assign(mesh.triangles.size(), 0);
+  for (int& material : mesh.triangle_material)
+    if (material < 0 || std::size_t(material) >= mesh.materials.size()) material = 0;
+  for (Material& material : mesh.materials)
+    if (material.texture >= int(mesh.textures.size())) material.texture = -1;
+
+  fill_missing_normals(mesh);
+}
+
+}  // namespace triview

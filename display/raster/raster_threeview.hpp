@@ -1,0 +1,38 @@
+#pragma once
+// The raster path's 3-view impostors: every instance's box drawn as a proxy cube in one
+// instanced call, each fragment tracing kernels/threeview/threeview_step.h in GLSL and writing
+// gl_FragDepth, into the Framebuffer the compute path fills.
+#include <vector>
+
+#include "display/gl/frame_target.hpp"
+#include "display/gl/gl_objects.hpp"
+#include "host/core/framebuffer.hpp"
+#include "host/scene/scene.hpp"
+#include "host/scene/trace_assets.hpp"
+
+namespace triview {
+
+// InputError naming render.technique unless the scene draws 3-view impostors: the raster
+// path has no True Impostors shader.
+void require_threeview(const Scene& scene);
+
+class RasterThreeView {
+ public:
+  // `assets.impostors[i]` draws scene.objects[i]. Needs a current GL context. InputError
+  // naming render.technique for assets of another technique.
+  RasterThreeView(const Scene& scene, const TraceAssets& assets);
+  // One frame; `draw_ms` (if given) gets the time from the first draw to the finished frame.
+  Framebuffer render(double* draw_ms = nullptr);
+  // Moves the camera; its image size must stay the same.
+  void set_camera(const Camera& camera);
+
+ private:
+  Scene scene_;
+  GlProgram program_;
+  GlBuffer texels_, attributes_, instances_, impostors_;
+  GlVertexArray empty_;
+  FrameTarget target_;
+  int instance_count_ = 0;
+};
+
+}  // namespace triview

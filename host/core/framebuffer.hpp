@@ -1,0 +1,31 @@
+#pragma once
+// What a render produces, on any path: colour and the outputs the scene asked for.
+#include <cstdint>
+#include <filesystem>
+#include <glm/glm.hpp>
+#include <vector>
+
+#include "host/core/outputs.hpp"
+
+namespace triview {
+
+struct Framebuffer {
+  int width = 0;
+  int height = 0;
+  Outputs outputs;
+  std::vector<glm::vec4> color;           // linear RGBA
+  std::vector<float> depth;               // linear: distance along the camera axis; far on a miss
+  std::vector<float> gl_depth;            // window depth in [0, 1]; 1 on a miss
+  std::vector<glm::vec3> normal;          // world space, unit; 0 on a miss
+  std::vector<std::int32_t> iterations;   // march samples over every instance traced
+  std::vector<std::int32_t> instance_id;  // TRIVIEW_NO_INSTANCE (-1) on a miss
+};
+
+// PNG (or any 8-bit format): colour, alpha kept. EXR: float colour (R G B A) plus every
+// output as named channels (Z, gl_depth, N.X N.Y N.Z, iterations, instance_id).
+void write_framebuffer(const std::filesystem::path& path, const Framebuffer& frame);
+
+// The paper's figure 12: hits white to red as iterations grow, misses blue to black.
+std::vector<std::uint8_t> iteration_heat_map(const Framebuffer& frame, int max_iterations);
+
+}  // namespace triview

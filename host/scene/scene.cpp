@@ -1,0 +1,228 @@
+#include "host/scene/scene.hpp"
+
+#include <cmath>
+#include <fstream>
+#include <glm/gtc/matrix_transform.hpp>
+#include <nlohmann/json.hpp>
+#include <random>
+#include <set>
+#include <sstream>
+
+#include "bake/bake.hpp"
+#include "bake/mesh/procedural.hpp"
+#include "host/core/errors.hpp"
+#include "host/scene/scene_field.hpp"
+#include "threeview/trace_shared.h"
+
+namespace triview {
+namespace {
+
+Camera read_camera(const Field& f) {
+  f.expect_object({"position", "target", "up", "fov_y", "width", "height", "near", "far"});
+  Camera c;
+  if (f.has("position")) c.position = f["position"].vec<3>();
+  if (f.has("target")) c.target = f["target"].vec<3>();
+  if (f.has("up")) c.up = f["up"].vec<3>();
+  if (f.has("fov_y")) c.fov_y_deg = float(f["fov_y"].number_in(0, 180, true));
+  if (f.has("width")) c.width = f["width"].integer_in(1, 16384);
+  if (f.has("height")) c.height = f["height"].integer_in(1, 16384);
+  if (f.has("near")) c.near_plane = float(f["near"].number_in(0, 1e30, true));
+  if (f.has("far")) c.far_plane = float(f["far"].number_in(0, 1e30, true));
+  if (!(c.far_plane > c.near_plane)) f.fail("far must be greater than near");
+  const glm::vec3 forward = c.target - c.position;
+  if (glm::length(forward) == 0) f.fail("position and target must differ");
+  if (glm::length(c.up) == 0 ||
+      glm::length(glm::cross(forward, c.up)) <= 1e-6f * glm::length(forward) * glm::length(c.up))
+    f.fail("up must not be zero or parallel to the view direction");
+  return c;
+}
+
+std::vector<DirectionalLight> read_lights(const Field& f) {
+  std::vector<DirectionalLight> lights;
+  if (f.size() > TRIVIEW_MAX_LIGHTS) f.fail("at most " + std::to_string(TRIVIEW_MAX_LIGHTS) + " lights");
+  for (std::size_t i = 0; i < f.size(); ++i) {
+    const Field light = f[i];
+    light.expect_object({"type", "direction", "color"});
+    if (light.has("type")) light["type"].choice({"directional"});
+    DirectionalLight l;
+    if (light.has("direction")) l.direction = light["direction"].vec<3>();
+    if (glm::length(l.direction) == 0) light.fail("direction must not be zero");
+    l.direction = glm::normalize(l.direction);
+    if (light.has("color")) l.color = light["color"].vec<3>();
+    lights.push_back(l);
+  }
+  return lights;
+}
+
+Effects read_effects(const Field& f) {
+  f.expect_object({"shading", "texture", "outputs", "ambient"});
+  Effects e;
+  if (f.has("shading")) e.shading = Shading(f["shading"].choice({"none", "lambert", "phong"}));
+  if (f.has("texture")) e.texture = f["texture"].boolean();
+  if (f.has("ambient")) e.ambient = f["ambient"].vec<3>();
+  if (f.has("outputs")) {
+    const Field outputs = f["outputs"];
+    e.outputs = Outputs{false, false, false, false, false};
+    // In the order of the names below.
+    bool Outputs::*const fields[] = {&Outputs::color, &Outputs::depth, &Outputs::normal, &Outputs::iterations,
+                                     &Outputs::instance_id};
+    for (std::size_t i = 0; i < outputs.size(); ++i)
+      e.outputs.*fields[outputs[i].choice({"color", "depth", "normal", "iterations", "instance_id"})] = true;
+    e.outputs.color = true;  // the picture itself is always made
+  }
+  return e;
+}
+
+Transform read_transform(const Field& f) {
+  f.expect_object({"translate", "rotate_deg", "scale"});
+  Transform t;
+  if (f.has("translate")) t.translate = f["translate"].vec<3>();
+  if (f.has("rotate_deg")) t.rotate_deg = f["rotate_deg"].vec<3>();
+  if (f.has("scale")) {
+    const Field s = f["scale"];
+    t.scale = s.json().is_number() ? glm::vec3(float(s.number())) : s.vec<3>();
+    if (t.scale.x == 0 || t.scale.y == 0 || t.scale.z == 0) s.fail("no component may be zero");
+  }
+  return t;
+}
+
+// Where each instance goes, relative to the object's transform.
+std::vector<glm::vec3> read_instances(const Field& f) {
+  f.expect_object({"grid", "random"});
+  if (f.has("grid") == f.has("random")) f.fail("give exactly one of grid or random");
+  std::vector<glm::vec3> offsets;
+  if (f.has("grid")) {
+    const Field g = f["grid"];
+    g.expect_object({"count", "spacing"});
+    const Field count = g["count"];
+    if (count.size() != 3) count.fail("must be an array of 3 counts");
+    const glm::ivec3 n(count[std::size_t(0)].integer_in(1, 1 << 20),
+                       count[std::size_t(1)].integer_in(1, 1 << 20),
+                       count[std::size_t(2)].integer_in(1, 1 << 20));
+    if (std::int64_t(n.x) * n.y * n.z > (1 << 20)) count.fail("at most 1048576 instances");
+    const glm::vec3 spacing = g.has("spacing") ? g["spacing"].vec<3>() : glm::vec3(2.5f);
+    const glm::vec3 centre = 0.5f * glm::vec3(n - 1) * spacing;
+    for (int z = 0; z < n.z; ++z)
+      for (int y = 0; y < n.y; ++y)
+        for (int x = 0; x < n.x; ++x) offsets.push_back(glm::vec3(x, y, z) * spacing - centre);
+  } else {
+    const Field r = f["random"];
+    r.expect_object({"count", "seed", "min", "max"});
+    const int count = r["count"].integer_in(1, 1 << 20);
+    const unsigned seed = r.has("seed") ? unsigned(r["seed"].integer_in(0, 0xffffffffll)) : 1u;
+    const glm::vec3 lo = r.has("min") ? r["min"].vec<3>() : glm::vec3(-10, 0, -10);
+    const glm::vec3 hi = r.has("max") ? r["max"].vec<3>() : glm::vec3(10, 0, 10);
+    if (lo.x > hi.x || lo.y > hi.y || lo.z > hi.z) r.fail("min must not exceed max");
+    // A fixed generator and a fixed draw order: the same seed places the same crowd everywhere.
+    std::mt19937 random(seed);
+    auto uniform = [&random](float a, float b) {
+      return a + (b - a) * float(random() >> 8) / float(1 << 24);
+    };
+    for (int i = 0; i < count; ++i) {
+      const float x = uniform(lo.x, hi.x), y = uniform(lo.y, hi.y), z = uniform(lo.z, hi.z);
+      offsets.emplace_back(x, y, z);
+    }
+  }
+  return offsets;
+}
+
+SceneObject read_object(const Field& f, std::size_t index, const std::filesystem::path& base) {
+  f.expect_object({"name", "impostor", "mesh", "bake", "transform", "instances"});
+  SceneObject object;
+  object.name = f.has("name") ? f["name"].string() : "objects[" + std::to_string(index) + "]";
+  if (!f.has("impostor") && !f.has("mesh")) f.fail("needs an impostor file, a mesh, or both");
+  if (f.has("impostor")) object.impostor = base / f["impostor"].string();
+  if (f.has("mesh")) {
+    object.mesh = f["mesh"].string();
+    if (!is_builtin(object.mesh)) object.mesh = (base / object.mesh).string();
+  }
+  if (f.has("bake")) {
+    const Field b = f["bake"];
+    b.expect_object({"res", "radius", "epsilon", "cube", "layers"});
+    if (b.has("res")) object.bake.resolution = b["res"].integer_in(1, 16384);
+    if (b.has("radius")) object.bake.radius = float(b["radius"].number_in(0, 1024));
+    if (b.has("epsilon")) object.bake.epsilon = float(b["epsilon"].number_in(0, 16));
+    if (b.has("cube")) object.bake.cube = b["cube"].boolean();
+    if (b.has("layers")) {
+      object.layers = b["layers"].integer_in(4, 64);
+      if (object.layers % 4 != 0)
+        b["layers"].fail("must be a multiple of 4 (layers are packed four to a texel)");
+    }
+  }
+  const glm::mat4 model = f.has("transform") ? read_transform(f["transform"]).matrix() : glm::mat4(1.0f);
+  if (f.has("instances")) {
+    for (const glm::vec3& offset : read_instances(f["instances"]))
+      object.instances.push_back(glm::translate(glm::mat4(1.0f), offset) * model);
+  } else {
+    object.instances.push_back(model);
+  }
+  return object;
+}
+
+RenderSettings read_render(const Field& f) {
+  f.expect_object(
+      {"technique", "mode", "max_iterations", "min_step", "linear_steps", "binary_steps", "background"});
+  RenderSettings r;
+  if (f.has("technique")) r.technique = Technique(f["technique"].choice({"threeview", "true_impostor"}));
+  if (f.has("linear_steps")) r.linear_steps = f["linear_steps"].integer_in(1, 1 << 16);
+  if (f.has("binary_steps")) r.binary_steps = f["binary_steps"].integer_in(0, 64);
+  if (f.has("mode")) r.mode = TraceMode(f["mode"].choice({"df", "cdf", "cylinder"}));
+  if (f.has("max_iterations")) r.max_iterations = f["max_iterations"].integer_in(1, 1 << 20);
+  if (f.has("min_step")) r.min_step = float(f["min_step"].number_in(0, 1024));
+  if (f.has("background")) r.background = f["background"].vec<4>();
+  return r;
+}
+
+}  // namespace
+
+glm::mat4 Transform::matrix() const {
+  glm::mat4 m = glm::translate(glm::mat4(1.0f), translate);
+  m = glm::rotate(m, glm::radians(rotate_deg.z), glm::vec3(0, 0, 1));
+  m = glm::rotate(m, glm::radians(rotate_deg.y), glm::vec3(0, 1, 0));
+  m = glm::rotate(m, glm::radians(rotate_deg.x), glm::vec3(1, 0, 0));
+  return glm::scale(m, scale);
+}
+
+Scene parse_scene(const std::string& text, const std::filesystem::path& path) {
+  const std::string file = path.string();
+  Json json;
+  try {
+    json = Json::parse(text);
+  } catch (const Json::parse_error& e) {
+    throw InputError(
+        file + ": not valid JSON: " + std::string(e.what()).substr(std::string(e.what()).find(']') + 2));
+  }
+  const Field root(json, "", file);
+  root.expect_object({"camera", "lights", "effects", "objects", "crowd", "render"});
+  Scene scene;
+  scene.file = path;
+  if (root.has("camera")) scene.camera = read_camera(root["camera"]);
+  if (root.has("lights"))
+    scene.lights = read_lights(root["lights"]);
+  else
+    scene.lights.push_back(DirectionalLight{glm::normalize(glm::vec3(-0.4f, -1.0f, -0.6f)), glm::vec3(1)});
+  if (root.has("effects")) scene.effects = read_effects(root["effects"]);
+  const std::filesystem::path base = path.parent_path();
+  if (root.has("crowd")) {
+    if (root.has("objects")) root["objects"].fail("a scene has objects or a crowd, not both");
+    scene.crowd = read_crowd(root["crowd"], base);
+  } else {
+    if (!root.has("objects")) root.fail("objects: missing (a scene needs at least one object, or a crowd)");
+    const Field objects = root["objects"];
+    if (objects.size() == 0) objects.fail("needs at least one object");
+    for (std::size_t i = 0; i < objects.size(); ++i)
+      scene.objects.push_back(read_object(objects[i], i, base));
+  }
+  if (root.has("render")) scene.render = read_render(root["render"]);
+  return scene;
+}
+
+Scene read_scene(const std::filesystem::path& path) {
+  std::ifstream in(path, std::ios::binary);
+  if (!in) throw InputError(path.string() + ": cannot read (missing or not readable)");
+  std::ostringstream text;
+  text << in.rdbuf();
+  return parse_scene(text.str(), path);
+}
+
+}  // namespace triview

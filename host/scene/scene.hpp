@@ -1,0 +1,88 @@
+#pragma once
+// The scene file: camera, lights, effects, objects with their instances, render settings.
+// One Scene feeds every path, compute and raster. See README.md for every field.
+#include <array>
+#include <cstdint>
+#include <filesystem>
+#include <glm/glm.hpp>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "bake/impostor.hpp"
+#include "host/core/outputs.hpp"
+#include "host/scene/crowd_scene.hpp"
+
+namespace triview {
+
+struct Camera {
+  glm::vec3 position{0, 0, 3};
+  glm::vec3 target{0, 0, 0};
+  glm::vec3 up{0, 1, 0};
+  float fov_y_deg = 45;
+  int width = 512;
+  int height = 512;
+  float near_plane = 0.01f;
+  float far_plane = 1000;
+  bool operator==(const Camera&) const = default;
+};
+
+struct DirectionalLight {
+  glm::vec3 direction{-1, -1, -1};  // the way the light travels
+  glm::vec3 color{1, 1, 1};
+};
+
+enum class Shading { none, lambert, phong };
+enum class TraceMode { df, cdf, cylinder };
+// What objects are drawn as: 3-view impostors, or the True Impostors baseline.
+enum class Technique { threeview, true_impostor };
+
+struct Effects {
+  Shading shading = Shading::lambert;
+  bool texture = true;  // albedo from the attribute maps; off: a uniform light grey
+  Outputs outputs;
+  glm::vec3 ambient{0.15f};
+};
+
+struct Transform {
+  glm::vec3 translate{0};
+  glm::vec3 rotate_deg{0};  // applied x, then y, then z
+  glm::vec3 scale{1};
+  glm::mat4 matrix() const;
+};
+
+struct SceneObject {
+  std::string name;                  // "objects[i]" unless the file names it
+  std::filesystem::path impostor;    // empty: baked from `mesh`
+  std::string mesh;                  // a file (resolved) or builtin:NAME; empty: none
+  BakeParameters bake;               // for a mesh baked on the fly
+  int layers = 16;                   // True Impostors layers, for a mesh baked on the fly
+  std::vector<glm::mat4> instances;  // object-to-world, transform included; at least one
+};
+
+struct RenderSettings {
+  Technique technique = Technique::threeview;
+  TraceMode mode = TraceMode::cylinder;
+  int linear_steps = 10;  // True Impostors: evenly spaced samples per ray and instance
+  int binary_steps = 8;   // and the binary search after the first inside
+  int max_iterations = 256;
+  float min_step = 1.0f;  // texels
+  glm::vec4 background{0, 0, 0, 0};
+};
+
+struct Scene {
+  std::filesystem::path file;  // where it was read from; relative paths resolve against it
+  Camera camera;
+  std::vector<DirectionalLight> lights;
+  Effects effects;
+  std::vector<SceneObject> objects;
+  std::optional<CrowdSpec> crowd;  // a scene has objects or a crowd
+  RenderSettings render;
+};
+
+// Reads and validates a scene; InputError names the file and the field, e.g.
+// "scene.json: camera.fov_y: must be in (0, 180), got 190".
+Scene read_scene(const std::filesystem::path& path);
+Scene parse_scene(const std::string& json, const std::filesystem::path& path);
+
+}  // namespace triview

@@ -1,0 +1,109 @@
+#include "host/scene/scene_assets.hpp"
+
+#include <cstdio>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+
+#include "bake/bake.hpp"
+#include "bake/impostor_file.hpp"
+#include "bake/mesh/procedural.hpp"
+#include "bake/true_impostor_file.hpp"
+#include "host/cl/program_cache.hpp"
+#include "host/core/errors.hpp"
+
+namespace triview {
+namespace {
+
+// What identifies the mesh: its name when built in, else its bytes.
+std::string mesh_key(const SceneObject& object) {
+  if (is_builtin(object.mesh)) return object.mesh;
+  std::ifstream in(object.mesh, std::ios::binary);
+  if (!in) throw InputError(object.mesh + ": cannot read (missing or not readable), for " + object.name);
+  std::ostringstream bytes;
+  bytes << in.rdbuf();
+  return bytes.str();
+}
+
+// The cached result of bake() under key_text, or a fresh one, cached for next time. A damaged
+// entry is rebuilt; an unwritable cache only costs the next run a bake.
+template <class Asset, class Read, class Bake, class Write>
+Asset cached(const std::string& key_text, Read read, Bake bake, Write write) {
+  char key[32];
+  std::snprintf(key, sizeof key, "%016llx", static_cast<unsigned long long>(fnv1a64(key_text)));
+  const std::filesystem::path dir = bake_cache_dir();
+  const std::filesystem::path file = dir.empty() ? dir : dir / (std::string(key) + ".exr");
+  if (!file.empty() && std::filesystem::exists(file)) {
+    try {
+      return read(file);
+    } catch (const InputError&) {
+    }
+  }
+  Asset asset = bake();
+  if (!file.empty()) {
+    std::error_code error;
+    std::filesystem::create_directories(dir, error);
+    try {
+      if (!error) write(file, asset);
+    } catch (const RuntimeError&) {
+    }
+  }
+  return asset;
+}
+
+}  // namespace
+
+std::filesystem::path bake_cache_dir() {
+  if (const char* dir = std::getenv("TRIVIEW_CACHE_DIR"); dir && *dir)
+    return std::string(dir) == "off" ? std::filesystem::path() : std::filesystem::path(dir);
+  if (const char* xdg = std::getenv("XDG_CACHE_HOME"); xdg && *xdg)
+    return std::filesystem::path(xdg) / "triview";
+  if (const char* home = std::getenv("HOME"); home && *home)
+    return std::filesystem::path(home) / ".cache/triview";
+  return {};
+}
+
+Impostor object_impostor(ClContext& cl, const SceneObject& object) {
+  if (!object.impostor.empty()) return read_impostor(object.impostor);
+  const BakeParameters& p = object.bake;
+  const std::string key = mesh_key(object) + "|res " + std::to_string(p.resolution) + " radius " +
+                          std::to_string(p.radius) + " epsilon " + std::to_string(p.epsilon) + " cube " +
+                          std::to_string(p.cube) + " format " + std::to_string(kImpostorFormatVersion);
+  return cached<Impostor>(
+      key, read_impostor, [&] { return bake_impostor(cl, load_mesh_or_builtin(object.mesh), p); },
+      write_impostor);
+}
+
+TrueImpostor object_true_impostor(ClContext& cl, const SceneObject& object) {
+  if (!object.impostor.empty()) {
+    if (!is_true_impostor_file(object.impostor))
+      throw InputError(object.impostor.string() + ": " + object.name +
+                       ": render.technique is true_impostor but this is not a True Impostors file "
+                       "(triview bake --true-impostor)");
+    return read_true_impostor(object.impostor);
+  }
+  TrueImpostorParameters p;
+  p.resolution = object.bake.resolution;
+  p.cube = object.bake.cube;
+  p.layers = object.layers;
+  const std::string key = mesh_key(object) + "|true_impostor res " + std::to_string(p.resolution) + " cube " +
+                          std::to_string(p.cube) + " layers " + std::to_string(p.layers) + " format " +
+                          std::to_string(kTrueImpostorFormatVersion);
+  return cached<TrueImpostor>(
+      key, read_true_impostor,
+      [&] { return bake_true_impostor(load_mesh_or_builtin(object.mesh), p, cl.info()); },
+      write_true_impostor);
+}
+
+TraceAssets load_scene_assets(ClContext& cl, const Scene& scene) {
+  if (scene.render.technique == Technique::true_impostor) {
+    std::vector<TrueImpostor> impostors;
+    for (const SceneObject& object : scene.objects) impostors.push_back(object_true_impostor(cl, object));
+    return pack_assets(impostors);
+  }
+  std::vector<Impostor> impostors;
+  for (const SceneObject& object : scene.objects) impostors.push_back(object_impostor(cl, object));
+  return pack_assets(impostors);
+}
+
+}  // namespace triview

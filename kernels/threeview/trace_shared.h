@@ -1,0 +1,88 @@
+#ifndef TRIVIEW_TRACE_SHARED_H
+#define TRIVIEW_TRACE_SHARED_H
+/* Shared by kernels/threeview/threeview_trace.cl, the GLSL march (through display/raster/raster_frame.cpp)
+ * and host/render/compute_renderer.cpp: valid OpenCL C 1.2 and C++.
+ * Only 4-byte scalars and arrays of them, so the layout is the same on both sides. */
+#include "bake/bake_shared.h" /* tv_int, tv_float */
+
+#define TRIVIEW_MAX_LIGHTS 4
+#define TRIVIEW_NO_INSTANCE (-1)
+
+/* Safe-step estimates (render.mode). */
+#define TRIVIEW_MODE_DF 0
+#define TRIVIEW_MODE_CDF 1
+#define TRIVIEW_MODE_CYLINDER 2
+
+/* Fields every per-frame struct starts with or holds, declared once: the camera (position,
+ * unit axes, field of view, clip planes, size in pixels) and the scene's lighting (lights
+ * pointing from the light, ambient term, background). host/scene/frame_fields.hpp fills them. */
+#define TV_FRAME_CAMERA_FIELDS \
+    tv_float position[3];      \
+    tv_float forward[3];       \
+    tv_float right[3];         \
+    tv_float up[3];            \
+    tv_float tan_half_fov_y;   \
+    tv_float aspect;           \
+    tv_float near_plane;       \
+    tv_float far_plane;        \
+    tv_int width;              \
+    tv_int height;
+#define TV_FRAME_LIGHTING_FIELDS                        \
+    tv_int light_count;                                 \
+    tv_float light_direction[TRIVIEW_MAX_LIGHTS][3];    \
+    tv_float light_color[TRIVIEW_MAX_LIGHTS][3];        \
+    tv_float ambient[3];                                \
+    tv_float background[4];
+
+/* What the tracer marches (render.technique). */
+#define TRIVIEW_TECHNIQUE_THREEVIEW 0
+#define TRIVIEW_TECHNIQUE_TRUE_IMPOSTOR 1
+
+/* The camera and everything per frame. */
+typedef struct {
+    TV_FRAME_CAMERA_FIELDS
+    tv_int tile_size;
+    tv_int tiles_x;
+    TV_FRAME_LIGHTING_FIELDS
+    tv_int max_iterations;
+    tv_float min_step; /* texels: below this safe step the march goes cell by cell */
+    tv_int mode;
+    tv_int linear_steps; /* True Impostors: evenly spaced samples, then binary ones */
+    tv_int binary_steps;
+} TraceFrame;
+
+/* Texels per side of a block column: the union of a block's intervals bounds long steps
+ * beside thin parts (16 took the F-16's 90th-percentile iterations from 11 to 9). */
+#define TRIVIEW_BLOCK_TEXELS 16
+
+/* One impostor as the tracer sees it. 3-view: texels of view v start at texel_offset[v] in the
+ * texel buffer (float4: near, far, dist outside the silhouette or cyl_front inside,
+ * cyl_back), attributes at the same offsets (two float4 per side: normal, albedo). Block
+ * (I, J) of a view with H rows follows as texel (I, H + J): near, far of the union. */
+typedef struct {
+    tv_float box_min[3];
+    tv_float box_max[3];
+    tv_float h;
+    tv_float bias;            /* epsilon h: widening of the interval tests */
+    tv_float cylinder_radius; /* r h */
+    tv_int cells[3];          /* texels along x, y, z */
+    tv_int texel_offset[3];   /* views along z, x, y */
+    /* True Impostors: texel t's layer groups (four depths each) start at float4
+     * texel_offset[0] + t * layer_groups; layer l's attributes at pair
+     * layer_attributes + 4 t layer_groups + l. */
+    tv_int layer_groups;
+    tv_int layer_attributes;
+    tv_int pad;
+} TraceImpostor;
+
+/* One instance: object-to-world and its inverse (row-major 3x4), which impostor. */
+typedef struct {
+    tv_float to_world[12];
+    tv_float to_object[12];
+    tv_float normal_to_world[9]; /* inverse transpose of the linear part */
+    tv_int impostor;
+    tv_int id;
+    tv_int pad;
+} TraceInstance;
+
+#endif
