@@ -53,7 +53,7 @@ configure_file(host/core/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.
 # bench <- cli. Each folder's README.md says what it holds.
 triview_layer(triview_core FOLDERS host/core
   SOURCES host/core/atomic_file.cpp host/core/frame_compare.cpp host/core/framebuffer.cpp
-          host/core/image_io.cpp
+          host/core/image_io.cpp host/core/strprintf.cpp
   LIBRARIES glm::glm Threads::Threads PRIVATE_LIBRARIES OpenImageIO::OpenImageIO)
 
 triview_layer(triview_cl FOLDERS host/cl
@@ -74,14 +74,14 @@ triview_layer(triview_bake FOLDERS bake
   DEPENDS triview_mesh triview_cl PRIVATE_LIBRARIES OpenImageIO::OpenImageIO)
 
 triview_layer(triview_scene FOLDERS host/scene
-  SOURCES host/scene/crowd_assets.cpp host/scene/crowd_scene.cpp host/scene/scene.cpp
+  SOURCES host/scene/builtin_scenes.cpp host/scene/crowd_assets.cpp host/scene/crowd_scene.cpp host/scene/scene.cpp
           host/scene/scene_assets.cpp host/scene/trace_assets.cpp
   DEPENDS triview_bake LIBRARIES nlohmann_json::nlohmann_json)
 
 triview_layer(triview_render FOLDERS host/render
-  SOURCES host/render/batch.cpp host/render/compute_renderer.cpp host/render/crowd_renderer.cpp
-          host/render/frame_readback.cpp host/render/iteration_stats.cpp
-          host/render/tile_binning.cpp
+  SOURCES host/render/batch.cpp host/render/compute_crowd.cpp host/render/compute_threeview.cpp
+          host/render/crowd_device_assets.cpp host/render/crowd_passes.cpp host/render/frame_readback.cpp
+          host/render/iteration_stats.cpp host/render/renderer.cpp host/render/tile_binning.cpp
   DEPENDS triview_scene)
 
 # The GL display layer and raster path. EGL and OSMesa are opened at run time (only their
@@ -94,7 +94,7 @@ triview_layer(triview_gl FOLDERS display/gl
 
 triview_layer(triview_display FOLDERS display
   SOURCES display/raster/raster_crowd.cpp display/raster/raster_frame.cpp display/raster/raster_geometry.cpp
-          display/raster/raster_threeview.cpp display/viewer.cpp
+          display/raster/raster_threeview.cpp display/renderers.cpp display/viewer.cpp
   DEPENDS triview_render triview_gl)
 if(glfw3_FOUND)
   target_compile_definitions(triview_display PRIVATE TRIVIEW_HAVE_GLFW)
@@ -125,9 +125,10 @@ endif()
 
 # The commands: everything that parses flags or prints for a person.
 triview_layer(triview_cli FOLDERS host/cli
-  SOURCES host/cli/bake_command.cpp host/cli/billboard_command.cpp host/cli/compare_command.cpp
-          host/cli/crowd_render_command.cpp host/cli/demo.cpp host/cli/gl_render_command.cpp
-          host/cli/raster_crowd_command.cpp host/cli/render_command.cpp
+  SOURCES host/cli/bake_command.cpp host/cli/bench_command.cpp host/cli/cli_context.cpp
+          host/cli/compare_command.cpp host/cli/demo_command.cpp host/cli/devices_command.cpp
+          host/cli/frame_stats.cpp host/cli/info_command.cpp host/cli/render_command.cpp
+          host/cli/view_command.cpp
   DEPENDS triview_bench LIBRARIES CLI11::CLI11)
 target_include_directories(triview_cli PUBLIC ${PROJECT_BINARY_DIR}/generated)
 

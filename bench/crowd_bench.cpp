@@ -1,19 +1,21 @@
 #include "bench/crowd_bench.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <functional>
 #include <glm/gtc/constants.hpp>
 #include <memory>
+#include <optional>
 #include <vector>
 
 #include "bench/bench_stats.hpp"
 #include "display/gl/gl_context.hpp"
 #include "display/raster/raster_crowd.hpp"
+#include "host/core/clock.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/median.hpp"
-#include "host/render/crowd_renderer.hpp"
+#include "host/render/compute_crowd.hpp"
 
 namespace triview::bench {
 namespace {
@@ -65,29 +67,6 @@ Camera crowd_bench_camera(const Scene& scene, int k, int n) {
   return camera;
 }
 
-RasterCrowdFrame raster_crowd_frame(ClContext& cl, const CrowdAssets& assets) {
-  struct State {
-    GlContext context;
-    long long count = -1;
-    std::unique_ptr<CrowdRenderer> passes;
-    std::unique_ptr<RasterCrowd> renderer;
-  };
-  auto state = std::make_shared<State>();
-  return [state, &cl, &assets](const Scene& scene, int frame) {
-    state->context.make_current();
-    if (!state->renderer || state->count != scene.crowd->count) {
-      state->renderer.reset();
-      state->passes = std::make_unique<CrowdRenderer>(cl, scene, assets);
-      state->renderer = std::make_unique<RasterCrowd>(*state->passes, scene);
-      state->count = scene.crowd->count;
-    }
-    state->renderer->set_camera(scene.camera);
-    const auto start = std::chrono::steady_clock::now();
-    state->renderer->render(frame);
-    return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  };
-}
-
 int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostream& out) {
   if (options.frames < 1) throw InputError("--frames: must be at least 1");
   if (options.laps < 1) throw InputError("--laps: must be at least 1");
@@ -106,36 +85,41 @@ int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostrea
   // One atlas for every N: it depends on the model only.
   const Scene first = crowd_bench_scene(options.counts.empty() ? 0 : options.counts.front(), options);
   const CrowdAssets assets = load_crowd_assets(*first.crowd, "bench-crowd");
-  RasterCrowdFrame raster;
+  // One GL context for every N, as a viewer would keep it.
+  std::optional<GlContext> gl;
   std::string no_raster;
   try {
-    raster = raster_crowd_frame(cl, assets);
+    gl.emplace();
   } catch (const RuntimeError& error) {
     no_raster = error.what();
   }
   for (long long count : options.counts) {
     const Scene scene = crowd_bench_scene(count, options);
-    CrowdRenderer renderer(cl, scene, assets);
+    // Both paths draw what one set of passes 1-4 selects.
+    auto passes = std::make_shared<CrowdPasses>(cl, scene, assets);
+    ComputeCrowd renderer(cl, scene, passes);
+    std::optional<RasterCrowd> raster;
+    if (gl) raster.emplace(passes, scene);
     // The counts of the middle of the path, the same passes on both paths.
-    renderer.set_camera(crowd_bench_camera(scene, options.frames / 2, options.frames));
-    const CrowdCounts counts = renderer.select();
-    const double bytes_per_character = renderer.bytes_per_character();
+    const CrowdCounts counts = passes->select(crowd_bench_camera(scene, options.frames / 2, options.frames));
+    const double bytes_per_character = CrowdPasses::bytes_per_character();
     Framebuffer frame;  // one for the whole path, as a viewer or a batch would keep it
     // Each path renders camera position k (0 the warm-up, 1 to `frames` timed) at scene frame
     // `number`, and returns its milliseconds.
     using PathFrame = std::function<double(int k, int number)>;
     const PathFrame compute = [&](int k, int number) {
       renderer.set_camera(crowd_bench_camera(scene, k, options.frames));
-      const auto start = std::chrono::steady_clock::now();
-      renderer.render_into(number, frame);
-      return std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
+      const Clock::time_point start = Clock::now();
+      renderer.render(number, frame);
+      return ms_since(start);
     };
     PathFrame raster_path;
     if (raster)
       raster_path = [&](int k, int number) {
-        Scene at = scene;
-        at.camera = crowd_bench_camera(scene, k, options.frames);
-        return raster(at, number);
+        raster->set_camera(crowd_bench_camera(scene, k, options.frames));
+        const Clock::time_point start = Clock::now();
+        raster->render(number, frame);
+        return ms_since(start);
       };
     // The warm-up (kernel and shader builds), then the laps, the paths in turn, so that a slow
     // phase of the machine (its speed moves by up to 2x, and only ever adds time) lands on few

@@ -4,7 +4,6 @@
 // few laps), on the compute path and on the raster path (the same passes 1-4 on OpenCL, passes
 // 5-6 drawn by GL) side by side.
 #include <filesystem>
-#include <functional>
 #include <ostream>
 #include <string>
 #include <vector>
@@ -29,13 +28,6 @@ struct CrowdBenchOptions {
 // The scene and the camera of frame k of n for N characters, shared by both paths.
 Scene crowd_bench_scene(long long count, const CrowdBenchOptions& options);
 Camera crowd_bench_camera(const Scene& scene, int k, int n);
-
-// The raster path's renderer of one bench frame: renders frame `frame` of `scene` (its crowd
-// and camera) and returns the milliseconds it took, the read-back of the image included as on
-// the compute path. One GL context for all calls; the renderer is rebuilt when the crowd's
-// size changes. RuntimeError when no GL context opens.
-using RasterCrowdFrame = std::function<double(const Scene& scene, int frame)>;
-RasterCrowdFrame raster_crowd_frame(ClContext& cl, const CrowdAssets& assets);
 
 int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostream& out);
 

@@ -9,9 +9,11 @@
 
 #include "bench/bench_stats.hpp"
 #include "host/cl/cl_context.hpp"
+#include "host/core/clock.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/median.hpp"
-#include "host/render/crowd_renderer.hpp"
+#include "host/core/strprintf.hpp"
+#include "host/render/compute_crowd.hpp"
 #include "host/scene/crowd_assets.hpp"
 #include "host/scene/scene.hpp"
 
@@ -42,24 +44,11 @@ class KernelDirScope {
 
 struct Side {
   std::unique_ptr<ClContext> cl;
-  std::unique_ptr<CrowdRenderer> renderer;
+  std::unique_ptr<ComputeCrowd> renderer;
   Framebuffer frame;
-  std::vector<CrowdPassTimes> times;
+  std::vector<PassTimes> times;
+  std::vector<double> frame_ms;
 };
-
-// The passes as CrowdPassTimes keeps them, with their names.
-using PassField = double CrowdPassTimes::*;
-constexpr std::array<std::pair<const char*, PassField>, 9> kPasses = {{
-    {"update", &CrowdPassTimes::update_ms},
-    {"lod_map", &CrowdPassTimes::lod_ms},
-    {"detail", &CrowdPassTimes::detail_ms},
-    {"expansion", &CrowdPassTimes::expand_ms},
-    {"billboards", &CrowdPassTimes::billboards_ms},
-    {"geometry", &CrowdPassTimes::geometry_ms},
-    {"tiles", &CrowdPassTimes::tiles_ms},
-    {"read", &CrowdPassTimes::read_ms},
-    {"frame", &CrowdPassTimes::total_ms},
-}};
 
 }  // namespace
 
@@ -76,7 +65,7 @@ int run_kernel_ab_bench(const KernelAbOptions& options, std::ostream& out) {
   for (int s = 0; s < 2; ++s) {
     const KernelDirScope dir(s == 0 ? options.a : options.b);
     sides[s].cl = std::make_unique<ClContext>(options.device);
-    sides[s].renderer = std::make_unique<CrowdRenderer>(*sides[s].cl, scene, assets);
+    sides[s].renderer = std::make_unique<ComputeCrowd>(*sides[s].cl, scene, assets);
   }
   out << "kernels A " << options.a.string() << " against B " << options.b.string() << " on "
       << options.scene.string() << " (" << sides[0].cl->info().name << "), " << options.frames
@@ -85,31 +74,28 @@ int run_kernel_ab_bench(const KernelAbOptions& options, std::ostream& out) {
   for (int k = 0; k <= options.frames; ++k) {
     for (int turn = 0; turn < 2; ++turn) {
       Side& side = sides[k % 2 == 0 ? turn : 1 - turn];  // A B, then B A
-      CrowdPassTimes times;
-      side.renderer->render_into(k, side.frame, &times);
-      if (k > 0) side.times.push_back(times);
+      PassTimes times;
+      const Clock::time_point start = Clock::now();
+      side.renderer->render(k, side.frame, &times);
+      if (k > 0) side.times.push_back(times), side.frame_ms.push_back(ms_since(start));
     }
     if (k == 0) continue;
-    b_faster += sides[1].times.back().total_ms < sides[0].times.back().total_ms;
+    b_faster += sides[1].frame_ms.back() < sides[0].frame_ms.back();
     if (sides[0].frame.color != sides[1].frame.color) {
       ++differing_frames;
       if (first_difference < 0) first_difference = k;
     }
   }
   CsvTable csv({"pass", "a_median_ms", "b_median_ms", "b_over_a"});
-  out << "pass          A median ms  B median ms    B / A\n";
-  for (const auto& [name, field] : kPasses) {
-    std::array<double, 2> medians{};
-    for (int s = 0; s < 2; ++s) {
-      std::vector<double> ms;
-      for (const CrowdPassTimes& t : sides[s].times) ms.push_back(t.*field);
-      medians[s] = median(ms);
-    }
-    const double ratio = medians[0] > 0 ? medians[1] / medians[0] : 0;
-    char line[128];
-    std::snprintf(line, sizeof line, "%-12s %12.3f %12.3f %8.3f\n", name, medians[0], medians[1], ratio);
-    out << line;
-    csv.add_row({name, format_ms(medians[0]), format_ms(medians[1]), format_ms(ratio)});
+  out << "pass            A median ms  B median ms    B / A\n";
+  std::array<PassTimes, 2> medians = {median_passes(sides[0].times), median_passes(sides[1].times)};
+  for (int s = 0; s < 2; ++s) medians[s].push_back({"frame", median(sides[s].frame_ms), ""});
+  for (std::size_t p = 0; p < medians[0].size(); ++p) {
+    const std::string& name = medians[0][p].name;
+    const std::array<double, 2> ms = {medians[0][p].ms, medians[1][p].ms};
+    const double ratio = ms[0] > 0 ? ms[1] / ms[0] : 0;
+    out << strprintf("%-14s %12.3f %12.3f %8.3f\n", name.c_str(), ms[0], ms[1], ratio);
+    csv.add_row({name, format_ms(ms[0]), format_ms(ms[1]), format_ms(ratio)});
   }
   out << "B's frame the faster in " << b_faster << " of " << options.frames << " frames\n";
   if (differing_frames == 0)

@@ -11,7 +11,7 @@
 #include "display/raster/raster_threeview.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/frame_compare.hpp"
-#include "host/render/compute_renderer.hpp"
+#include "host/render/compute_threeview.hpp"
 #include "host/scene/trace_assets.hpp"
 
 namespace triview::bench {
@@ -74,11 +74,11 @@ int run_raster_bench(ClContext& cl, const RasterBenchOptions& options, std::ostr
       const Scene scene = grid_scene(impostor.box, count, options.size);
       Framebuffer geometry_frame, compute_frame, raster_frame;
       RasterGeometry geometry(scene, {mesh});
-      const Timing geometry_time = time_runs(options.repeats, [&] { geometry_frame = geometry.render(); });
-      ComputeRenderer compute(cl, scene, assets);
-      const Timing compute_time = time_runs(options.repeats, [&] { compute_frame = compute.render(); });
+      const Timing geometry_time = time_runs(options.repeats, [&] { geometry_frame = geometry.render(0); });
+      ComputeThreeView compute(cl, scene, assets);
+      const Timing compute_time = time_runs(options.repeats, [&] { compute_frame = compute.render(0); });
       RasterThreeView raster(scene, assets);
-      const Timing raster_time = time_runs(options.repeats, [&] { raster_frame = raster.render(); });
+      const Timing raster_time = time_runs(options.repeats, [&] { raster_frame = raster.render(0); });
       const struct {
         const char* impl;
         const Timing& timing;

@@ -12,7 +12,7 @@
 #include "bake/true_impostor.hpp"
 #include "bench/bench_stats.hpp"
 #include "host/core/errors.hpp"
-#include "host/render/compute_renderer.hpp"
+#include "host/render/compute_threeview.hpp"
 #include "host/render/iteration_stats.hpp"
 #include "host/scene/frame_fields.hpp"
 
@@ -150,13 +150,13 @@ int run_trace_bench(ClContext& cl, const TraceBenchOptions& options, std::ostrea
       // One row: the trace kernel's median time, the iteration statistics and the agreement
       // with the mesh's silhouette.
       auto row = [&](const TraceAssets& assets, const std::string& technique, const std::string& label) {
-        ComputeRenderer renderer(cl, scene, assets);
+        ComputeThreeView renderer(cl, scene, assets);
         Framebuffer frame;
         std::vector<double> trace_ms;
         for (int f = 0; f <= options.repeats; ++f) {
           PassTimes times;
-          frame = renderer.render(&times);
-          if (f > 0) trace_ms.push_back(times.trace_ms);
+          renderer.render(0, frame, &times);
+          if (f > 0) trace_ms.push_back(pass_ms(times, "trace"));
         }
         std::ranges::sort(trace_ms);
         const double ms = trace_ms[trace_ms.size() / 2];

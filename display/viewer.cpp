@@ -11,29 +11,20 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
-#include <functional>
 #include <memory>
-#include <optional>
 
-#include "bake/mesh/procedural.hpp"
 #include "display/gl/hud_text.hpp"
 #include "display/gl/presenter.hpp"
-#include "display/raster/raster_crowd.hpp"
-#include "display/raster/raster_geometry.hpp"
-#include "display/raster/raster_threeview.hpp"
+#include "display/renderers.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/image_io.hpp"
-#include "host/render/compute_renderer.hpp"
-#include "host/render/crowd_renderer.hpp"
-#include "host/scene/crowd_assets.hpp"
 #include "host/scene/scene.hpp"
-#include "host/scene/scene_assets.hpp"
 
 namespace triview {
 
 #ifndef TRIVIEW_HAVE_GLFW
 
-int run_view(ClContext&, const ViewCommand&) {
+ViewReport run_view(ClContext&, const ViewCommand&) {
   throw RuntimeError("view: this build has no window support (install libglfw3-dev and reconfigure)");
 }
 
@@ -78,99 +69,19 @@ struct Window {
 
 void* glfw_lookup(const char* name) { return reinterpret_cast<void*>(glfwGetProcAddress(name)); }
 
-// One path the window can show: its name and how it renders frame n from a camera.
-struct ViewPath {
-  std::string name;
-  std::function<Framebuffer(const Camera& camera, int frame)> render;
-};
-
-// What the paths draw, loaded before a window opens, so that a bad scene, model or crowd is
-// reported as such (exit 2) and not as whatever the display lacks.
-struct ViewAssets {
-  std::shared_ptr<TraceAssets> trace;
-  std::vector<Mesh> meshes;  // a 3-view scene's, when every object has one
-  std::shared_ptr<CrowdAssets> crowd;
-  std::shared_ptr<CrowdRenderer> compute_crowd, crowd_passes;  // the compute path; the raster path's passes
-};
-
-ViewAssets load_view_assets(ClContext& cl, const Scene& scene, bool have_meshes) {
-  ViewAssets assets;
-  if (scene.crowd) {
-    assets.crowd = std::make_shared<CrowdAssets>(load_crowd_assets(*scene.crowd, scene.file.string()));
-    assets.compute_crowd = std::make_shared<CrowdRenderer>(cl, scene, *assets.crowd);
-    assets.crowd_passes = std::make_shared<CrowdRenderer>(cl, scene, *assets.crowd);
-    return assets;
-  }
-  assets.trace = std::make_shared<TraceAssets>(load_scene_assets(cl, scene));
-  if (have_meshes)
-    for (const SceneObject& object : scene.objects)
-      assets.meshes.push_back(load_mesh_or_builtin(object.mesh));
-  return assets;
-}
-
-// A 3-view scene: the compute tracer (rebuilt when the camera moves: it takes its camera when
-// built), the raster 3-view path and, when every object has a mesh, the real geometry. Built
-// once the window's GL context is current.
-std::vector<ViewPath> threeview_paths(ClContext& cl, const Scene& scene, const ViewAssets& loaded) {
-  const std::shared_ptr<TraceAssets> assets = loaded.trace;
-  std::vector<ViewPath> paths;
-  struct Tracer {
-    Scene scene;
-    std::optional<ComputeRenderer> renderer;
-  };
-  auto tracer = std::make_shared<Tracer>(Tracer{scene, std::nullopt});
-  paths.push_back({"compute 3-view", [&cl, tracer, assets](const Camera& c, int) {
-                     if (!tracer->renderer || !(tracer->scene.camera == c)) {
-                       tracer->scene.camera = c;
-                       tracer->renderer.reset();
-                       tracer->renderer.emplace(cl, tracer->scene, *assets);
-                     }
-                     return tracer->renderer->render();
-                   }});
-  auto raster = std::make_shared<RasterThreeView>(scene, *assets);
-  paths.push_back({"raster 3-view", [raster, assets](const Camera& c, int) {
-                     raster->set_camera(c);
-                     return raster->render();
-                   }});
-  if (!loaded.meshes.empty()) {
-    auto geometry = std::make_shared<RasterGeometry>(scene, loaded.meshes);
-    paths.push_back({"geometry", [geometry](const Camera& c, int) {
-                       geometry->set_camera(c);
-                       return geometry->render();
-                     }});
-  }
-  return paths;
-}
-
-// A crowd: its compute path and its raster path, frame n of the scene's time on frame n of
-// the window, so the crowd moves as it plays. Built once the window's GL context is current.
-std::vector<ViewPath> crowd_paths(const Scene& scene, const ViewAssets& loaded) {
-  const std::shared_ptr<CrowdRenderer> compute = loaded.compute_crowd, passes = loaded.crowd_passes;
-  auto raster = std::make_shared<RasterCrowd>(*passes, scene);
-  return {{"compute crowd",
-           [compute](const Camera& c, int n) {
-             compute->set_camera(c);
-             return compute->render(n);
-           }},
-          {"raster crowd", [passes, raster](const Camera& c, int n) {
-             raster->set_camera(c);
-             return raster->render(n);
-           }}};
-}
-
 }  // namespace
 
-int run_view(ClContext& cl, const ViewCommand& command) {
+ViewReport run_view(ClContext& cl, const ViewCommand& command) {
   Scene scene = read_scene(command.scene);
   scene.effects.outputs = Outputs{};  // colour is all a window shows
-  bool have_meshes = !scene.crowd;
-  for (const SceneObject& object : scene.objects) have_meshes = have_meshes && !object.mesh.empty();
-  if (command.path == "geometry" && !have_meshes)
-    throw InputError(command.scene.string() + (scene.crowd
-                                                   ? ": --path geometry: a crowd has no geometry path"
-                                                   : ": --path geometry needs a mesh on every object"));
-  if (!scene.crowd) require_threeview(scene);
-  const ViewAssets assets = load_view_assets(cl, scene, have_meshes);
+  SceneRenderers renderers(cl, scene, {.gl_current = true});
+  const RenderPath first = parse_render_path(command.path);
+  if (const std::string why = renderers.unavailable(first); !why.empty())
+    throw InputError("--path " + command.path + ": " + why);
+  // What the paths draw, loaded before a window opens, so that a bad scene, model or crowd is
+  // reported as such (exit 2) and not as whatever the display lacks.
+  const std::vector<RenderPath> available = renderers.available();
+  for (RenderPath path : available) renderers.load(path);
 
   glfwSetErrorCallback(on_glfw_error);
   if (!glfwInit()) throw RuntimeError("view: no display to open a window on (" + glfw_error + ")");
@@ -187,9 +98,12 @@ int run_view(ClContext& cl, const ViewCommand& command) {
   gl::load_functions(glfw_lookup);
 
   Presenter presenter;
-  const std::vector<ViewPath> paths =
-      scene.crowd ? crowd_paths(scene, assets) : threeview_paths(cl, scene, assets);
-  int path = command.path == "raster" ? 1 : command.path == "geometry" ? 2 : 0;
+  std::vector<std::unique_ptr<Renderer> > paths;
+  int path = 0;
+  for (RenderPath p : available) {
+    if (p == first) path = int(paths.size());
+    paths.push_back(renderers.make(p));
+  }
   Orbit orbit(scene.camera);
   bool camera_moved = false;  // the scene's own camera until the view is moved
   double last_x = 0, last_y = 0;
@@ -214,6 +128,7 @@ int run_view(ClContext& cl, const ViewCommand& command) {
     *in.moved = true;
   });
 
+  ViewReport report;
   Framebuffer frame;
   for (int n = 0; !glfwWindowShouldClose(window.handle) && (command.frames == 0 || n < command.frames); ++n) {
     glfwPollEvents();
@@ -236,21 +151,23 @@ int run_view(ClContext& cl, const ViewCommand& command) {
       camera_moved = false;
     }
     const auto start = std::chrono::steady_clock::now();
-    frame = paths[std::size_t(path)].render(scene.camera, n);
+    Renderer& renderer = *paths[std::size_t(path)];
+    renderer.set_camera(scene.camera);
+    renderer.render(n, frame);
     const double ms =
         std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
     if (command.hud) {
       char hud[64];
-      std::snprintf(hud, sizeof hud, "%s %.1f ms", paths[std::size_t(path)].name.c_str(), ms);
+      std::snprintf(hud, sizeof hud, "%s %.1f ms", paths[std::size_t(path)]->name().c_str(), ms);
       stamp_text(frame, hud, 4, 4, frame.width >= 400 ? 2 : 1);
     }
     presenter.draw(frame, 0, true);
     std::string keys;
     for (std::size_t k = 0; k < paths.size(); ++k)
-      keys += (k ? ", " : "") + std::to_string(k + 1) + " " + paths[k].name;
+      keys += (k ? ", " : "") + std::to_string(k + 1) + " " + paths[k]->name();
     char title[256];
     std::snprintf(title, sizeof title, "triview: %s %.1f ms  (%s; drag to orbit, wheel to zoom)",
-                  paths[std::size_t(path)].name.c_str(), ms, keys.c_str());
+                  paths[std::size_t(path)]->name().c_str(), ms, keys.c_str());
     glfwSetWindowTitle(window.handle, title);
     const bool last = command.frames != 0 && n + 1 == command.frames;
     if (last && !command.screenshot.empty()) {
@@ -265,12 +182,12 @@ int run_view(ClContext& cl, const ViewCommand& command) {
         std::copy_n(rgba.begin() + std::ptrdiff_t(row * (frame.height - 1 - r)), row,
                     flipped.begin() + std::ptrdiff_t(row * r));
       write_rgba8(command.screenshot, frame.width, frame.height, flipped);
-      std::printf("wrote %s (%s, %.1f ms)\n", command.screenshot.c_str(),
-                  paths[std::size_t(path)].name.c_str(), ms);
+      report.screenshot_path = paths[std::size_t(path)]->name();
+      report.screenshot_ms = ms;
     }
     glfwSwapBuffers(window.handle);
   }
-  return kExitOk;
+  return report;
 }
 
 #endif

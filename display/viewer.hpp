@@ -1,8 +1,9 @@
 #pragma once
 // `triview view`: a window for people (GLFW). Orbit the camera with the left mouse button,
-// zoom with the wheel; keys 1, 2, 3 switch between the compute path, the raster 3-view path
-// and the real geometry (a crowd: 1 compute, 2 raster, playing one scene frame per window
-// frame); the top-left corner and the title show the path and its frame time.
+// zoom with the wheel; keys 1, 2, 3 switch between the paths that can draw the scene
+// (compute, raster, and the real geometry where every object has a mesh; a crowd plays one
+// scene frame per window frame); the top-left corner and the title show the path and its
+// frame time.
 #include <filesystem>
 #include <string>
 
@@ -19,7 +20,13 @@ struct ViewCommand {
   bool hud = true;                   // the path and its frame time in the top-left corner
 };
 
-// Exit 1 with a message when there is no display (or GLFW is missing from the build).
-int run_view(ClContext& cl, const ViewCommand& command);
+struct ViewReport {
+  std::string screenshot_path;  // the path the screenshot shows; empty: none taken
+  double screenshot_ms = 0;     // and its frame time
+};
+
+// RuntimeError when there is no display (or GLFW is missing from the build); InputError for a
+// bad scene or a --path that cannot draw it.
+ViewReport run_view(ClContext& cl, const ViewCommand& command);
 
 }  // namespace triview

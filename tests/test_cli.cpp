@@ -1,6 +1,7 @@
 // The triview executable: version, device listing, exit codes, outputs.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 
@@ -39,6 +40,37 @@ TEST(Cli, NoOpenClPlatformSaysWhatToInstall) {
     EXPECT_TRUE(contains(p.output, "no OpenCL platform found")) << p.output;
     EXPECT_TRUE(contains(p.output, "pocl-opencl-icd")) << p.output;
   }
+}
+
+TEST(Cli, WhatNeedsNoOpenClRunsWithoutAPlatform) {
+  const std::string dir = temp_dir("no-icd-works"), empty = dir + "/icd";
+  std::filesystem::create_directories(empty);
+  const std::string env = "OCL_ICD_VENDORS=" + empty;
+  for (const std::string& command :
+       {std::string("--help"), std::string("--version"), std::string("bake --help"),
+        "bake builtin:walker --billboard --slices 4 --stacks 2 --frames 2 --cell 16 -o " + dir + "/atlas.exr",
+        "info " + dir + "/atlas.exr"}) {
+    const Process p = run_triview(command, env);
+    EXPECT_EQ(p.exit_code, 0) << command << ": " << p.output;
+  }
+  const Process info = run_triview("info " + dir + "/atlas.exr", env);
+  EXPECT_TRUE(contains(info.output, "billboard atlas")) << info.output;
+  // A 3-view bake needs the device: it says so and exits 1, writing nothing.
+  const Process bake = run_triview("bake builtin:torus --res 16 -o " + dir + "/torus.exr", env);
+  EXPECT_EQ(bake.exit_code, 1) << bake.output;
+  EXPECT_TRUE(contains(bake.output, "no OpenCL platform found")) << bake.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/torus.exr"));
+}
+
+// One line on stderr that names what was wrong, not CLI11's hints.
+TEST(Cli, UsageErrorsAreOneLineNamingTheProblem) {
+  const Process unknown = run_triview("frobnicate");
+  EXPECT_EQ(unknown.exit_code, 2) << unknown.output;
+  EXPECT_EQ(unknown.output, "triview: 'frobnicate' is not a triview command (see triview --help)\n");
+  const Process missing = run_triview("render");
+  EXPECT_EQ(missing.exit_code, 2) << missing.output;
+  EXPECT_EQ(std::count(missing.output.begin(), missing.output.end(), '\n'), 1) << missing.output;
+  EXPECT_TRUE(contains(missing.output, "scene is required")) << missing.output;
 }
 
 TEST(Cli, UsageErrorsExitWithTwo) {

@@ -15,7 +15,7 @@
 #include "bake/mesh/skinned_model.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/frame_compare.hpp"
-#include "host/render/crowd_renderer.hpp"
+#include "host/render/compute_crowd.hpp"
 #include "host/scene/scene.hpp"
 #include "tests/test_support.hpp"
 #include "tests/trace_support.hpp"
@@ -33,8 +33,8 @@ Scene crowd_scene(
   return parse_scene(R"({"camera": )" + camera + R"(, "crowd": {)" + crowd + "}}", "crowd.json");
 }
 
-CrowdRenderer make_renderer(const Scene& scene, CrowdRenderer::Options options = {}) {
-  return CrowdRenderer(context(), scene, load_crowd_assets(*scene.crowd, "crowd.json"), options);
+ComputeCrowd make_renderer(const Scene& scene, ComputeCrowd::Options options = {}) {
+  return ComputeCrowd(context(), scene, load_crowd_assets(*scene.crowd, "crowd.json"), options);
 }
 
 // ---- LOD map -------------------------------------------------------------------------------
@@ -95,9 +95,9 @@ Polygon frustum_polygon(const Camera& camera, const CrowdFrame& f) {
 void check_lod_map(const std::string& camera_json, int map_size = 96) {
   const Scene scene = crowd_scene(
       R"("count": 64, "lod": {"map_size": )" + std::to_string(map_size) + "}, " + kSmallAtlas, camera_json);
-  CrowdRenderer renderer = make_renderer(scene);
+  ComputeCrowd renderer = make_renderer(scene);
   renderer.select();
-  const std::vector<float> map = renderer.lod_map();
+  const std::vector<float> map = renderer.passes().lod_map();
   const CrowdFrame f = renderer.frame_params();
   const Polygon poly = frustum_polygon(scene.camera, f);
   const glm::vec3 forward = glm::normalize(scene.camera.target - scene.camera.position);
@@ -149,7 +149,7 @@ TEST(CrowdDetail, ThresholdsAtAndAroundTheirValues) {
         // 3003: not a multiple of the eight characters a detail work-item takes.
         std::string(R"("count": 3003, "lod": {"map_size": 4, "visibility": )") + std::to_string(visibility) +
         ", \"magnification\": " + std::to_string(magnification) + "}, " + kSmallAtlas);
-    CrowdRenderer renderer = make_renderer(scene);
+    ComputeCrowd renderer = make_renderer(scene);
     const float t = 0.95f;
     ASSERT_EQ(scene.crowd->threshold, t);
     const std::vector<float> map = {t,
@@ -169,8 +169,8 @@ TEST(CrowdDetail, ThresholdsAtAndAroundTheirValues) {
                                     0.3f,
                                     0.0f};
     const CrowdCounts counts = renderer.select(&map);
-    const std::vector<std::uint8_t> tiers = renderer.tiers();
-    const std::vector<CrowdCharacter> characters = renderer.characters();
+    const std::vector<std::uint8_t> tiers = renderer.passes().tiers();
+    const std::vector<CrowdCharacter> characters = renderer.passes().characters();
     const CrowdFrame f = renderer.frame_params();
     std::uint32_t impostors = 0, geometry = 0, magnified_geometry = 0;
     for (std::size_t i = 0; i < characters.size(); ++i) {
@@ -183,7 +183,7 @@ TEST(CrowdDetail, ThresholdsAtAndAroundTheirValues) {
       const glm::vec3 forward = glm::normalize(camera.target - camera.position);
       const float depth =
           glm::dot(glm::vec3(characters[i].x, f.center_y, characters[i].z) - camera.position, forward);
-      const float pixels = renderer.assets().atlas.model_height * float(camera.height) / 2 /
+      const float pixels = renderer.passes().assets().atlas.model_height * float(camera.height) / 2 /
                            (std::tan(glm::radians(camera.fov_y_deg) / 2) * depth);
       const float limit = float(f.cell) * magnification;
       // On the edge (to rounding) either tier is right.
@@ -213,10 +213,10 @@ TEST(CrowdCompaction, ListsHoldEachTierInOrderAndCountsMatch) {
     const Scene scene = crowd_scene(
         "\"count\": " + std::to_string(count) + ", " + kSmallAtlas,
         R"({"position": [0, 2, 30], "target": [0, 0, 0], "width": 160, "height": 120, "far": 60})");
-    CrowdRenderer renderer = make_renderer(scene);
+    ComputeCrowd renderer = make_renderer(scene);
     const CrowdCounts counts = renderer.select();
-    const std::vector<std::uint8_t> tiers = renderer.tiers();
-    const std::vector<std::int32_t> list = renderer.list();
+    const std::vector<std::uint8_t> tiers = renderer.passes().tiers();
+    const std::vector<std::int32_t> list = renderer.passes().list();
     std::vector<std::int32_t> impostors, geometry;
     for (std::size_t i = 0; i < tiers.size(); ++i) {
       ASSERT_LE(tiers[i], 2);
@@ -232,13 +232,13 @@ TEST(CrowdCompaction, ListsHoldEachTierInOrderAndCountsMatch) {
 
 TEST(CrowdCompaction, OneTierHasNoGeometryAndCullsByFrustum) {
   const Scene scene = crowd_scene(std::string(R"("count": 4000, "lod": {"tiers": 1}, )") + kSmallAtlas);
-  CrowdRenderer renderer = make_renderer(scene);
+  ComputeCrowd renderer = make_renderer(scene);
   const CrowdCounts counts = renderer.select();
   EXPECT_EQ(counts.geometry, 0u);
   // The same crowd with two tiers: its visible characters are the union of both tiers,
   // within the LOD map's texel rounding.
   const Scene two = crowd_scene(std::string(R"("count": 4000, "lod": {"map_size": 2048}, )") + kSmallAtlas);
-  CrowdRenderer renderer2 = make_renderer(two);
+  ComputeCrowd renderer2 = make_renderer(two);
   const CrowdCounts c2 = renderer2.select();
   EXPECT_NEAR(double(counts.impostors), double(c2.impostors + c2.geometry), 0.01 * counts.impostors + 3);
   bool skipped = false;
@@ -252,8 +252,8 @@ void check_view_selection(bool hemisphere, int slices, int stacks) {
   const Scene scene = crowd_scene("\"count\": 1, \"atlas\": {\"slices\": " + std::to_string(slices) +
                                   ", \"stacks\": " + std::to_string(stacks) + ", \"frames\": 1, \"cell\": 4" +
                                   (hemisphere ? ", \"hemisphere\": true}" : "}"));
-  CrowdRenderer renderer = make_renderer(scene);
-  const BillboardAtlas& atlas = renderer.assets().atlas;
+  ComputeCrowd renderer = make_renderer(scene);
+  const BillboardAtlas& atlas = renderer.passes().assets().atlas;
   std::mt19937 random(7);
   std::normal_distribution<float> normal;
   std::vector<glm::vec3> directions;
@@ -326,9 +326,9 @@ void check_update(const std::string& behavior) {
       crowd_scene(R"("count": 3001, "seed": 99, "speed": 3, "area": {"min": [-6, -6], "max": [6, 6]},
                                   "behavior": ")" +
                   behavior + "\", " + kSmallAtlas);
-  CrowdRenderer renderer = make_renderer(scene);
-  std::vector<CrowdCharacter> expected = CrowdRenderer::initial_characters(*scene.crowd);
-  const CrowdUpdateParams p = CrowdRenderer::update_params(*scene.crowd, renderer.assets().atlas);
+  ComputeCrowd renderer = make_renderer(scene);
+  std::vector<CrowdCharacter> expected = CrowdPasses::initial_characters(*scene.crowd);
+  const CrowdUpdateParams p = CrowdPasses::update_params(*scene.crowd, renderer.passes().assets().atlas);
   ASSERT_GT(p.phase_step, 0u);
   int turns = 0;
   for (int frame = 1; frame <= 400; ++frame) {
@@ -337,8 +337,8 @@ void check_update(const std::string& behavior) {
     for (std::size_t i = 0; i < expected.size(); ++i)
       turns += (before[i].pose >> 16) != (expected[i].pose >> 16);
     if (frame % 57 != 0 && frame != 400) continue;
-    renderer.advance_to(frame);
-    const std::vector<CrowdCharacter> got = renderer.characters();
+    renderer.passes().advance_to(frame);
+    const std::vector<CrowdCharacter> got = renderer.passes().characters();
     ASSERT_EQ(got.size(), expected.size());
     for (std::size_t i = 0; i < got.size(); ++i) {
       ASSERT_EQ(got[i].x, expected[i].x) << behavior << " frame " << frame << " character " << i;
@@ -350,18 +350,18 @@ void check_update(const std::string& behavior) {
   EXPECT_GT(turns, 1000) << "the behaviour should turn characters many times over 400 frames";
   // Far ahead in one call (more frames than one update pass takes): the same as single steps.
   for (int frame = 401; frame <= 1000; ++frame) reference_step(p, expected);
-  CrowdRenderer fresh = make_renderer(scene);
-  fresh.advance_to(1000);
-  const std::vector<CrowdCharacter> far = fresh.characters();
+  ComputeCrowd fresh = make_renderer(scene);
+  fresh.passes().advance_to(1000);
+  const std::vector<CrowdCharacter> far = fresh.passes().characters();
   for (std::size_t i = 0; i < far.size(); ++i) {
     ASSERT_EQ(far[i].x, expected[i].x) << behavior << " frame 1000 character " << i;
     ASSERT_EQ(far[i].pose, expected[i].pose) << behavior << " frame 1000 character " << i;
   }
   // Back in time: the state is rebuilt from frame 0.
-  renderer.advance_to(3);
-  std::vector<CrowdCharacter> three = CrowdRenderer::initial_characters(*scene.crowd);
+  renderer.passes().advance_to(3);
+  std::vector<CrowdCharacter> three = CrowdPasses::initial_characters(*scene.crowd);
   for (int k = 0; k < 3; ++k) reference_step(p, three);
-  const std::vector<CrowdCharacter> got = renderer.characters();
+  const std::vector<CrowdCharacter> got = renderer.passes().characters();
   for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i].pose, three[i].pose);
 }
 
@@ -371,11 +371,11 @@ TEST(CrowdUpdate, WalkMatchesReferenceOverManyFrames) { check_update("walk"); }
 TEST(CrowdUpdate, WalkersStayBetweenTheirRegions) {
   const Scene scene =
       crowd_scene(std::string(R"("count": 500, "speed": 5, "behavior": "walk", )") + kSmallAtlas);
-  CrowdRenderer renderer = make_renderer(scene);
-  const CrowdUpdateParams p = CrowdRenderer::update_params(*scene.crowd, renderer.assets().atlas);
-  renderer.advance_to(900);
+  ComputeCrowd renderer = make_renderer(scene);
+  const CrowdUpdateParams p = CrowdPasses::update_params(*scene.crowd, renderer.passes().assets().atlas);
+  renderer.passes().advance_to(900);
   const float slack = 2 * p.walk_step;  // a walker turns on the step that reaches a region
-  for (const CrowdCharacter& c : renderer.characters()) {
+  for (const CrowdCharacter& c : renderer.passes().characters()) {
     EXPECT_GE(c.x, p.region_min - slack);
     EXPECT_LE(c.x, p.region_max + slack);
   }
@@ -384,12 +384,12 @@ TEST(CrowdUpdate, WalkersStayBetweenTheirRegions) {
 TEST(CrowdUpdate, StaticCrowdRunsNoUpdate) {
   const Scene scene =
       crowd_scene(std::string(R"("count": 100, "behavior": "stand", "animate": false, )") + kSmallAtlas);
-  CrowdRenderer renderer = make_renderer(scene);
-  renderer.advance_to(50);
-  const std::vector<CrowdCharacter> got = renderer.characters(),
-                                    initial = CrowdRenderer::initial_characters(*scene.crowd);
+  ComputeCrowd renderer = make_renderer(scene);
+  renderer.passes().advance_to(50);
+  const std::vector<CrowdCharacter> got = renderer.passes().characters(),
+                                    initial = CrowdPasses::initial_characters(*scene.crowd);
   for (std::size_t i = 0; i < got.size(); ++i) ASSERT_EQ(got[i].pose, initial[i].pose);
-  EXPECT_EQ(renderer.assets().atlas.parameters.frames, 1);
+  EXPECT_EQ(renderer.passes().assets().atlas.parameters.frames, 1);
   EXPECT_TRUE(contains(renderer.skipped().front(), "update: static crowd"));
 }
 
@@ -401,13 +401,13 @@ const char* kCloseCamera =
 // A renderer's frame 5 after it drew another view first, into that view's Framebuffer: the
 // passes that shade a frame also clear its visibility buffer for the next, so a pixel they
 // missed would show here, as would any pixel the reused storage kept.
-Framebuffer render_after_a_detour(CrowdRenderer& renderer, const Scene& scene) {
+Framebuffer render_after_a_detour(ComputeCrowd& renderer, const Scene& scene) {
   Camera aside = scene.camera;
   aside.position += glm::vec3(1.5f, 0.5f, 2.0f);
   renderer.set_camera(aside);
   Framebuffer fb = renderer.render(9);
   renderer.set_camera(scene.camera);
-  renderer.render_into(5, fb);
+  renderer.render(5, fb);
   return fb;
 }
 
@@ -418,22 +418,22 @@ Framebuffer render_after_a_detour(CrowdRenderer& renderer, const Scene& scene) {
 // tiles instead of their texels read from the visibility buffer; each also after another view.
 void expect_same_image_every_way(const Scene& scene, std::uint32_t min_geometry,
                                  std::uint32_t min_impostors) {
-  CrowdRenderer a = make_renderer(scene);
-  CrowdRenderer::Options fallback;
+  ComputeCrowd a = make_renderer(scene);
+  ComputeCrowd::Options fallback;
   fallback.force_depth_fallback = true;
-  CrowdRenderer b = make_renderer(scene, fallback);
+  ComputeCrowd b = make_renderer(scene, fallback);
   if (!a.uses_64bit_atomics()) GTEST_SKIP() << "the device has no 64-bit atomics: only the fallback runs";
   ASSERT_FALSE(b.uses_64bit_atomics());
-  CrowdRenderer::Options batched;
+  ComputeCrowd::Options batched;
   batched.screen_bytes = 5 * 16 * 2000;  // five near walkers per batch
-  CrowdRenderer c = make_renderer(scene, batched);
-  CrowdRenderer::Options all_binned, none_binned;
+  ComputeCrowd c = make_renderer(scene, batched);
+  ComputeCrowd::Options all_binned, none_binned;
   all_binned.small_billboard_pixels = 0;
   none_binned.small_billboard_pixels = 1 << 30;
-  CrowdRenderer d = make_renderer(scene, all_binned), e = make_renderer(scene, none_binned);
-  CrowdRenderer::Options no_texel_keys;
+  ComputeCrowd d = make_renderer(scene, all_binned), e = make_renderer(scene, none_binned);
+  ComputeCrowd::Options no_texel_keys;
   no_texel_keys.texel_keys = false;
-  CrowdRenderer g = make_renderer(scene, no_texel_keys);
+  ComputeCrowd g = make_renderer(scene, no_texel_keys);
   EXPECT_FALSE(contains(a.variant(), "-DCROWD_TEXEL_BITS=0")) << a.variant();
   EXPECT_TRUE(contains(g.variant(), "-DCROWD_TEXEL_BITS=0")) << g.variant();
   const Framebuffer fa = a.render(5), fa2 = render_after_a_detour(a, scene),
@@ -485,7 +485,7 @@ Scene close_crowd_scene(const std::string& effects) {
 TEST(CrowdRender, TexelKeysOnlyWhereIdsAndTexelsFit) {
   const std::string atlas = R"(, "atlas": {"slices": 1, "stacks": 1, "frames": 1, "cell": 512})";
   for (const auto& [count, bits] : {std::pair{8192, 18}, {8193, 0}}) {
-    CrowdRenderer renderer = make_renderer(crowd_scene(R"("count": )" + std::to_string(count) + atlas));
+    ComputeCrowd renderer = make_renderer(crowd_scene(R"("count": )" + std::to_string(count) + atlas));
     EXPECT_TRUE(contains(renderer.variant(), "-DCROWD_TEXEL_BITS=" + std::to_string(bits) + " "))
         << count << ": " << renderer.variant();
     bool said = false;
@@ -540,10 +540,10 @@ double silhouette_mismatch(const std::string& model, int slice, int stack, float
   const Scene near_scene =
       parse_scene(head + R"(, "lod": {"threshold": 0, "magnification": 0}}})", "one.json");
   const Scene far_scene = parse_scene(head + R"(, "lod": {"tiers": 1}}})", "one.json");
-  CrowdRenderer geometry = make_renderer(near_scene), billboard = make_renderer(far_scene);
-  const CrowdCharacter c = geometry.characters()[0];
+  ComputeCrowd geometry = make_renderer(near_scene), billboard = make_renderer(far_scene);
+  const CrowdCharacter c = geometry.passes().characters()[0];
   const float heading = float(c.pose >> 16) * glm::two_pi<float>() / 65536.0f;
-  glm::vec3 m = billboard.assets().atlas.view_direction(slice, stack);
+  glm::vec3 m = billboard.passes().assets().atlas.view_direction(slice, stack);
   const float turn = glm::radians(off_view_deg);  // about the vertical, away from the view
   m = glm::vec3(m.x * std::cos(turn) + m.z * std::sin(turn), m.y,
                 -m.x * std::sin(turn) + m.z * std::cos(turn));
@@ -605,7 +605,7 @@ TEST(CrowdRender, EmptyCrowdRendersTheGround) {
     "effects": {"outputs": ["depth", "instance_id"]}, "render": {"background": [0, 0, 1, 1]},
     "crowd": {"count": 0, "color": false, "ground": [0.5, 0.5, 0.5]}})",
                   "empty.json");
-  CrowdRenderer renderer = make_renderer(scene);
+  ComputeCrowd renderer = make_renderer(scene);
   const Framebuffer fb = renderer.render(3);
   expect_finite(fb);
   EXPECT_EQ(renderer.select().impostors, 0u);
@@ -629,7 +629,7 @@ TEST(CrowdRender, OneCharacterLandsWhereItStands) {
     "effects": {"outputs": ["instance_id", "depth"]},
     "crowd": {"count": 1, "area": {"min": [2.999, -0.001], "max": [3.001, 0.001]}, "behavior": "stand", "atlas": {"frames": 2}}})",
       "one.json");
-  CrowdRenderer renderer = make_renderer(scene);
+  ComputeCrowd renderer = make_renderer(scene);
   const Framebuffer fb = renderer.render(0);
   expect_finite(fb);
   // x = 3 at distance 12 with a 30 degree field: screen x = (3 / 12 / tan 15 + 1) / 2 * 120.
@@ -655,7 +655,7 @@ TEST(CrowdRender, MillionCharacters) {
     "crowd": {"count": 1048576, "area": {"min": [-400, -400], "max": [400, 400]}, )") +
                       kSmallAtlas + "}}",
                   "million.json");
-  CrowdRenderer renderer = make_renderer(scene);
+  ComputeCrowd renderer = make_renderer(scene);
   const Framebuffer fb = renderer.render(1);
   expect_finite(fb);
   const CrowdCounts counts = renderer.select();
@@ -664,7 +664,7 @@ TEST(CrowdRender, MillionCharacters) {
   std::size_t covered = 0;
   for (std::int32_t id : fb.instance_id) covered += id >= 0 && id < 1048576;
   EXPECT_GT(covered, fb.instance_id.size() / 10);
-  EXPECT_LE(renderer.bytes_per_character(), 32.0);
+  EXPECT_LE(renderer.passes().bytes_per_character(), 32.0);
 }
 
 // ---- skinning and the atlas ------------------------------------------------------------------

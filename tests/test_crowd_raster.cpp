@@ -9,7 +9,7 @@
 
 #include "display/raster/raster_crowd.hpp"
 #include "host/core/frame_compare.hpp"
-#include "host/render/crowd_renderer.hpp"
+#include "host/render/compute_crowd.hpp"
 #include "host/scene/scene.hpp"
 #include "tests/gl_support.hpp"
 #include "tests/test_support.hpp"
@@ -38,8 +38,9 @@ struct Agreement {
 Agreement agreement(const Scene& scene, std::vector<int> frames = {0}) {
   gl_context();
   const CrowdAssets assets = load_crowd_assets(*scene.crowd, "crowd.json");
-  CrowdRenderer compute(context(), scene, assets);
-  CrowdRenderer passes(context(), scene, assets);
+  // One set of passes 1-4 for both paths, as every command shares them.
+  auto passes = std::make_shared<CrowdPasses>(context(), scene, assets);
+  ComputeCrowd compute(context(), scene, passes);
   RasterCrowd raster(passes, scene);
   Agreement worst;
   worst.same_id_fraction = 1;
@@ -127,15 +128,15 @@ TEST(CrowdRaster, NearGeometryCutByTheNearPlaneIsClippedAsGlClipsIt) {
 
 // The characters whose billboards the near plane cuts: some corner of the quad (over every
 // stack's rows) lies nearer than it, some farther.
-std::vector<bool> cut_by_the_near_plane(CrowdRenderer& renderer) {
+std::vector<bool> cut_by_the_near_plane(ComputeCrowd& renderer) {
   const CrowdFrame f = renderer.frame_params();
-  const BillboardAtlas& atlas = renderer.assets().atlas;
+  const BillboardAtlas& atlas = renderer.passes().assets().atlas;
   float bottom = INFINITY, top = -INFINITY;
   for (const glm::vec2 rows : atlas.stack_v) bottom = std::min(bottom, rows.x), top = std::max(top, rows.y);
   const glm::vec3 eye(f.position[0], f.position[1], f.position[2]),
       forward(f.forward[0], f.forward[1], f.forward[2]);
   std::vector<bool> cut;
-  for (const CrowdCharacter& c : renderer.characters()) {
+  for (const CrowdCharacter& c : renderer.passes().characters()) {
     const glm::vec2 n = glm::normalize(glm::vec2(eye.x - c.x, eye.z - c.z));
     const glm::vec3 qx(n.y, 0, -n.x);
     float nearest = INFINITY, farthest = -INFINITY;
@@ -159,7 +160,8 @@ TEST(CrowdRaster, CameraAmongTheCrowdClipsBillboardsAtTheNearPlane) {
   expect_agreement(agreement(scene), false);
   gl_context();
   const CrowdAssets assets = load_crowd_assets(*scene.crowd, "crowd.json");
-  CrowdRenderer compute(context(), scene, assets), passes(context(), scene, assets);
+  auto passes = std::make_shared<CrowdPasses>(context(), scene, assets);
+  ComputeCrowd compute(context(), scene, passes);
   RasterCrowd raster(passes, scene);
   const Framebuffer a = compute.render(0), b = raster.render(0);
   const std::vector<bool> cut = cut_by_the_near_plane(compute);
@@ -178,7 +180,8 @@ TEST(CrowdRaster, EmptyCrowdIsTheSameGround) {
   const Scene scene = crowd_scene(R"("count": 0)");
   gl_context();
   const CrowdAssets assets = load_crowd_assets(*scene.crowd, "crowd.json");
-  CrowdRenderer compute(context(), scene, assets), passes(context(), scene, assets);
+  auto passes = std::make_shared<CrowdPasses>(context(), scene, assets);
+  ComputeCrowd compute(context(), scene, passes);
   RasterCrowd raster(passes, scene);
   const Framebuffer a = compute.render(0), b = raster.render(0);
   expect_finite(b);

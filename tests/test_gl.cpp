@@ -16,7 +16,7 @@
 #include "display/raster/raster_geometry.hpp"
 #include "display/raster/raster_threeview.hpp"
 #include "host/core/frame_compare.hpp"
-#include "host/render/compute_renderer.hpp"
+#include "host/render/compute_threeview.hpp"
 #include "host/scene/trace_assets.hpp"
 #include "tests/gl_support.hpp"
 #include "tests/test_support.hpp"
@@ -91,10 +91,10 @@ std::size_t expect_paths_agree(const Scene& scene, const std::vector<Impostor>& 
                                const std::string& what) {
   gl_context();
   const TraceAssets assets = pack_assets(impostors);
-  ComputeRenderer compute(context(), scene, assets);
+  ComputeThreeView compute(context(), scene, assets);
   RasterThreeView raster(scene, assets);
-  const Framebuffer a = compute.render();
-  const Framebuffer b = raster.render();
+  const Framebuffer a = compute.render(0);
+  const Framebuffer b = raster.render(0);
   expect_finite(a);
   expect_finite(b);
   const FrameComparison c = compare_frames(a, b);
@@ -149,8 +149,8 @@ TEST(Present, RoundTripIsBitIdentical) {
   Scene scene = framed_scene(s.impostor, {1, 0.6f, 0.8f}, 96);
   scene.camera.width = 131;  // odd sizes: no row padding hides anything
   scene.camera.height = 77;
-  ComputeRenderer compute(context(), scene, pack_assets({s.impostor}));
-  Framebuffer direct = compute.render();
+  ComputeThreeView compute(context(), scene, pack_assets({s.impostor}));
+  Framebuffer direct = compute.render(0);
   direct.color[5] = glm::vec4(-3.5f, 1e30f, 1e-40f, 7);  // out of [0, 1], huge and denormal survive too
   Presenter presenter;
   const Framebuffer shown = presenter.round_trip(direct);
@@ -216,7 +216,7 @@ TEST(ModelAgreement, BunnyImpostorCoversItsGeometry) {
     const Scene scene = framed_scene(s.impostor, view, 256);
     RasterThreeView impostor(scene, pack_assets({s.impostor}));
     RasterGeometry geometry(scene, {s.mesh});
-    const Framebuffer a = impostor.render(), b = geometry.render();
+    const Framebuffer a = impostor.render(0), b = geometry.render(0);
     expect_finite(b);
     const FrameComparison c = compare_frames(a, b);
     EXPECT_GE(c.iou, 0.98) << "view (" << view.x << ", " << view.y << ", " << view.z << ")";
@@ -245,7 +245,7 @@ TEST(RasterGeometry, SphereMatchesTheAnalyticSilhouetteAndDepth) {
   scene.objects.resize(1);
   scene.objects[0].instances.push_back(glm::mat4(1.0f));
   RasterGeometry geometry(scene, {sphere});
-  const Framebuffer fb = geometry.render();
+  const Framebuffer fb = geometry.render(0);
   expect_finite(fb);
   const float tan_half = std::tan(glm::radians(20.0f));
   const float disc = std::tan(std::asin(r / 4.0f)) / tan_half * 100.5f;  // radius in pixels
@@ -277,9 +277,9 @@ TEST(RasterGeometry, InstancesOfTwoObjectsKeepTheirIds) {
   scene.objects[1].instances = {
       glm::translate(glm::mat4(1), glm::vec3(-2.5f, -1.4f, 0)),
       glm::scale(glm::translate(glm::mat4(1), glm::vec3(2.5f, -1.4f, 0)), glm::vec3(-1, 1, 1))};
-  ComputeRenderer compute(context(), scene, pack_assets({a.impostor, b.impostor}));
+  ComputeThreeView compute(context(), scene, pack_assets({a.impostor, b.impostor}));
   RasterGeometry geometry(scene, {a.mesh, b.mesh});
-  const Framebuffer c = compute.render(), g = geometry.render();
+  const Framebuffer c = compute.render(0), g = geometry.render(0);
   expect_finite(g);
   std::size_t seen[4] = {0, 0, 0, 0};
   for (std::size_t i = 0; i < g.instance_id.size(); ++i) {

@@ -47,12 +47,12 @@ TEST(GlCli, RasterPathOnEglAndOsmesaGivesTheSameImage) {
   const Process egl =
       run_triview("--gl egl render " + scene + " -o " + dir + "/egl.exr --path raster --stats", cache(dir));
   ASSERT_EQ(egl.exit_code, 0) << egl.output;
-  EXPECT_TRUE(contains(egl.output, "gl        EGL")) << egl.output;
+  EXPECT_TRUE(contains(egl.output, "gl          EGL")) << egl.output;
   EXPECT_TRUE(contains(egl.output, "draw ")) << egl.output;
   const Process osmesa = run_triview("render " + scene + " -o " + dir + "/osmesa.exr --path raster --stats",
                                      cache(dir) + " TRIVIEW_GL=osmesa");
   ASSERT_EQ(osmesa.exit_code, 0) << osmesa.output;
-  EXPECT_TRUE(contains(osmesa.output, "gl        OSMesa")) << osmesa.output;
+  EXPECT_TRUE(contains(osmesa.output, "gl          OSMesa")) << osmesa.output;
   EXPECT_GT(read_file(dir + "/egl.exr").size(), 1000u);
   // The same rasterizer behind both gives the same bytes; a GPU behind EGL would not.
   if (contains(egl.output, "llvmpipe") && contains(osmesa.output, "llvmpipe")) {
@@ -116,8 +116,8 @@ TEST(GlCli, ComparePrintsEveryPairAndWritesTheImages) {
   const Process p = run_triview("compare " + scene + " -o " + dir + "/out --repeat 2", cache(dir));
   ASSERT_EQ(p.exit_code, 0) << p.output;
   for (const char* line :
-       {"compute 3-view", "raster 3-view", "raster geometry", "compute vs raster 3-view",
-        "compute vs geometry", "raster vs geometry", "silhouette", "IoU", "depth RMSE", "colour PSNR"})
+       {"compute 3-view", "raster 3-view", "geometry  ", "compute vs raster 3-view", "compute vs geometry",
+        "raster vs geometry", "silhouette", "IoU", "depth RMSE", "colour PSNR"})
     EXPECT_TRUE(contains(p.output, line)) << line << "\n" << p.output;
   for (const char* image : {"compute", "raster", "geometry", "side_by_side", "diff_compute_raster",
                             "diff_compute_geometry", "diff_raster_geometry"})
@@ -141,15 +141,20 @@ TEST(GlCli, CompareWithoutAMeshNamesTheObject) {
 TEST(GlCli, RasterPathRefusesTrueImpostorsNamingTheField) {
   const std::string dir = temp_dir("gl-technique");
   write_file(dir + "/scene.json", R"({"objects": [{"mesh": "builtin:torus", "bake": {"res": 32}}],
-    "render": {"technique": "true_impostor"}})");
-  for (const std::string& command : {"render " + dir + "/scene.json -o " + dir + "/out.png --path raster",
-                                     "compare " + dir + "/scene.json -o " + dir + "/out"}) {
-    const Process p = run_triview(command, cache(dir));
-    EXPECT_EQ(p.exit_code, 2) << command << ": " << p.output;
-    EXPECT_TRUE(contains(p.output, "render.technique")) << p.output;
-  }
+    "render": {"technique": "true_impostor"}, "camera": {"width": 64, "height": 48}})");
+  const Process p =
+      run_triview("render " + dir + "/scene.json -o " + dir + "/out.png --path raster", cache(dir));
+  EXPECT_EQ(p.exit_code, 2) << p.output;
+  EXPECT_TRUE(contains(p.output, "render.technique")) << p.output;
   EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
-  EXPECT_FALSE(std::filesystem::exists(dir + "/out"));
+  // compare holds the True Impostors against the geometry, and says why the raster path is not
+  // among them.
+  const Process c = run_triview("compare " + dir + "/scene.json --repeat 1 -o " + dir + "/out", cache(dir));
+  EXPECT_EQ(c.exit_code, 0) << c.output;
+  EXPECT_TRUE(contains(c.output, "compute vs geometry")) << c.output;
+  EXPECT_TRUE(contains(c.output, "raster pairs                skipped: ")) << c.output;
+  EXPECT_TRUE(contains(c.output, "render.technique")) << c.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/out/raster.png"));
 }
 
 TEST(GlCli, BenchRasterPrintsRatiosAndWritesCsv) {

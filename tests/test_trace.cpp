@@ -8,7 +8,7 @@
 #include "bake/bake.hpp"
 #include "bake/mesh/procedural.hpp"
 #include "host/core/errors.hpp"
-#include "host/render/compute_renderer.hpp"
+#include "host/render/compute_threeview.hpp"
 #include "host/render/iteration_stats.hpp"
 #include "host/scene/scene.hpp"
 #include "tests/test_support.hpp"
@@ -29,8 +29,8 @@ const Impostor& baked(const std::string& name, int res = 64) {
 }
 
 Framebuffer render(const Scene& scene, const Impostor& impostor) {
-  ComputeRenderer renderer(context(), scene, pack_assets({impostor}));
-  return renderer.render();
+  ComputeThreeView renderer(context(), scene, pack_assets({impostor}));
+  return renderer.render(0);
 }
 
 // ---- the dense-march oracle --------------------------------------------------------------
@@ -304,11 +304,11 @@ TEST(Trace, OnlyTheEffectsAskedFor) {
   scene.effects.shading = Shading::none;
   scene.effects.texture = false;
   scene.effects.outputs = Outputs{true, false, false, false, false};
-  ComputeRenderer renderer(context(), scene, pack_assets({imp}));
+  ComputeThreeView renderer(context(), scene, pack_assets({imp}));
   EXPECT_TRUE(contains(renderer.variant(), "-DSHADING=0")) << renderer.variant();
   EXPECT_TRUE(contains(renderer.variant(), "-DTEXTURE=0")) << renderer.variant();
   EXPECT_TRUE(contains(renderer.variant(), "-DOUT_DEPTH=0")) << renderer.variant();
-  const Framebuffer fb = renderer.render();
+  const Framebuffer fb = renderer.render(0);
   EXPECT_TRUE(fb.depth.empty() && fb.normal.empty() && fb.iterations.empty() && fb.instance_id.empty());
   int hits = 0;
   for (const glm::vec4& c : fb.color)

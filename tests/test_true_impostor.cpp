@@ -12,9 +12,8 @@
 #include "bake/mesh/procedural.hpp"
 #include "bake/true_impostor.hpp"
 #include "bake/true_impostor_file.hpp"
-#include "host/cli/render_command.hpp"
 #include "host/core/errors.hpp"
-#include "host/render/compute_renderer.hpp"
+#include "host/render/compute_threeview.hpp"
 #include "tests/test_support.hpp"
 #include "tests/trace_support.hpp"
 
@@ -42,8 +41,8 @@ Scene true_impostor_scene(glm::vec3 eye, int size, int linear_steps, int binary_
 }
 
 Framebuffer render(const Scene& scene, const TrueImpostor& impostor) {
-  ComputeRenderer renderer(context(), scene, pack_assets(std::vector<TrueImpostor>{impostor}));
-  return renderer.render();
+  ComputeThreeView renderer(context(), scene, pack_assets(std::vector<TrueImpostor>{impostor}));
+  return renderer.render(0);
 }
 
 // ---- the layers against an exact ray cast --------------------------------------------------
@@ -293,9 +292,9 @@ TEST(TrueImpostorTrace, TenStepsMissTheThinPlateTheThreeViewTracerKeeps) {
   p.resolution = 64;
   p.cube = true;
   Scene threeview = one_object_scene(eye, glm::vec3(0), 64, 64);
-  ComputeRenderer renderer(context(), threeview,
-                           pack_assets(std::vector<Impostor>{bake_impostor(context(), plate, p)}));
-  const Framebuffer tv = renderer.render();
+  ComputeThreeView renderer(context(), threeview,
+                            pack_assets(std::vector<Impostor>{bake_impostor(context(), plate, p)}));
+  const Framebuffer tv = renderer.render(0);
   int ti_hits = 0, fine_hits = 0, tv_hits = 0;
   for (std::size_t i = 0; i < tv.instance_id.size(); ++i) {
     ti_hits += ti.instance_id[i] >= 0;

@@ -171,7 +171,8 @@ TEST(View, GeometryWithoutMeshesIsAnInputError) {
   write_file(dir + "/scene.json", R"({"objects": [{"impostor": "torus.exr"}]})");
   p = run_triview("view " + dir + "/scene.json --path geometry --frames 1");
   EXPECT_EQ(p.exit_code, 2) << p.output;
-  EXPECT_TRUE(contains(p.output, "--path geometry needs a mesh")) << p.output;
+  EXPECT_TRUE(contains(p.output, "--path geometry: ")) << p.output;
+  EXPECT_TRUE(contains(p.output, "objects[0].mesh")) << p.output;
 }
 
 TEST(View, ScreenshotNeedsFrames) {

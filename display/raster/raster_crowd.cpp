@@ -2,22 +2,17 @@
 
 #include <algorithm>
 #include <array>
-#include <chrono>
 #include <cmath>
 #include <cstddef>
 #include <cstdint>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "display/raster/raster_frame.hpp"
+#include "host/core/clock.hpp"
 #include "host/core/errors.hpp"
 
 namespace triview {
 namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
 
 // The 8-bit quantization the compute path uploads its atlas, vertex colours and textures in,
 // so that both paths start from the same bytes.
@@ -35,33 +30,31 @@ GlTexture upload_rgba8(GLenum internal_format, GLenum format, int width, int hei
   return t;
 }
 
-GlslDefines crowd_defines(const Scene& scene, const CrowdRenderer& passes) {
+GlslDefines crowd_defines(const Scene& scene, const CrowdPasses& passes) {
   GlslDefines d = raster_defines(scene);
   d["TEXTURE"] = "1";  // the crowd's albedo is always its own
   d["TINT"] = scene.crowd->color ? "1" : "0";
   // Animated exactly when the compute path compiles ANIMATED=1.
-  const bool animated =
-      passes.assets().animated && CrowdRenderer::update_params(passes.crowd(), passes.assets().atlas).animate;
-  d["ANIMATED"] = animated ? "1" : "0";
+  d["ANIMATED"] = passes.animated() ? "1" : "0";
   return d;
 }
 
 }  // namespace
 
-RasterCrowd::RasterCrowd(CrowdRenderer& passes, const Scene& scene)
-    : passes_(passes),
+RasterCrowd::RasterCrowd(std::shared_ptr<CrowdPasses> shared, const Scene& scene)
+    : passes_(std::move(shared)),
       scene_(scene),
       ground_(make_program("glsl/fullscreen.vert.glsl", "glsl/raster_crowd_ground.frag.glsl",
-                           crowd_defines(scene, passes))),
+                           crowd_defines(scene, *passes_))),
       billboards_(make_program("glsl/raster_crowd_billboard.vert.glsl",
-                               "glsl/raster_crowd_billboard.frag.glsl", crowd_defines(scene, passes))),
+                               "glsl/raster_crowd_billboard.frag.glsl", crowd_defines(scene, *passes_))),
       mesh_(make_program("glsl/raster_crowd_mesh.vert.glsl", "glsl/raster_crowd_mesh.frag.glsl",
-                         crowd_defines(scene, passes))),
+                         crowd_defines(scene, *passes_))),
       empty_(make_vertex_array()),
       mesh_vao_(make_vertex_array()),
       target_(scene.camera.width, scene.camera.height) {
   if (!scene.crowd) throw RuntimeError("RasterCrowd needs a crowd scene");
-  const CrowdAssets& assets = passes.assets();
+  const CrowdAssets& assets = passes_->assets();
   const BillboardAtlas& atlas = assets.atlas;
   std::vector<std::array<std::uint8_t, 4>> color(atlas.color.size()), normal(atlas.color.size());
   for (std::size_t t = 0; t < atlas.color.size(); ++t) {
@@ -136,7 +129,7 @@ RasterCrowd::RasterCrowd(CrowdRenderer& passes, const Scene& scene)
 }
 
 void RasterCrowd::set_uniforms() {
-  const CrowdFrame f = passes_.frame_params();
+  const CrowdFrame f = passes_->frame_params(scene_.camera);
   for (const GlProgram* p : {&ground_, &billboards_, &mesh_}) {
     const GLuint program = p->get();
     set_frame_uniforms(program, scene_);
@@ -161,24 +154,23 @@ void RasterCrowd::set_camera(const Camera& camera) {
   if (camera.width != scene_.camera.width || camera.height != scene_.camera.height)
     throw RuntimeError("the raster path's image size is fixed when it is built");
   scene_.camera = camera;
-  passes_.set_camera(camera);
   set_uniforms();
 }
 
-Framebuffer RasterCrowd::render(int frame, RasterCrowdTimes* times) {
+void RasterCrowd::render(int frame, Framebuffer& fb, PassTimes* times) {
   auto start = Clock::now();
-  passes_.advance_to(frame);
-  counts_ = passes_.select();
-  if (times) times->passes_ms = ms_since(start);
+  passes_->advance_to(frame);
+  counts_ = passes_->select(scene_.camera);
+  if (times) *times = {{"1-4 OpenCL", ms_since(start), "update, LOD map, detail, expansion"}};
 
   start = Clock::now();
   // The pass buffers as the OpenCL passes left them: every character's state and the shared
   // list (impostors from the front, geometry from the back).
-  const std::vector<CrowdCharacter> characters = passes_.characters();
-  const std::vector<std::int32_t> list = passes_.list();
+  const std::vector<CrowdCharacter> characters = passes_->characters();
+  const std::vector<std::int32_t> list = passes_->list();
   characters_ = make_buffer(characters.data(), characters.size() * sizeof(CrowdCharacter));
   list_ = make_buffer(list.data(), list.size() * sizeof(std::int32_t));
-  if (times) times->share_ms = ms_since(start);
+  if (times) times->push_back({"share", ms_since(start), "characters and list read back, given to GL"});
 
   start = Clock::now();
   target_.bind_and_clear(scene_.render.background, scene_.camera.far_plane);
@@ -203,9 +195,9 @@ Framebuffer RasterCrowd::render(int frame, RasterCrowdTimes* times) {
   }
   if (counts_.geometry) {
     // A closed mesh's back faces are skipped, as on the compute path.
-    if (passes_.assets().closed) {
+    if (passes_->assets().closed) {
       gl::glEnable(GL_CULL_FACE);
-      gl::glFrontFace(passes_.assets().closed > 0 ? GL_CCW : GL_CW);
+      gl::glFrontFace(passes_->assets().closed > 0 ? GL_CCW : GL_CW);
       gl::glCullFace(GL_BACK);
     }
     gl::glUseProgram(mesh_.get());
@@ -225,9 +217,19 @@ Framebuffer RasterCrowd::render(int frame, RasterCrowdTimes* times) {
   gl::check_errors("drawing the crowd");
   Outputs outputs = scene_.effects.outputs;
   outputs.iterations = false;  // nothing is marched
-  Framebuffer fb = target_.read(outputs);
-  if (times) times->draw_ms = ms_since(start);
-  return fb;
+  fb = target_.read(outputs);
+  if (times)
+    times->push_back({"5-6 GL draw", ms_since(start), "ground, billboards, near geometry, read back"});
+}
+
+std::string RasterCrowd::variant() const {
+  return "GL passes 5-6 | OpenCL passes 1-4 from the build " + passes_->variant();
+}
+
+std::vector<std::string> RasterCrowd::summary() const {
+  std::vector<std::string> lines = {passes_->counts_line()};
+  for (const std::string& s : passes_->skipped()) lines.push_back("skipped     " + s);
+  return lines;
 }
 
 }  // namespace triview

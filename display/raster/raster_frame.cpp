@@ -37,6 +37,11 @@ GlslDefines raster_defines(const Scene& scene) {
   };
 }
 
+std::string raster_variant(const Scene& scene) {
+  return "-DSHADING=" + std::to_string(int(scene.effects.shading)) +
+         " -DTEXTURE=" + (scene.effects.texture ? "1" : "0");
+}
+
 void set_frame_uniforms(GLuint program, const Scene& scene) {
   const Camera& camera = scene.camera;
   // The same camera basis and pixel rays as the compute path.

@@ -1,10 +1,10 @@
 #include "display/raster/raster_geometry.hpp"
 
-#include <chrono>
 #include <cstddef>
 #include <cstdint>
 
 #include "display/raster/raster_frame.hpp"
+#include "host/core/clock.hpp"
 #include "host/core/errors.hpp"
 
 namespace triview {
@@ -35,6 +35,7 @@ GlTexture upload_texture(const Texture& texture) {
 
 RasterGeometry::RasterGeometry(const Scene& scene, const std::vector<Mesh>& meshes)
     : scene_(scene),
+      variant_(raster_variant(scene)),
       program_(
           make_program("glsl/raster_mesh.vert.glsl", "glsl/raster_mesh.frag.glsl", raster_defines(scene))),
       empty_(make_vertex_array()),
@@ -113,8 +114,8 @@ RasterGeometry::RasterGeometry(const Scene& scene, const std::vector<Mesh>& mesh
   gl::check_errors("uploading meshes to GL");
 }
 
-Framebuffer RasterGeometry::render(double* draw_ms) {
-  const auto start = std::chrono::steady_clock::now();
+void RasterGeometry::render(int, Framebuffer& fb, PassTimes* times) {
+  auto start = Clock::now();
   target_.bind_and_clear(scene_.render.background, scene_.camera.far_plane);
   gl::glEnable(GL_DEPTH_TEST);
   gl::glDepthFunc(GL_LESS);
@@ -131,9 +132,10 @@ Framebuffer RasterGeometry::render(double* draw_ms) {
   }
   gl::glFinish();
   gl::check_errors("drawing meshes");
-  if (draw_ms)
-    *draw_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return target_.read(scene_.effects.outputs);
+  const double draw_ms = ms_since(start);
+  start = Clock::now();
+  fb = target_.read(scene_.effects.outputs);
+  if (times) *times = {{"draw", draw_ms, ""}, {"read", ms_since(start), ""}};
 }
 
 void RasterGeometry::set_camera(const Camera& camera) {

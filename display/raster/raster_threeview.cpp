@@ -1,8 +1,7 @@
 #include "display/raster/raster_threeview.hpp"
 
-#include <chrono>
-
 #include "display/raster/raster_frame.hpp"
+#include "host/core/clock.hpp"
 #include "host/core/errors.hpp"
 
 namespace triview {
@@ -27,6 +26,7 @@ void require_threeview(const Scene& scene) {
 
 RasterThreeView::RasterThreeView(const Scene& scene, const TraceAssets& assets)
     : scene_(threeview_only(scene, assets)),
+      variant_(raster_variant(scene)),
       program_(make_program("glsl/raster_threeview.vert.glsl", "glsl/raster_threeview.frag.glsl",
                             raster_defines(scene))),
       empty_(make_vertex_array()),
@@ -46,8 +46,8 @@ RasterThreeView::RasterThreeView(const Scene& scene, const TraceAssets& assets)
   gl::check_errors("uploading the scene to GL");
 }
 
-Framebuffer RasterThreeView::render(double* draw_ms) {
-  const auto start = std::chrono::steady_clock::now();
+void RasterThreeView::render(int, Framebuffer& fb, PassTimes* times) {
+  auto start = Clock::now();
   target_.bind_and_clear(scene_.render.background, scene_.camera.far_plane);
   gl::glEnable(GL_DEPTH_TEST);
   gl::glDepthFunc(GL_LESS);
@@ -67,9 +67,10 @@ Framebuffer RasterThreeView::render(double* draw_ms) {
   gl::glDisable(GL_DEPTH_CLAMP);
   gl::glDisable(GL_CULL_FACE);
   gl::check_errors("drawing 3-view impostors");
-  if (draw_ms)
-    *draw_ms = std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count();
-  return target_.read(scene_.effects.outputs);
+  const double draw_ms = ms_since(start);
+  start = Clock::now();
+  fb = target_.read(scene_.effects.outputs);
+  if (times) *times = {{"draw", draw_ms, ""}, {"read", ms_since(start), ""}};
 }
 
 void RasterThreeView::set_camera(const Camera& camera) {

@@ -1,45 +1,33 @@
-#include "host/cli/compare_command.hpp"
-
+// `triview compare`: one scene on every path that can draw it (compute, raster, and the real
+// geometry, each object's mesh, as the ground truth), the time of each path, metrics for every
+// pair of them, and the images.
 #include <OpenImageIO/imagebuf.h>
 #include <OpenImageIO/imagebufalgo.h>
 
 #include <algorithm>
-#include <chrono>
-#include <cmath>
-#include <cstdio>
-#include <functional>
-#include <ostream>
+#include <filesystem>
+#include <iostream>
 #include <vector>
 
-#include "bake/mesh/procedural.hpp"
-#include "display/raster/raster_geometry.hpp"
-#include "display/raster/raster_threeview.hpp"
-#include "host/cli/raster_crowd_command.hpp"
+#include "display/renderers.hpp"
+#include "host/cli/cli.hpp"
+#include "host/cli/frame_stats.hpp"
 #include "host/core/atomic_file.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/frame_compare.hpp"
 #include "host/core/image_io.hpp"
-#include "host/render/compute_renderer.hpp"
+#include "host/core/median.hpp"
+#include "host/core/strprintf.hpp"
 #include "host/scene/scene.hpp"
-#include "host/scene/scene_assets.hpp"
 
 namespace triview {
 namespace {
 
-// Renders `repeat` + 1 frames, keeps the last, returns the median time of all but the first.
-double timed(int repeat, Framebuffer& frame, const std::function<Framebuffer()>& render) {
-  std::vector<double> ms;
-  for (int f = 0; f <= repeat; ++f) {
-    const auto start = std::chrono::steady_clock::now();
-    frame = render();
-    if (f > 0)
-      ms.push_back(
-          std::chrono::duration<double, std::milli>(std::chrono::steady_clock::now() - start).count());
-  }
-  std::ranges::sort(ms);
-  const std::size_t n = ms.size();
-  return n % 2 ? ms[n / 2] : 0.5 * (ms[n / 2 - 1] + ms[n / 2]);
-}
+struct CompareCommand {
+  std::string scene;
+  std::filesystem::path output_dir = "triview-compare";
+  int repeat = 5;  // timed frames per path, after one warm-up
+};
 
 std::string number(double value, const char* format) {
   if (std::isinf(value)) return "inf";
@@ -71,76 +59,90 @@ void write_side_by_side(const std::filesystem::path& path, const std::vector<std
   file.commit();
 }
 
-}  // namespace
-
-int run_compare(ClContext& cl, const CompareCommand& command, std::ostream& out) {
+int run_compare(CliContext& context, const CompareCommand& command, std::ostream& out) {
   Scene scene = read_scene(command.scene);
-  if (scene.crowd) return run_crowd_compare(cl, scene, command, out);
   scene.effects.outputs.depth = scene.effects.outputs.normal = scene.effects.outputs.instance_id = true;
-  // The ground truth first: a missing mesh is the user's to fix before any work is done.
-  for (std::size_t o = 0; o < scene.objects.size(); ++o)
-    if (scene.objects[o].mesh.empty())
-      throw InputError(command.scene.string() + ": objects[" + std::to_string(o) + "].mesh: object '" +
-                       scene.objects[o].name +
-                       "' has no mesh to compare against (compare needs the geometry)");
-  require_threeview(scene);
-  const TraceAssets assets = load_scene_assets(cl, scene);
-  std::vector<Mesh> meshes;
-  for (const SceneObject& object : scene.objects) meshes.push_back(load_mesh_or_builtin(object.mesh));
-  GlContext context(command.backend);
+  SceneRenderers renderers(context.cl(), scene, {.backend = context.gl_backend()});
+  // The ground truth first: a missing mesh is the user's to fix before any work is done. A
+  // crowd's near tier is geometry on every path already: it is compared path against path.
+  const std::string no_geometry = renderers.unavailable(RenderPath::geometry);
+  if (!no_geometry.empty() && !scene.crowd) throw InputError(no_geometry + " (compare needs the geometry)");
 
-  Framebuffer compute, raster, geometry;
-  ComputeRenderer compute_renderer(cl, scene, assets);
-  const double compute_ms = timed(command.repeat, compute, [&] { return compute_renderer.render(); });
-  RasterThreeView raster_renderer(scene, assets);
-  const double raster_ms = timed(command.repeat, raster, [&] { return raster_renderer.render(); });
-  RasterGeometry geometry_renderer(scene, meshes);
-  const double geometry_ms = timed(command.repeat, geometry, [&] { return geometry_renderer.render(); });
-
-  std::size_t triangles = 0;
-  for (std::size_t o = 0; o < meshes.size(); ++o)
-    triangles += meshes[o].triangle_count() * scene.objects[o].instances.size();
-  out << "scene     " << command.scene.string() << " (" << scene.camera.width << "x" << scene.camera.height
-      << ", " << triangles << " triangles drawn as geometry)\n";
-  out << "gl        " << context.backend() << ": " << context.description() << "\n";
-  out << "opencl    " << cl.info().name << "\n\n";
-  out << "path              median ms (" << command.repeat << " frames after a warm-up)\n";
-  out << "compute 3-view    " << number(compute_ms, "%.2f") << "\n";
-  out << "raster 3-view     " << number(raster_ms, "%.2f") << "\n";
-  out << "raster geometry   " << number(geometry_ms, "%.2f") << "\n\n";
-
-  struct Pair {
-    const char* name;
-    const Framebuffer *a, *b;
-    const char* diff_file;
+  struct Drawn {
+    RenderPath path;
+    std::string name;
+    Framebuffer frame;
+    double ms = 0;
   };
-  const Pair pairs[] = {{"compute vs raster 3-view", &compute, &raster, "diff_compute_raster.png"},
-                        {"compute vs geometry", &compute, &geometry, "diff_compute_geometry.png"},
-                        {"raster vs geometry", &raster, &geometry, "diff_raster_geometry.png"}};
-  out << "pair                        silhouette  IoU     depth RMSE  depth max   colour PSNR  colour max\n";
-  for (const Pair& pair : pairs) {
-    const FrameComparison c = compare_frames(*pair.a, *pair.b);
-    char line[256];
-    std::snprintf(line, sizeof line, "%-26s  %8.3f%%  %.4f  %10.3g  %10.3g  %8s dB  %10.4f\n", pair.name,
-                  c.silhouette_mismatch_percent, c.iou, c.depth_rmse, c.depth_max,
-                  number(c.color_psnr, "%.2f").c_str(), c.color_max_abs);
-    out << line;
+  std::vector<Drawn> drawn;
+  for (RenderPath path : renderers.available()) {
+    renderers.load(path);  // every path's input checked before the first frame
+    drawn.push_back({path, "", {}, 0});
+  }
+  for (Drawn& d : drawn) {
+    const std::unique_ptr<Renderer> renderer = renderers.make(d.path);
+    d.name = renderer->name();
+    // Frame 0, then `repeat` timed frames after it; the picture is frame 0.
+    d.frame = renderer->render(0);
+    Framebuffer scratch;
+    d.ms = median(time_frames(*renderer, 0, command.repeat, scratch).frame_ms);
   }
 
+  out << "scene     " << command.scene << " (" << scene.camera.width << "x" << scene.camera.height << ")\n";
+  if (renderers.gl())
+    out << "gl        " << renderers.gl()->backend() << ": " << renderers.gl()->description() << "\n";
+  out << "opencl    " << context.cl().info().name << "\n\n";
+  out << "path              median ms (" << command.repeat << " frames after a warm-up)\n";
+  for (const Drawn& d : drawn) out << strprintf("%-18s%s\n", d.name.c_str(), number(d.ms, "%.2f").c_str());
+  out << "\npair                        silhouette  IoU     depth RMSE  depth max   colour PSNR  colour "
+         "max\n";
   std::filesystem::create_directories(command.output_dir);
   const std::filesystem::path dir = command.output_dir;
-  write_framebuffer(dir / "compute.png", compute);
-  write_framebuffer(dir / "raster.png", raster);
-  write_framebuffer(dir / "geometry.png", geometry);
-  write_side_by_side(dir / "side_by_side.png",
-                     {dir / "compute.png", dir / "raster.png", dir / "geometry.png"});
-  for (const Pair& pair : pairs)
-    write_rgb8(dir / pair.diff_file, pair.a->width, pair.a->height, difference_image(*pair.a, *pair.b));
-  out << "\nwrote " << dir.string()
-      << "/{compute,raster,geometry,side_by_side,diff_compute_raster,diff_compute_geometry,diff_raster_"
-         "geometry}.png"
-      << " (diffs: colour difference x4 where both cover, red only the first, blue only the second)\n";
+  std::vector<std::filesystem::path> pictures;
+  for (const Drawn& d : drawn) {
+    pictures.push_back(dir / (std::string(path_name(d.path)) + ".png"));
+    write_framebuffer(pictures.back(), d.frame);
+  }
+  std::vector<std::string> written;
+  for (std::size_t a = 0; a < drawn.size(); ++a)
+    for (std::size_t b = a + 1; b < drawn.size(); ++b) {
+      const FrameComparison c = compare_frames(drawn[a].frame, drawn[b].frame);
+      const std::string pair = std::string(path_name(drawn[a].path)) + " vs " + drawn[b].name;
+      out << strprintf("%-26s  %8.3f%%  %.4f  %10.3g  %10.3g  %8s dB  %10.4f\n", pair.c_str(),
+                       c.silhouette_mismatch_percent, c.iou, c.depth_rmse, c.depth_max,
+                       number(c.color_psnr, "%.2f").c_str(), c.color_max_abs);
+      const std::string diff =
+          std::string("diff_") + path_name(drawn[a].path) + "_" + path_name(drawn[b].path);
+      write_rgb8(dir / (diff + ".png"), drawn[a].frame.width, drawn[a].frame.height,
+                 difference_image(drawn[a].frame, drawn[b].frame));
+      written.push_back(diff);
+    }
+  for (RenderPath path : kRenderPaths)
+    if (const std::string why = renderers.unavailable(path); !why.empty())
+      out << strprintf("%-26s  skipped: ", (std::string(path_name(path)) + " pairs").c_str()) << why << "\n";
+  if (drawn.size() > 2) {
+    write_side_by_side(dir / "side_by_side.png", pictures);
+    written.insert(written.begin(), "side_by_side");
+  }
+  for (auto d = drawn.rbegin(); d != drawn.rend(); ++d) written.insert(written.begin(), path_name(d->path));
+  out << "\nwrote " << dir.string() << "/{";
+  for (std::size_t k = 0; k < written.size(); ++k) out << (k ? "," : "") << written[k];
+  out << "}.png (diffs: colour difference x4 where both cover, red only the first, blue only the second)\n";
   return kExitOk;
+}
+
+}  // namespace
+
+void add_compare_command(CLI::App& app, CliContext& context) {
+  CLI::App* compare = app.add_subcommand(
+      "compare", "Render a scene on the compute path, the raster path and as geometry; compare the images");
+  auto command = std::make_shared<CompareCommand>();
+  compare->add_option("scene", command->scene, "Scene file (.json); every object needs a mesh")->required();
+  compare->add_option("-o,--output", command->output_dir, "Directory for the images")->capture_default_str();
+  compare->add_option("--repeat", command->repeat, "Timed frames per path, after one warm-up")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  compare->callback([&context, command] { context.exit_code = run_compare(context, *command, std::cout); });
 }
 
 }  // namespace triview

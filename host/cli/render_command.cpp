@@ -1,71 +1,124 @@
-#include "host/cli/render_command.hpp"
+// `triview render`: a scene on any path, one frame (with --stats, its passes timed) or a
+// batch of frames (--frames, --shard) for job arrays.
+#include <unistd.h>
 
-#include <algorithm>
-#include <cstdio>
-#include <vector>
+#include <iostream>
+#include <optional>
 
-#include "host/cli/crowd_render_command.hpp"
+#include "display/renderers.hpp"
+#include "host/cli/cli.hpp"
+#include "host/cli/frame_stats.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/framebuffer.hpp"
 #include "host/core/image_io.hpp"
-#include "host/core/median.hpp"
 #include "host/render/batch.hpp"
-#include "host/render/compute_renderer.hpp"
-#include "host/render/iteration_stats.hpp"
 #include "host/scene/scene.hpp"
-#include "host/scene/scene_assets.hpp"
 
 namespace triview {
+namespace {
 
-int run_render(ClContext& cl, const RenderCommand& command) {
+struct RenderCommand {
+  std::string scene;
+  std::filesystem::path output;
+  std::string path = "compute";
+  bool present = false;
+  int width = 0, height = 0;  // 0: the camera's
+  int repeat = 1;             // frames timed for --stats, after one warm-up
+  bool stats = false;
+  std::filesystem::path heat_map;  // empty: none
+  int frame = 0;                   // the scene time rendered (crowds move with it)
+  std::string frames;              // batch: "A-B"; output is then a %04d pattern
+  std::string shard;               // batch: "i/n"
+  bool overwrite = false;          // batch: render frames already on disk
+};
+
+std::optional<BatchOptions> batch_options(const RenderCommand& command) {
+  if (command.frames.empty()) {
+    if (!command.shard.empty()) throw InputError("--shard: needs --frames");
+    return std::nullopt;
+  }
+  BatchOptions batch;
+  batch.range = parse_frame_range(command.frames);
+  if (!command.shard.empty()) batch.shard = parse_shard(command.shard);
+  batch.pattern = command.output.string();
+  check_frame_pattern(batch.pattern);
+  batch.overwrite = command.overwrite;
+  batch.progress = ::isatty(STDERR_FILENO);
+  return batch;
+}
+
+int run_render(CliContext& context, const RenderCommand& command, std::ostream& out) {
   // Flags first: a bad frame range or shard fails before the scene is read.
-  (void)batch_options(command);
-  Scene scene = read_scene(command.scene);
-  if (command.width) scene.camera.width = *command.width;
-  if (command.height) scene.camera.height = *command.height;
   const std::optional<BatchOptions> batch = batch_options(command);
-  if (scene.crowd) {
-    if (!command.heat_map.empty())
-      throw InputError("--heat-map: " + command.scene.string() +
-                       " is a crowd scene, and only the 3-view march has iterations to map");
-    return run_crowd_render(cl, scene, command, batch);
-  }
-  if (command.stats || !command.heat_map.empty()) {
-    // The march's statistics and the heat map are read from these two buffers.
-    scene.effects.outputs.iterations = true;
-    scene.effects.outputs.instance_id = true;
-  }
-  ComputeRenderer renderer(cl, scene, load_scene_assets(cl, scene));
-  if (batch) return finish_batch(run_batch(*batch, [&](int) { return renderer.render(); }));
+  const RenderPath path = parse_render_path(command.path);
+  Scene scene = read_scene(command.scene);
+  if (command.width) scene.camera.width = command.width;
+  if (command.height) scene.camera.height = command.height;
+  SceneRenderers renderers(context.cl(), scene,
+                           {.backend = context.gl_backend(),
+                            .gl_current = false,
+                            .march_statistics = command.stats || !command.heat_map.empty()});
+  if (!command.heat_map.empty() && !renderers.marches())
+    throw InputError("--heat-map: " + command.scene +
+                     " is a crowd scene, and only the 3-view march has iterations to map");
+  const std::unique_ptr<Renderer> renderer = renderers.make(path, command.present);
 
-  std::vector<PassTimes> times;
-  Framebuffer frame;
-  for (int f = 0; f <= (command.stats ? command.repeat : 0); ++f) {
-    PassTimes t;
-    frame = renderer.render(&t);
-    if (f > 0) times.push_back(t);  // frame 0 is the warm-up
+  if (batch) {
+    const BatchReport report = run_batch(*batch, [&](int frame) { return renderer->render(frame); });
+    out << report.rendered << " frames rendered, " << report.skipped << " already there"
+        << (report.interrupted ? ", stopped by a signal" : "") << "\n";
+    return report.interrupted ? 128 + report.signal : kExitOk;
+  }
+
+  Framebuffer frame = renderer->render(command.frame);
+  std::optional<TimedFrames> timed;
+  if (command.stats) {
+    Framebuffer scratch;
+    timed = time_frames(*renderer, command.frame, command.repeat, scratch);
   }
   write_framebuffer(command.output, frame);
   if (!command.heat_map.empty())
     write_rgb8(command.heat_map, frame.width, frame.height,
                iteration_heat_map(frame, scene.render.max_iterations));
-  std::printf("wrote %s (%dx%d)\n", command.output.c_str(), frame.width, frame.height);
-  if (!command.stats) return kExitOk;
-
-  auto pick = [&](double PassTimes::*field) {
-    std::vector<double> v;
-    for (const PassTimes& t : times) v.push_back(t.*field);
-    return median(v);
-  };
-  const IterationStats s = iteration_stats(frame);
-  std::printf("variant   %s\n", renderer.variant().c_str());
-  std::printf("passes    bin %.3f ms, trace %.3f ms, read %.3f ms (median of %d frames after a warm-up)\n",
-              pick(&PassTimes::bin_ms), pick(&PassTimes::trace_ms), pick(&PassTimes::read_ms),
-              command.repeat);
-  std::printf("pixels    %zu traced, %zu hit\n", s.traced, s.hits);
-  std::printf("iterations  average %.2f  min %d  max %d  90th percentile %d\n", s.average, s.min, s.max,
-              s.p90);
+  out << "wrote " << command.output.string() << " (" << frame.width << "x" << frame.height << ") on the "
+      << path_name(path) << " path" << (command.present ? " through the GL display layer" : "") << "\n";
+  if (timed) print_stats(out, *renderer, *timed, renderers.gl(), frame);
   return kExitOk;
+}
+
+}  // namespace
+
+void add_render_command(CLI::App& app, CliContext& context) {
+  CLI::App* render = app.add_subcommand("render", "Render a scene file on the compute or the raster path");
+  auto command = std::make_shared<RenderCommand>();
+  render->add_option("scene", command->scene, "Scene file (.json)")->required();
+  render
+      ->add_option("-o,--output", command->output,
+                   "Image to write: .png (8-bit colour) or .exr (float, all outputs)")
+      ->required();
+  render->add_option("--path", command->path, "compute (OpenCL) or raster (OpenGL)")
+      ->capture_default_str()
+      ->check(CLI::IsMember({"compute", "raster"}));
+  render->add_flag("--present", command->present,
+                   "Route the frame through the GL display layer (texture, full-screen pass, read back)");
+  render->add_option("--width", command->width, "Override the camera's width")->check(CLI::Range(1, 16384));
+  render->add_option("--height", command->height, "Override the camera's height")
+      ->check(CLI::Range(1, 16384));
+  render->add_flag("--stats", command->stats, "Print pass times, the kernel variant and what the frame held");
+  render->add_option("--repeat", command->repeat, "Frames timed for --stats, after one warm-up")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 100000));
+  render->add_option("--heat-map", command->heat_map,
+                     "Also write the iteration heat map (the paper's figure 12)");
+  render->add_option("--frame", command->frame, "Scene time as a frame number (crowds move with it)")
+      ->capture_default_str()
+      ->check(CLI::Range(0, 1 << 30));
+  render->add_option("--frames", command->frames,
+                     "Batch: render frames A-B (or A) to -o, a name with a %04d-style number");
+  render->add_option("--shard", command->shard,
+                     "Batch: render part i of n (0-based) of the frames, for job arrays");
+  render->add_flag("--overwrite", command->overwrite, "Batch: render frames that already exist");
+  render->callback([&context, command] { context.exit_code = run_render(context, *command, std::cout); });
 }
 
 }  // namespace triview

@@ -1,14 +1,7 @@
-#include "host/cli/demo.hpp"
+#include "host/scene/builtin_scenes.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
-
-#include "host/core/errors.hpp"
-#include "host/render/compute_renderer.hpp"
-#include "host/render/crowd_renderer.hpp"
-#include "host/scene/crowd_assets.hpp"
-#include "host/scene/scene_assets.hpp"
 
 namespace triview {
 
@@ -52,41 +45,6 @@ Scene crowd_demo_scene(int width) {
     scene.camera.height = std::max(1, int(std::lround(width * 9.0 / 16.0)));
   }
   return scene;
-}
-
-DemoReport run_demo(ClContext& cl, const std::string& which, int size, const std::filesystem::path& output) {
-  if (size != 0 && (size < 16 || size > 8192))
-    throw InputError("--size " + std::to_string(size) + ": must be in [16, 8192]");
-  using Clock = std::chrono::steady_clock;
-  auto ms_since = [](Clock::time_point start) {
-    return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-  };
-  DemoReport report;
-  report.device = cl.info().name;
-  const auto start = Clock::now();
-  Framebuffer frame;
-  if (which == "crowd") {
-    const Scene scene = crowd_demo_scene(size);
-    CrowdRenderer renderer(cl, scene, load_crowd_assets(*scene.crowd, scene.file.string()));
-    report.setup_ms = ms_since(start);
-    const auto render_start = Clock::now();
-    frame = renderer.render(0);
-    report.render_ms = ms_since(render_start);
-    report.what = "the built-in crowd: " + std::to_string(scene.crowd->count) + " walking figures";
-  } else {
-    const Scene scene = demo_scene(size == 0 ? 512 : size);
-    const TraceAssets assets = load_scene_assets(cl, scene);
-    report.setup_ms = ms_since(start);
-    ComputeRenderer renderer(cl, scene, assets);
-    PassTimes times;
-    frame = renderer.render(&times);
-    report.render_ms = times.trace_ms;
-    report.what = "the built-in interlocked tori, tree and aircraft as 3-view impostors";
-  }
-  write_framebuffer(output, frame);
-  report.width = frame.width;
-  report.height = frame.height;
-  return report;
 }
 
 }  // namespace triview

@@ -1,4 +1,4 @@
-#include "host/render/compute_renderer.hpp"
+#include "host/render/compute_threeview.hpp"
 
 #include <algorithm>
 #include <chrono>
@@ -36,7 +36,7 @@ void store_affine(const glm::mat4& m, tv_float out[12]) {
 
 }  // namespace
 
-ComputeRenderer::ComputeRenderer(ClContext& cl, const Scene& scene, const TraceAssets& assets)
+ComputeThreeView::ComputeThreeView(ClContext& cl, const Scene& scene, const TraceAssets& assets)
     : cl_(cl), scene_(scene), outputs_(scene.effects.outputs) {
   if (assets.impostors.size() != scene_.objects.size())
     throw RuntimeError("one impostor per scene object expected");
@@ -83,7 +83,7 @@ ComputeRenderer::ComputeRenderer(ClContext& cl, const Scene& scene, const TraceA
   }
 }
 
-Framebuffer ComputeRenderer::render(PassTimes* times) {
+void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
   const Camera& camera = scene_.camera;
   const int width = camera.width, height = camera.height;
   const std::size_t pixels = std::size_t(width) * height;
@@ -144,7 +144,7 @@ Framebuffer ComputeRenderer::render(PassTimes* times) {
   frame.tile_size = bins.tile;
   frame.tiles_x = bins.tiles_x;
 
-  Framebuffer fb;
+  double bin_ms = 0, trace_ms = 0;
   fb.width = width;
   fb.height = height;
   fb.outputs = outputs_;
@@ -159,7 +159,7 @@ Framebuffer ComputeRenderer::render(PassTimes* times) {
     cl::Buffer color = output(true, 16), depth = output(outputs_.depth, 8),
                normal = output(outputs_.normal, 16), iterations = output(outputs_.iterations, 4),
                instance = output(outputs_.instance_id, 4);
-    if (times) times->bin_ms = ms_since(start);
+    bin_ms = ms_since(start);
 
     set_args(trace_, frame, impostor_buffer_, instance_buffer_, offsets, items, depths, texels_, attributes_,
              color, depth, normal, iterations, instance);
@@ -167,15 +167,14 @@ Framebuffer ComputeRenderer::render(PassTimes* times) {
     queue.enqueueNDRangeKernel(trace_, cl::NullRange, cl::NDRange(round_up(width, 8), round_up(height, 8)),
                                cl::NDRange(8, 8));
     queue.finish();
-    if (times) times->trace_ms = ms_since(start);
+    trace_ms = ms_since(start);
 
     start = Clock::now();
     read_frame(queue, DeviceFrame{&color, &depth, &normal, &iterations, &instance}, fb);
-    if (times) times->read_ms = ms_since(start);
+    if (times) *times = {{"bin", bin_ms, ""}, {"trace", trace_ms, ""}, {"read", ms_since(start), ""}};
   } catch (const cl::Error& error) {
     throw RuntimeError("tracing " + scene_.file.string() + ": " + describe(error));
   }
-  return fb;
 }
 
 }  // namespace triview
