@@ -1,6 +1,6 @@
 #pragma once
-// Screen tiles and the items (instances now; billboards and triangles later) whose screen
-// rectangles touch them, each tile's list sorted nearest first so a pixel can stop early.
+// Screen tiles and the 3-view instances whose screen rectangles touch them, each tile's list
+// sorted nearest first so a pixel can stop early.
 #include <cstdint>
 #include <vector>
 
