@@ -152,7 +152,7 @@ void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
     const cl::Context& context = cl_.context();
     cl::CommandQueue& queue = cl_.queue();
     cl::Buffer offsets = upload(context, bins.offsets), items = upload(context, bins.items),
-               depths = upload(context, bins.depths);
+               depths = upload(context, bins.depths), entry_rects = upload(context, bins.rects);
     auto output = [&](bool wanted, std::size_t bytes_per_pixel) {
       return cl::Buffer(context, CL_MEM_WRITE_ONLY, wanted ? pixels * bytes_per_pixel : 16);
     };
@@ -161,8 +161,8 @@ void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
                instance = output(outputs_.instance_id, 4);
     bin_ms = ms_since(start);
 
-    set_args(trace_, frame, impostor_buffer_, instance_buffer_, offsets, items, depths, texels_, attributes_,
-             color, depth, normal, iterations, instance);
+    set_args(trace_, frame, impostor_buffer_, instance_buffer_, offsets, items, depths, entry_rects, texels_,
+             attributes_, color, depth, normal, iterations, instance);
     start = Clock::now();
     queue.enqueueNDRangeKernel(trace_, cl::NullRange, cl::NDRange(round_up(width, 8), round_up(height, 8)),
                                cl::NDRange(8, 8));

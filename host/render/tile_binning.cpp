@@ -21,6 +21,7 @@ TileBins bin_rects(const std::vector<ScreenRect>& rects, int width, int height, 
   bins.offsets = count;
   bins.items.resize(count.back());
   bins.depths.resize(count.back());
+  bins.rects.resize(count.back());
   std::vector<std::int32_t> cursor(count.begin(), count.end() - 1);
   // Rects are visited in order, so each tile's entries come in a fixed order before sorting.
   std::vector<std::int32_t> rect_of(count.back());
@@ -34,7 +35,9 @@ TileBins bin_rects(const std::vector<ScreenRect>& rects, int width, int height, 
   }
   for (std::size_t k = 0; k < rect_of.size(); ++k) {
     bins.items[k] = rects[rect_of[k]].id;
-    bins.depths[k] = rects[rect_of[k]].depth;
+    const ScreenRect& r = rects[rect_of[k]];
+    bins.depths[k] = r.depth;
+    bins.rects[k] = {r.x0, r.y0, r.x1, r.y1};
   }
   return bins;
 }

@@ -1,6 +1,7 @@
 #pragma once
 // Screen tiles and the 3-view instances whose screen rectangles touch them, each tile's list
 // sorted nearest first so a pixel can stop early.
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -18,6 +19,9 @@ struct TileBins {
   std::vector<std::int32_t> offsets;  // tiles_x * tiles_y + 1: tile t's items are [offsets[t], offsets[t+1])
   std::vector<std::int32_t> items;
   std::vector<float> depths;  // per item entry, its rect's depth
+  // Per item entry, its rect (x0, y0, x1, y1), so that a pixel outside it skips the item
+  // without reading it.
+  std::vector<std::array<std::int32_t, 4>> rects;
 };
 
 // Counting sort into tiles, then (depth, id) order within each: deterministic.

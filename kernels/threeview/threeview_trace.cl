@@ -68,6 +68,7 @@ inline float3 linear3(const float* m, const float3 v)
 __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpostor* impostors,
                               __global const TraceInstance* instances, __global const int* tile_offsets,
                               __global const int* tile_items, __global const float* tile_depths,
+                              __global const int4* tile_rects,
                               __global const float4* texels, __global const float4* attributes,
                               __global float4* out_color, __global float2* out_depth, __global float4* out_normal,
                               __global int* out_iterations, __global int* out_instance)
@@ -92,6 +93,10 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
     const int tile = (y / frame.tile_size) * frame.tiles_x + x / frame.tile_size;
     for (int k = tile_offsets[tile]; k < tile_offsets[tile + 1]; ++k) {
         if (tile_depths[k] > best_t) break; /* every later instance lies farther */
+        /* Outside the instance's screen rectangle the pixel's ray misses its box: skip it
+         * without reading the instance. */
+        const int4 r = tile_rects[k];
+        if (x < r.x || y < r.y || x > r.z || y > r.w) continue;
         const TraceInstance instance = instances[tile_items[k]];
         const TraceImpostor imp = impostors[instance.impostor];
         const float3 o = affine_point(instance.to_object, origin);
