@@ -16,6 +16,7 @@ add_executable(triview_tests
   test_kernel_source.cpp
   test_program_cache.cpp
   test_scene.cpp
+  test_threeview_bins.cpp
   test_trace.cpp
   test_true_impostor.cpp
   test_view.cpp

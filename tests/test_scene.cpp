@@ -76,6 +76,13 @@ TEST(Scene, EveryField) {
   EXPECT_FLOAT_EQ(origin.z, -1);
 }
 
+TEST(Scene, LevelOfDetailFields) {
+  EXPECT_EQ(parse(R"({"objects": [{"mesh": "x"}]})").lod.splat_below, 0.0f);
+  const Scene scene = parse(R"({"lod": {"splat_below": 1.5, "splat": "none"}, "objects": [{"mesh": "x"}]})");
+  EXPECT_EQ(scene.lod.splat_below, 1.5f);
+  EXPECT_FALSE(scene.lod.splats);
+}
+
 TEST(Scene, RandomPlacementIsSeeded) {
   const char* json =
       R"({"objects": [{"mesh": "builtin:sphere", "instances": {"random": {"count": 20, "seed": 3}}}]})";
@@ -127,6 +134,9 @@ TEST(Scene, BadFieldsAreNamed) {
        "render.linear_steps: must be in [1, 65536], got 0"},
       {R"({"render": {"binary_steps": -1}, "objects": [{"mesh": "x"}]})",
        "render.binary_steps: must be in [0, 64], got -1"},
+      {R"({"lod": {"splat_below": -1}, "objects": [{"mesh": "x"}]})", "lod.splat_below: must be in [0, 1e+06]"},
+      {R"({"lod": {"splat": "dot"}, "objects": [{"mesh": "x"}]})", "lod.splat: must be one of none | average"},
+      {R"({"lod": {"billboard": 3}, "objects": [{"mesh": "x"}]})", "lod.billboard: unknown field"},
   };
   for (const auto& [json, expected] : cases) {
     const std::string error = error_of(json);

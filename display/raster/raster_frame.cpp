@@ -81,24 +81,4 @@ void set_frame_uniforms(GLuint program, const Scene& scene) {
   gl::glProgramUniform1i(program, location("mode"), int(scene.render.mode));
 }
 
-std::vector<TraceInstance> scene_instances(const Scene& scene) {
-  // Row-major 3x4 transforms and 3x3 normal matrix, as the compute path packs them.
-  auto store = [](const glm::mat4& m, tv_float* out, int rows, int columns) {
-    for (int r = 0; r < rows; ++r)
-      for (int c = 0; c < columns; ++c) out[columns * r + c] = m[c][r];  // glm is column-major
-  };
-  std::vector<TraceInstance> instances;
-  for (std::size_t o = 0; o < scene.objects.size(); ++o)
-    for (const glm::mat4& to_world : scene.objects[o].instances) {
-      TraceInstance instance{};
-      store(to_world, instance.to_world, 3, 4);
-      store(glm::inverse(to_world), instance.to_object, 3, 4);
-      store(glm::mat4(glm::transpose(glm::inverse(glm::mat3(to_world)))), instance.normal_to_world, 3, 3);
-      instance.impostor = tv_int(o);
-      instance.id = tv_int(instances.size());
-      instances.push_back(instance);
-    }
-  return instances;
-}
-
 }  // namespace triview

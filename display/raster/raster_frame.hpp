@@ -9,6 +9,7 @@
 
 #include "display/gl/gl_objects.hpp"
 #include "host/scene/scene.hpp"
+#include "host/scene/trace_assets.hpp"
 #include "threeview/trace_shared.h"
 
 namespace triview {
@@ -21,8 +22,5 @@ std::string raster_variant(const Scene& scene);
 
 // Sets the camera, lights and render settings uniforms of `program`.
 void set_frame_uniforms(GLuint program, const Scene& scene);
-
-// Every instance of every object, in scene order (the instance ids of the compute path).
-std::vector<TraceInstance> scene_instances(const Scene& scene);
 
 }  // namespace triview

@@ -1,65 +1,24 @@
 #include "host/render/compute_threeview.hpp"
 
 #include <algorithm>
-#include <chrono>
 #include <cmath>
 
 #include "host/cl/cl_error.hpp"
+#include "host/cl/device_buffers.hpp"
+#include "host/core/clock.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/units.hpp"
 #include "host/render/frame_readback.hpp"
-#include "host/render/tile_binning.hpp"
 #include "host/scene/frame_fields.hpp"
 #include "threeview/trace_shared.h"
 
 namespace triview {
-namespace {
-
-using Clock = std::chrono::steady_clock;
-double ms_since(Clock::time_point start) {
-  return std::chrono::duration<double, std::milli>(Clock::now() - start).count();
-}
-
-// A read-only device copy of `data`. An empty vector still gets a (small, unread) buffer, since
-// every kernel argument must be one.
-template <class T>
-cl::Buffer upload(const cl::Context& context, const std::vector<T>& data) {
-  if (data.empty()) return cl::Buffer(context, CL_MEM_READ_ONLY, 16);
-  return cl::Buffer(context, CL_MEM_READ_ONLY | CL_MEM_COPY_HOST_PTR, data.size() * sizeof(T),
-                    const_cast<T*>(data.data()));
-}
-
-void store_affine(const glm::mat4& m, tv_float out[12]) {
-  for (int r = 0; r < 3; ++r)
-    for (int c = 0; c < 4; ++c) out[4 * r + c] = m[c][r];  // glm is column-major
-}
-
-}  // namespace
 
 ComputeThreeView::ComputeThreeView(ClContext& cl, const Scene& scene, const TraceAssets& assets)
     : cl_(cl), scene_(scene), outputs_(scene.effects.outputs) {
   if (assets.impostors.size() != scene_.objects.size())
     throw RuntimeError("one impostor per scene object expected");
-  std::vector<TraceInstance> instances;
-  for (std::size_t o = 0; o < scene_.objects.size(); ++o)
-    for (const glm::mat4& to_world : scene_.objects[o].instances) {
-      TraceInstance instance{};
-      store_affine(to_world, instance.to_world);
-      store_affine(glm::inverse(to_world), instance.to_object);
-      const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(to_world)));
-      for (int r = 0; r < 3; ++r)
-        for (int c = 0; c < 3; ++c) instance.normal_to_world[3 * r + c] = normal_matrix[c][r];
-      instance.impostor = tv_int(o);
-      instance.id = tv_int(instances.size());
-      instances.push_back(instance);
-      const Bounds& box = assets.boxes[o];
-      std::array<glm::vec3, 8> corners;
-      for (int k = 0; k < 8; ++k)
-        corners[k] =
-            glm::vec3(to_world * glm::vec4(k & 1 ? box.max.x : box.min.x, k & 2 ? box.max.y : box.min.y,
-                                           k & 4 ? box.max.z : box.min.z, 1.0f));
-      instance_corners_.push_back(corners);
-    }
+  const std::vector<TraceInstance> instances = scene_instances(scene_);
   instance_count_ = instances.size();
 
   BuildOptions options;
@@ -72,15 +31,74 @@ ComputeThreeView::ComputeThreeView(ClContext& cl, const Scene& scene, const Trac
       .define("OUT_INSTANCE", outputs_.instance_id ? 1 : 0);
   variant_ = options.str();
   trace_ = cl.kernel("threeview/threeview_trace.cl", "threeview_trace", options);
+  bounds_ = cl.kernel("threeview/threeview_bins.cl", "threeview_instance_bounds");
+  bin_offsets_ = cl.kernel("threeview/threeview_bins.cl", "threeview_bin_offsets");
+  bin_fill_ = cl.kernel("threeview/threeview_bins.cl", "threeview_bin_fill");
+  bin_sort_ = cl.kernel("threeview/threeview_bins.cl", "threeview_bin_sort");
   try {
     const cl::Context& context = cl.context();
     impostor_buffer_ = upload(context, assets.impostors);
     instance_buffer_ = upload(context, instances);
     texels_ = upload(context, assets.texels);
     attributes_ = upload(context, assets.attributes);
+    rects_ = device_buffer(context, instance_count_ * 16);
+    depths_ = device_buffer(context, instance_count_ * 4);
+    tiers_ = device_buffer(context, instance_count_);
+    tier_counts_ = device_buffer(context, TRIVIEW_TIERS * 4);
   } catch (const cl::Error& error) {
-    throw RuntimeError("uploading the scene: " + describe(error));
+    throw RuntimeError("uploading the scene: " + triview::describe(error));
   }
+}
+
+TraceLod ComputeThreeView::lod_params() const {
+  const Camera& camera = scene_.camera;
+  TraceLod lod{};
+  set_camera_fields(lod, camera);
+  lod.tile_size = kTile;
+  lod.tiles_x = (camera.width + kTile - 1) / kTile;
+  lod.tiles_y = (camera.height + kTile - 1) / kTile;
+  lod.count = tv_int(instance_count_);
+  lod.focal = float(camera.height) / (2 * lod.tan_half_fov_y);
+  lod.splat_below = scene_.lod.splat_below;
+  lod.splats = scene_.lod.splats ? 1 : 0;
+  return lod;
+}
+
+void ComputeThreeView::bin(const TraceLod& lod) {
+  const cl::Context& context = cl_.context();
+  cl::CommandQueue& queue = cl_.queue();
+  const std::size_t tiles = std::size_t(lod.tiles_x) * lod.tiles_y;
+  if (tiles != tile_count_) {
+    tile_counts_ = device_buffer(context, tiles * 4);
+    tile_offsets_ = device_buffer(context, (tiles + 1) * 4);
+    tile_count_ = tiles;
+  }
+  queue.enqueueFillBuffer(tile_counts_, 0u, 0, tiles * 4);
+  queue.enqueueFillBuffer(tier_counts_, 0u, 0, TRIVIEW_TIERS * 4);
+  // One work-group size whatever the count: a driver that specializes kernels per size (PoCL
+  // does) then builds each pass once.
+  const std::size_t group = std::min<std::size_t>(64, cl_.info().max_work_group_size);
+  set_args(bounds_, lod, instance_buffer_, impostor_buffer_, rects_, depths_, tiers_, tile_counts_,
+           tier_counts_);
+  run_1d(queue, bounds_, instance_count_, group);
+  set_args(bin_offsets_, tv_int(tiles), tile_counts_, tile_offsets_);
+  queue.enqueueNDRangeKernel(bin_offsets_, cl::NullRange, cl::NDRange(1), cl::NDRange(1));
+  // The two totals the host needs: the entries, to size their buffers, and the tiers.
+  std::uint32_t entries = 0;
+  queue.enqueueReadBuffer(tile_offsets_, CL_FALSE, tiles * 4, 4, &entries);
+  queue.enqueueReadBuffer(tier_counts_, CL_TRUE, 0, sizeof(tier_counts_host_), tier_counts_host_.data());
+  if (entries > entry_capacity_ || !entry_items_()) {
+    entry_capacity_ = std::max<std::uint32_t>(entries + entries / 8, 1);  // seldom grown again
+    entry_items_ = device_buffer(context, std::size_t(entry_capacity_) * 4);
+    entry_depths_ = device_buffer(context, std::size_t(entry_capacity_) * 4);
+    entry_rects_ = device_buffer(context, std::size_t(entry_capacity_) * 16);
+  }
+  set_args(bin_fill_, lod, rects_, depths_, tiers_, tile_offsets_, tile_counts_, entry_items_, entry_depths_,
+           entry_rects_);
+  run_1d(queue, bin_fill_, instance_count_, group);
+  set_args(bin_sort_, tv_int(tiles), tile_offsets_, entry_items_, entry_depths_, entry_rects_);
+  run_1d(queue, bin_sort_, tiles, group);
+  entries_ = entries;
 }
 
 void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
@@ -96,85 +114,90 @@ void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
                      std::to_string(height) + ": the frame needs " + mebibytes(2 * pixels * bytes_per_pixel) +
                      ", device '" + cl_.info().name + "' has " + mebibytes(cl_.info().global_memory) + " (" +
                      mebibytes(cl_.info().max_allocation) + " per buffer)");
-  auto start = Clock::now();
-
-  TraceFrame frame{};
-  const auto [forward, right, up] = set_camera_fields(frame, camera);
-  set_lighting_fields(frame, scene_);
-  frame.max_iterations = scene_.render.max_iterations;
-  frame.min_step = scene_.render.min_step;
-  frame.mode = tv_int(scene_.render.mode);
-  frame.linear_steps = scene_.render.linear_steps;
-  frame.binary_steps = scene_.render.binary_steps;
-
-  // Each instance's screen rectangle and nearest possible distance.
-  std::vector<ScreenRect> rects;
-  for (std::size_t i = 0; i < instance_count_; ++i) {
-    float nearest = INFINITY;
-    glm::vec2 lo(INFINITY), hi(-INFINITY);
-    bool behind = false;
-    for (const glm::vec3& corner : instance_corners_[i]) {
-      const glm::vec3 rel = corner - camera.position;
-      const float z = glm::dot(rel, forward);
-      nearest = std::min(nearest, z);
-      if (z <= camera.near_plane) {
-        behind = true;
-        continue;
-      }
-      const glm::vec2 ndc(glm::dot(rel, right) / (z * frame.tan_half_fov_y * frame.aspect),
-                          glm::dot(rel, up) / (z * frame.tan_half_fov_y));
-      lo = glm::min(lo, ndc);
-      hi = glm::max(hi, ndc);
-    }
-    if (nearest > camera.far_plane) continue;
-    ScreenRect r{0, 0, width - 1, height - 1, std::max(0.0f, nearest), std::int32_t(i)};
-    if (!behind) {
-      // Pixel x covers ndc [2x/W - 1, 2(x+1)/W - 1]; a pixel is traced if its centre may hit.
-      const float x0 = (lo.x + 1) * 0.5f * width - 0.5f, x1 = (hi.x + 1) * 0.5f * width - 0.5f;
-      const float y0 = (1 - hi.y) * 0.5f * height - 0.5f, y1 = (1 - lo.y) * 0.5f * height - 0.5f;
-      if (x1 < 0 || y1 < 0 || x0 > width - 1 || y0 > height - 1) continue;
-      r.x0 = std::max(0, int(std::floor(x0)));
-      r.y0 = std::max(0, int(std::floor(y0)));
-      r.x1 = std::min(width - 1, int(std::ceil(x1)));
-      r.y1 = std::min(height - 1, int(std::ceil(y1)));
-    }
-    rects.push_back(r);
-  }
-  const TileBins bins = bin_rects(rects, width, height, 16);
-  frame.tile_size = bins.tile;
-  frame.tiles_x = bins.tiles_x;
-
-  double bin_ms = 0, trace_ms = 0;
   fb.width = width;
   fb.height = height;
   fb.outputs = outputs_;
   try {
     const cl::Context& context = cl_.context();
     cl::CommandQueue& queue = cl_.queue();
-    cl::Buffer offsets = upload(context, bins.offsets), items = upload(context, bins.items),
-               depths = upload(context, bins.depths), entry_rects = upload(context, bins.rects);
+    auto start = Clock::now();
+    const TraceLod lod = lod_params();
+    bin(lod);
+    if (times) queue.finish();
+    const double bin_ms = ms_since(start);
+
+    TraceFrame frame{};
+    set_camera_fields(frame, camera);
+    set_lighting_fields(frame, scene_);
+    frame.max_iterations = scene_.render.max_iterations;
+    frame.min_step = scene_.render.min_step;
+    frame.mode = tv_int(scene_.render.mode);
+    frame.linear_steps = scene_.render.linear_steps;
+    frame.binary_steps = scene_.render.binary_steps;
+    frame.tile_size = lod.tile_size;
+    frame.tiles_x = lod.tiles_x;
     auto output = [&](bool wanted, std::size_t bytes_per_pixel) {
       return cl::Buffer(context, CL_MEM_WRITE_ONLY, wanted ? pixels * bytes_per_pixel : 16);
     };
     cl::Buffer color = output(true, 16), depth = output(outputs_.depth, 8),
                normal = output(outputs_.normal, 16), iterations = output(outputs_.iterations, 4),
                instance = output(outputs_.instance_id, 4);
-    bin_ms = ms_since(start);
-
-    set_args(trace_, frame, impostor_buffer_, instance_buffer_, offsets, items, depths, entry_rects, texels_,
-             attributes_, color, depth, normal, iterations, instance);
+    set_args(trace_, frame, impostor_buffer_, instance_buffer_, tile_offsets_, entry_items_, entry_depths_,
+             entry_rects_, texels_, attributes_, color, depth, normal, iterations, instance);
     start = Clock::now();
     queue.enqueueNDRangeKernel(trace_, cl::NullRange, cl::NDRange(round_up(width, 8), round_up(height, 8)),
                                cl::NDRange(8, 8));
     queue.finish();
-    trace_ms = ms_since(start);
+    const double trace_ms = ms_since(start);
 
     start = Clock::now();
     read_frame(queue, DeviceFrame{&color, &depth, &normal, &iterations, &instance}, fb);
-    if (times) *times = {{"bin", bin_ms, ""}, {"trace", trace_ms, ""}, {"read", ms_since(start), ""}};
+    if (times)
+      *times = {{"bin", bin_ms, "level of detail, tile bins"},
+                {"trace", trace_ms, ""},
+                {"read", ms_since(start), ""}};
   } catch (const cl::Error& error) {
-    throw RuntimeError("tracing " + scene_.file.string() + ": " + describe(error));
+    throw RuntimeError("tracing " + scene_.file.string() + ": " + triview::describe(error));
   }
+}
+
+std::vector<std::string> ComputeThreeView::summary() const {
+  const auto& c = tier_counts_host_;
+  return {"objects     " + std::to_string(instance_count_) +
+              " instances: " + std::to_string(c[TRIVIEW_TIER_THREEVIEW]) + " 3-view, " +
+              std::to_string(c[TRIVIEW_TIER_SPLAT]) + " splat, " + std::to_string(c[TRIVIEW_TIER_CULLED]) +
+              " culled",
+          "bins        " + std::to_string(entries_) + " entries in " + std::to_string(tile_count_) +
+              " tiles of " + std::to_string(kTile) + "x" + std::to_string(kTile)};
+}
+
+ComputeThreeView::Tiers ComputeThreeView::tiers() {
+  Tiers out;
+  out.tier.resize(instance_count_);
+  out.rect.resize(instance_count_);
+  out.depth.resize(instance_count_);
+  if (instance_count_ == 0) return out;
+  bin(lod_params());
+  cl::CommandQueue& queue = cl_.queue();
+  queue.enqueueReadBuffer(tiers_, CL_TRUE, 0, instance_count_, out.tier.data());
+  queue.enqueueReadBuffer(rects_, CL_TRUE, 0, instance_count_ * 16, out.rect.data());
+  queue.enqueueReadBuffer(depths_, CL_TRUE, 0, instance_count_ * 4, out.depth.data());
+  return out;
+}
+
+ComputeThreeView::Bins ComputeThreeView::bins() {
+  Bins out;
+  bin(lod_params());
+  cl::CommandQueue& queue = cl_.queue();
+  out.offsets.resize(tile_count_ + 1);
+  queue.enqueueReadBuffer(tile_offsets_, CL_TRUE, 0, out.offsets.size() * 4, out.offsets.data());
+  out.items.resize(entries_);
+  out.depths.resize(entries_);
+  if (entries_) {
+    queue.enqueueReadBuffer(entry_items_, CL_TRUE, 0, entries_ * 4, out.items.data());
+    queue.enqueueReadBuffer(entry_depths_, CL_TRUE, 0, entries_ * 4, out.depths.data());
+  }
+  return out;
 }
 
 }  // namespace triview

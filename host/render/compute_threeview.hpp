@@ -1,8 +1,10 @@
 #pragma once
 // The compute path's objects: a scene's impostors (3-view or True Impostors) traced by
 // kernels/threeview/threeview_trace.cl into a Framebuffer. Built once per scene (impostors
-// uploaded, kernel variant compiled); each frame bins the instances for its camera.
+// uploaded, kernel variant compiled). Each frame picks every instance's tier and bins the
+// instances into screen tiles on the device (kernels/threeview/threeview_bins.cl).
 #include <array>
+#include <cstdint>
 #include <string>
 #include <vector>
 
@@ -24,16 +26,42 @@ class ComputeThreeView final : public Renderer {
   // Passes: bin (instance bounds, tile binning, their upload), trace, read.
   void render(int frame, Framebuffer& fb, PassTimes* times = nullptr) override;
   using Renderer::render;
+  // The last frame's tier counts and bins.
+  std::vector<std::string> summary() const override;
+
+  // For tests: every instance's tier, screen rectangle and nearest depth for the current
+  // camera, and the tiles' bins (kTile pixels square, row by row), as the device makes them.
+  struct Tiers {
+    std::vector<std::uint8_t> tier;
+    std::vector<glm::ivec4> rect;  // x0, y0, x1, y1; x0 > x1 when nothing is drawn
+    std::vector<float> depth;
+  };
+  Tiers tiers();
+  struct Bins {
+    std::vector<std::uint32_t> offsets;  // tile t's entries are [offsets[t], offsets[t + 1])
+    std::vector<std::int32_t> items;     // instance index, or TRIVIEW_SPLAT_ITEM(index)
+    std::vector<float> depths;
+  };
+  Bins bins();
+  static constexpr int kTile = 16;  // pixels per tile side
 
  private:
   ClContext& cl_;
   Scene scene_;
   Outputs outputs_;
   std::string variant_;
-  cl::Kernel trace_;
+  TraceLod lod_params() const;
+  // Level of detail and the tile bins for `lod` on the device; reads back two totals.
+  void bin(const TraceLod& lod);
+
+  cl::Kernel trace_, bounds_, bin_offsets_, bin_fill_, bin_sort_;
   cl::Buffer impostor_buffer_, instance_buffer_, texels_, attributes_;
-  std::vector<std::array<glm::vec3, 8>> instance_corners_;  // world-space box corners
-  std::size_t instance_count_ = 0;
+  cl::Buffer rects_, depths_, tiers_, tier_counts_;  // per instance, and the tiers' totals
+  cl::Buffer tile_counts_, tile_offsets_;            // per tile: the fill's cursor, where its entries start
+  cl::Buffer entry_items_, entry_depths_, entry_rects_;
+  std::size_t instance_count_ = 0, tile_count_ = 0;
+  std::uint32_t entry_capacity_ = 0, entries_ = 0;
+  std::array<std::uint32_t, TRIVIEW_TIERS> tier_counts_host_{};
 };
 
 }  // namespace triview

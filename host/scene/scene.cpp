@@ -173,6 +173,14 @@ RenderSettings read_render(const Field& f) {
   return r;
 }
 
+LevelOfDetail read_lod(const Field& f) {
+  f.expect_object({"splat_below", "splat"});
+  LevelOfDetail lod;
+  if (f.has("splat_below")) lod.splat_below = float(f["splat_below"].number_in(0, 1e6));
+  if (f.has("splat")) lod.splats = f["splat"].choice({"none", "average"}) == 1;
+  return lod;
+}
+
 }  // namespace
 
 glm::mat4 Transform::matrix() const {
@@ -193,7 +201,7 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& path) {
         file + ": not valid JSON: " + std::string(e.what()).substr(std::string(e.what()).find(']') + 2));
   }
   const Field root(json, "", file);
-  root.expect_object({"camera", "lights", "effects", "objects", "crowd", "render"});
+  root.expect_object({"camera", "lights", "effects", "objects", "crowd", "render", "lod"});
   Scene scene;
   scene.file = path;
   if (root.has("camera")) scene.camera = read_camera(root["camera"]);
@@ -214,6 +222,7 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& path) {
       scene.objects.push_back(read_object(objects[i], i, base));
   }
   if (root.has("render")) scene.render = read_render(root["render"]);
+  if (root.has("lod")) scene.lod = read_lod(root["lod"]);
   return scene;
 }
 

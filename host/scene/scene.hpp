@@ -70,6 +70,13 @@ struct RenderSettings {
   glm::vec4 background{0, 0, 0, 0};
 };
 
+// Level of detail for objects: each instance's tier by its projected size, the diameter in
+// pixels of its bounding sphere at its centre's depth.
+struct LevelOfDetail {
+  float splat_below = 0;  // below this, one pixel of the object's mean albedo (0: never)
+  bool splats = true;     // false: below splat_below an instance is not drawn at all
+};
+
 struct Scene {
   std::filesystem::path file;  // where it was read from; relative paths resolve against it
   Camera camera;
@@ -78,6 +85,7 @@ struct Scene {
   std::vector<SceneObject> objects;
   std::optional<CrowdSpec> crowd;  // a scene has objects or a crowd
   RenderSettings render;
+  LevelOfDetail lod;
 };
 
 // Reads and validates a scene; InputError names the file and the field, e.g.

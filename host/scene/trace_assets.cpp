@@ -37,6 +37,11 @@ void append_block_columns(const ImpostorView& view, const Bounds& box, TraceAsse
     }
 }
 
+void set_average(TraceImpostor& t, glm::dvec4 sum, double count) {
+  const glm::dvec4 mean = count > 0 ? sum / count : glm::dvec4(0);
+  for (int k = 0; k < 4; ++k) t.average_albedo[k] = float(mean[k]);
+}
+
 }  // namespace
 
 TraceAssets pack_assets(const std::vector<Impostor>& impostors) {
@@ -48,6 +53,8 @@ TraceAssets pack_assets(const std::vector<Impostor>& impostors) {
     t.cylinder_radius = imp.parameters.radius * imp.h;
     // Per texel: near, far, dist outside the silhouette or cyl_front inside it (never both,
     // so one channel serves), cyl_back; attributes front normal, albedo, back normal, albedo.
+    glm::dvec4 albedo_sum(0);
+    double covered = 0;
     for (int v = 0; v < 3; ++v) {
       const ImpostorView& view = imp.views[v];
       t.texel_offset[v] = tv_int(out.texels.size());
@@ -58,9 +65,12 @@ TraceAssets pack_assets(const std::vector<Impostor>& impostors) {
         out.attributes.push_back(view.front.albedo[i]);
         out.attributes.emplace_back(view.back.normal[i], 0.0f);
         out.attributes.push_back(view.back.albedo[i]);
+        if (view.covered(i)) albedo_sum += glm::dvec4(view.front.albedo[i]) + glm::dvec4(view.back.albedo[i]);
+        covered += view.covered(i) ? 2 : 0;
       }
       append_block_columns(view, imp.box, out);
     }
+    set_average(t, albedo_sum, covered);
     out.impostors.push_back(t);
     out.boxes.push_back(imp.box);
   }
@@ -80,14 +90,40 @@ TraceAssets pack_assets(const std::vector<TrueImpostor>& impostors) {
     t.layer_attributes = tv_int(out.attributes.size() / 2);
     for (std::size_t l = 0; l < imp.depth.size(); l += 4)
       out.texels.emplace_back(imp.depth[l], imp.depth[l + 1], imp.depth[l + 2], imp.depth[l + 3]);
+    glm::dvec4 albedo_sum(0);
+    double surfaces = 0;
     for (std::size_t l = 0; l < imp.depth.size(); ++l) {
       out.attributes.emplace_back(imp.normal[l], 0.0f);
       out.attributes.push_back(imp.albedo[l]);
+      // A layer that holds a surface has one of its interval's two depths in order.
+      const std::size_t pair = l & ~std::size_t(1);
+      if (imp.depth[pair] <= imp.depth[pair + 1]) albedo_sum += glm::dvec4(imp.albedo[l]), ++surfaces;
     }
+    set_average(t, albedo_sum, surfaces);
     out.impostors.push_back(t);
     out.boxes.push_back(imp.box);
   }
   return out;
+}
+
+std::vector<TraceInstance> scene_instances(const Scene& scene) {
+  // Row-major 3x4 transforms and 3x3 normal matrix, as the compute path packs them.
+  auto store = [](const glm::mat4& m, tv_float* out, int rows, int columns) {
+    for (int r = 0; r < rows; ++r)
+      for (int c = 0; c < columns; ++c) out[columns * r + c] = m[c][r];  // glm is column-major
+  };
+  std::vector<TraceInstance> instances;
+  for (std::size_t o = 0; o < scene.objects.size(); ++o)
+    for (const glm::mat4& to_world : scene.objects[o].instances) {
+      TraceInstance instance{};
+      store(to_world, instance.to_world, 3, 4);
+      store(glm::inverse(to_world), instance.to_object, 3, 4);
+      store(glm::mat4(glm::transpose(glm::inverse(glm::mat3(to_world)))), instance.normal_to_world, 3, 3);
+      instance.impostor = tv_int(o);
+      instance.id = tv_int(instances.size());
+      instances.push_back(instance);
+    }
+  return instances;
 }
 
 }  // namespace triview

@@ -6,6 +6,7 @@
 
 #include "bake/impostor.hpp"
 #include "bake/true_impostor.hpp"
+#include "host/scene/scene.hpp"
 #include "threeview/trace_shared.h"
 
 namespace triview {
@@ -19,5 +20,8 @@ struct TraceAssets {
 
 TraceAssets pack_assets(const std::vector<Impostor>& impostors);
 TraceAssets pack_assets(const std::vector<TrueImpostor>& impostors);
+
+// Every instance of every object, in scene order: its index is its instance id on every path.
+std::vector<TraceInstance> scene_instances(const Scene& scene);
 
 }  // namespace triview

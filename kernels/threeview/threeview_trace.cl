@@ -1,6 +1,8 @@
 /* The compute path's 3-view tracer: one work-item per pixel; for each instance binned to the
- * pixel's tile, nearest first, the object-space ray, the box span, the march of
- * threeview_step.h, the surface and its attributes; then shading and the outputs.
+ * pixel's tile (threeview_bins.cl), nearest first, whose screen rectangle holds the pixel: the
+ * object-space ray, the box span, the march of threeview_step.h, the surface and its
+ * attributes (or, for an instance of the splat tier, its mean albedo at its centre); then
+ * shading and the outputs.
  *
  * Build options select what a scene asks for, so nothing else is compiled in:
  *   TECHNIQUE 0 3-view, 1 the True Impostors baseline (true_impostor_step.h instead);
@@ -42,28 +44,8 @@
 #include "threeview/true_impostor_step.h"
 #endif
 #include "common/shading.h"
+#include "threeview/affine.h"
 
-inline float3 load3(const float* v) { return (float3)(v[0], v[1], v[2]); }
-
-/* Row-major 3x4 affine transform. */
-inline float3 affine_point(const float* m, const float3 p)
-{
-    return (float3)(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
-                    m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]);
-}
-
-inline float3 affine_vector(const float* m, const float3 v)
-{
-    return (float3)(m[0] * v.x + m[1] * v.y + m[2] * v.z, m[4] * v.x + m[5] * v.y + m[6] * v.z,
-                    m[8] * v.x + m[9] * v.y + m[10] * v.z);
-}
-
-/* Row-major 3x3. */
-inline float3 linear3(const float* m, const float3 v)
-{
-    return (float3)(m[0] * v.x + m[1] * v.y + m[2] * v.z, m[3] * v.x + m[4] * v.y + m[5] * v.z,
-                    m[6] * v.x + m[7] * v.y + m[8] * v.z);
-}
 
 __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpostor* impostors,
                               __global const TraceInstance* instances, __global const int* tile_offsets,
@@ -97,7 +79,23 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
          * without reading the instance. */
         const int4 r = tile_rects[k];
         if (x < r.x || y < r.y || x > r.z || y > r.w) continue;
-        const TraceInstance instance = instances[tile_items[k]];
+        const int item = tile_items[k];
+        if (item < 0) { /* a splat: this pixel shows the object's mean albedo at its centre */
+            const TraceInstance instance = instances[TRIVIEW_SPLAT_ITEM(item)];
+            const TraceImpostor imp = impostors[instance.impostor];
+            const float3 center =
+                affine_point(instance.to_world, 0.5f * (load3(imp.box_min) + load3(imp.box_max)));
+            const float t = length(center - origin);
+            if (t < best_t) {
+                best_t = t;
+                best_instance = instance.id;
+                best_normal = -dir;
+                best_albedo = (float4)(imp.average_albedo[0], imp.average_albedo[1], imp.average_albedo[2],
+                                       imp.average_albedo[3]);
+            }
+            continue;
+        }
+        const TraceInstance instance = instances[item];
         const TraceImpostor imp = impostors[instance.impostor];
         const float3 o = affine_point(instance.to_object, origin);
         const float3 d_scaled = affine_vector(instance.to_object, dir);

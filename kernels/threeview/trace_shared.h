@@ -73,6 +73,8 @@ typedef struct {
     tv_int layer_groups;
     tv_int layer_attributes;
     tv_int pad;
+    /* The mean albedo of what the three views see: what a splat of the object shows. */
+    tv_float average_albedo[4];
 } TraceImpostor;
 
 /* One instance: object-to-world and its inverse (row-major 3x4), which impostor. */
@@ -84,5 +86,26 @@ typedef struct {
     tv_int id;
     tv_int pad;
 } TraceInstance;
+
+/* Object level of detail: each instance's tier, by its projected size (scene "lod"). */
+#define TRIVIEW_TIER_CULLED 0
+#define TRIVIEW_TIER_SPLAT 1    /* one pixel of the object's mean albedo */
+#define TRIVIEW_TIER_THREEVIEW 2 /* the 3-view march */
+#define TRIVIEW_TIERS 3
+
+/* What level-of-detail selection and binning read per frame. */
+typedef struct {
+    TV_FRAME_CAMERA_FIELDS
+    tv_int tile_size;
+    tv_int tiles_x;
+    tv_int tiles_y;
+    tv_int count;         /* instances */
+    tv_float focal;       /* pixels per scene unit at unit depth: height / (2 tan(fov_y / 2)) */
+    tv_float splat_below; /* projected diameter in pixels below which an instance is a splat */
+    tv_int splats;        /* 1: splats are drawn; 0: an instance below splat_below is culled */
+} TraceLod;
+
+/* A bin entry's item: an instance index, or (-1 - index) for an instance drawn as a splat. */
+#define TRIVIEW_SPLAT_ITEM(index) (-1 - (index))
 
 #endif

@@ -1,0 +1,249 @@
+// Level of detail and binning of the 3-view tracer on the device (kernels/threeview/
+// threeview_bins.cl) against CPU references in double: every box a pixel's ray enters is in
+// its tile's bin, nearest first; each instance's tier from its projected size; splats.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <glm/gtc/matrix_transform.hpp>
+#include <random>
+
+#include "bake/bake.hpp"
+#include "bake/mesh/procedural.hpp"
+#include "host/render/compute_threeview.hpp"
+#include "host/scene/trace_assets.hpp"
+#include "tests/test_support.hpp"
+#include "tests/trace_support.hpp"
+
+namespace triview::test {
+namespace {
+
+const Impostor& torus() {
+  static const Impostor impostor = [] {
+    BakeParameters parameters;
+    parameters.resolution = 24;
+    return bake_impostor(context(), procedural_mesh("torus"), parameters);
+  }();
+  return impostor;
+}
+
+// `count` instances of the torus scattered about the camera's view, some behind it, some
+// beyond the screen's edges, rotated and scaled (mirrored too), from a fixed seed.
+Scene scattered_scene(int count, unsigned seed, int width = 96, int height = 64) {
+  Scene scene = one_object_scene({0, 3, 12}, {0, 0, 0}, width, height, 50);
+  scene.camera.far_plane = 40;
+  scene.objects[0].instances.clear();
+  std::mt19937 random(seed);
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (int i = 0; i < count; ++i) {
+    glm::mat4 m = glm::translate(glm::mat4(1), glm::vec3(14 * u(random), 3 * u(random), 18 * u(random)));
+    m = glm::rotate(m, 3.0f * u(random), glm::normalize(glm::vec3(u(random), u(random), u(random)) + 0.01f));
+    m = glm::scale(m, glm::vec3(0.4f + 0.3f * u(random), 0.5f, u(random) < 0 ? -0.6f : 0.6f));
+    scene.objects[0].instances.push_back(m);
+  }
+  return scene;
+}
+
+glm::dmat4 to_world(const Scene& scene, std::size_t i) { return glm::dmat4(scene.objects[0].instances[i]); }
+
+// The camera-axis depth of the box's nearest corner, in double.
+double nearest_corner_depth(const Scene& scene, std::size_t i, const Bounds& box) {
+  const Camera& c = scene.camera;
+  const glm::dvec3 eye(c.position), forward = glm::normalize(glm::dvec3(c.target) - eye);
+  double nearest = INFINITY;
+  for (int k = 0; k < 8; ++k) {
+    const glm::dvec4 corner(k & 1 ? box.max.x : box.min.x, k & 2 ? box.max.y : box.min.y,
+                            k & 4 ? box.max.z : box.min.z, 1.0);
+    nearest = std::min(nearest, glm::dot(glm::dvec3(to_world(scene, i) * corner) - eye, forward));
+  }
+  return nearest;
+}
+
+TEST(ThreeViewBins, EveryBoxAPixelsRayEntersIsInItsTileNearestFirst) {
+  const Scene scene = scattered_scene(300, 7);
+  ComputeThreeView renderer(context(), scene, pack_assets({torus()}));
+  const ComputeThreeView::Bins bins = renderer.bins();
+  const ComputeThreeView::Tiers tiers = renderer.tiers();
+  const int tile = ComputeThreeView::kTile, tiles_x = (scene.camera.width + tile - 1) / tile;
+  const Bounds& box = torus().box;
+  const Camera& c = scene.camera;
+  const glm::dvec3 eye(c.position), forward = glm::normalize(glm::dvec3(c.target) - eye);
+  // Each bin nearest first, and each entry's depth a lower bound of its box's.
+  for (std::size_t t = 0; t + 1 < bins.offsets.size(); ++t)
+    for (std::uint32_t k = bins.offsets[t]; k < bins.offsets[t + 1]; ++k) {
+      const std::size_t i = std::size_t(bins.items[k]);
+      EXPECT_LE(bins.depths[k], std::max(0.0, nearest_corner_depth(scene, i, box)) + 1e-4) << i;
+      if (k > bins.offsets[t]) {
+        EXPECT_TRUE(bins.depths[k - 1] < bins.depths[k] ||
+                    (bins.depths[k - 1] == bins.depths[k] && bins.items[k - 1] < bins.items[k]))
+            << "tile " << t << " entry " << k;
+      }
+    }
+  std::size_t entered = 0;
+  for (int y = 0; y < c.height; ++y)
+    for (int x = 0; x < c.width; ++x) {
+      const int t = (y / tile) * tiles_x + x / tile;
+      for (std::size_t i = 0; i < scene.objects[0].instances.size(); ++i) {
+        const glm::dmat4 to_object = glm::inverse(to_world(scene, i));
+        const OracleRay ray = pixel_ray(scene, x, y, to_object);
+        const auto [t0, t1] = box_span(box, ray);
+        if (!(t0 <= t1)) continue;
+        // The part of the span between the near and far planes, as world camera depth.
+        const double scale =
+            glm::length(glm::dvec3(to_object * glm::dvec4(pixel_ray(scene, x, y, glm::dmat4(1)).dir, 0)));
+        const double cos_axis = glm::dot(pixel_ray(scene, x, y, glm::dmat4(1)).dir, forward);
+        const double z0 = t0 / scale * cos_axis, z1 = t1 / scale * cos_axis;
+        if (z1 < c.near_plane * 1.001 || z0 > c.far_plane * 0.999) continue;
+        // Away from the rectangle's edges by a little, where float and double may round apart.
+        const glm::ivec4 r = tiers.rect[i];
+        ++entered;
+        bool found = false;
+        for (std::uint32_t k = bins.offsets[t]; k < bins.offsets[t + 1] && !found; ++k)
+          found = std::size_t(bins.items[k]) == i;
+        EXPECT_TRUE(found) << "pixel " << x << "," << y << " enters instance " << i << "'s box";
+        EXPECT_TRUE(x >= r.x && x <= r.z && y >= r.y && y <= r.w)
+            << "pixel " << x << "," << y << " instance " << i;
+      }
+    }
+  EXPECT_GT(entered, 1000u) << "the scene should put boxes in front of many pixels";
+}
+
+TEST(ThreeViewBins, TiersAtAndAroundTheSplatBoundMatchACpuReference) {
+  // A row of instances going away from the camera: their projected size falls through the
+  // bound at some distance.
+  Scene scene = one_object_scene({0, 0, 0}, {0, 0, -1}, 160, 90, 40);
+  scene.camera.far_plane = 5000;
+  scene.objects[0].instances.clear();
+  for (int i = 0; i < 400; ++i)
+    scene.objects[0].instances.push_back(
+        glm::translate(glm::mat4(1), glm::vec3(0.05f * (i % 7 - 3), 0, -3.0f - 1.0f * i)));
+  scene.lod.splat_below = 4;
+  ComputeThreeView renderer(context(), scene, pack_assets({torus()}));
+  const ComputeThreeView::Tiers tiers = renderer.tiers();
+  const Bounds& box = torus().box;
+  const double focal = scene.camera.height / (2 * std::tan(glm::radians(double(scene.camera.fov_y_deg)) / 2));
+  int splats = 0, traced = 0, ambiguous = 0;
+  for (std::size_t i = 0; i < tiers.tier.size(); ++i) {
+    const glm::dvec3 center =
+        glm::dvec3(to_world(scene, i) * glm::dvec4((glm::dvec3(box.min) + glm::dvec3(box.max)) / 2.0, 1));
+    double radius = 0;
+    for (int k = 0; k < 8; ++k) {
+      const glm::dvec4 corner(k & 1 ? box.max.x : box.min.x, k & 2 ? box.max.y : box.min.y,
+                              k & 4 ? box.max.z : box.min.z, 1.0);
+      radius = std::max(radius, glm::length(glm::dvec3(to_world(scene, i) * corner) - center));
+    }
+    const double size = 2 * radius * focal / -center.z;  // the camera looks down -z
+    if (std::abs(size - 4) < 1e-4) {
+      ++ambiguous;
+      continue;
+    }
+    const int expected = size < 4 ? TRIVIEW_TIER_SPLAT : TRIVIEW_TIER_THREEVIEW;
+    EXPECT_EQ(int(tiers.tier[i]), expected) << "instance " << i << " of " << size << " pixels";
+    splats += tiers.tier[i] == TRIVIEW_TIER_SPLAT;
+    traced += tiers.tier[i] == TRIVIEW_TIER_THREEVIEW;
+  }
+  EXPECT_GT(splats, 50);
+  EXPECT_GT(traced, 50);
+  EXPECT_LT(ambiguous, 3);
+  // With "splat": "none" the same instances are culled instead; nothing else changes.
+  scene.lod.splats = false;
+  ComputeThreeView none(context(), scene, pack_assets({torus()}));
+  const ComputeThreeView::Tiers culled = none.tiers();
+  for (std::size_t i = 0; i < tiers.tier.size(); ++i)
+    EXPECT_EQ(int(culled.tier[i]),
+              tiers.tier[i] == TRIVIEW_TIER_SPLAT ? TRIVIEW_TIER_CULLED : int(tiers.tier[i]));
+}
+
+TEST(ThreeViewBins, EveryInstanceIsDrawnOnceOrCulledForAReason) {
+  for (const int count : {1, 2, 1000}) {
+    Scene scene = scattered_scene(count, 11);
+    scene.lod.splat_below = 3;
+    ComputeThreeView renderer(context(), scene, pack_assets({torus()}));
+    const ComputeThreeView::Tiers tiers = renderer.tiers();
+    ASSERT_EQ(tiers.tier.size(), std::size_t(count));
+    const ComputeThreeView::Bins bins = renderer.bins();
+    std::vector<int> seen_as(count, -1);
+    for (const std::int32_t item : bins.items) {
+      const int i = item < 0 ? TRIVIEW_SPLAT_ITEM(item) : item;
+      const int tier = item < 0 ? TRIVIEW_TIER_SPLAT : TRIVIEW_TIER_THREEVIEW;
+      EXPECT_TRUE(seen_as[i] == -1 || seen_as[i] == tier) << "instance " << i << " in two tiers";
+      seen_as[i] = tier;
+    }
+    const Camera& c = scene.camera;
+    for (int i = 0; i < count; ++i) {
+      EXPECT_EQ(seen_as[i] == -1 ? TRIVIEW_TIER_CULLED : seen_as[i], int(tiers.tier[i])) << i;
+      if (tiers.tier[i] != TRIVIEW_TIER_CULLED) continue;
+      // Culled: beyond the far plane, or no pixel centre of the screen can see it.
+      const double nearest = nearest_corner_depth(scene, std::size_t(i), torus().box);
+      bool seen_by_a_pixel = false;
+      for (int y = 0; y < c.height && !seen_by_a_pixel && nearest <= c.far_plane; ++y)
+        for (int x = 0; x < c.width && !seen_by_a_pixel; ++x) {
+          const auto [t0, t1] =
+              box_span(torus().box, pixel_ray(scene, x, y, glm::inverse(to_world(scene, i))));
+          seen_by_a_pixel = t0 <= t1 && t1 > 0.05;
+        }
+      EXPECT_FALSE(seen_by_a_pixel && tiers.rect[i].x <= tiers.rect[i].z) << "culled instance " << i;
+    }
+  }
+}
+
+TEST(ThreeViewBins, ASplatIsOnePixelOfTheMeanAlbedoAtItsCentre) {
+  Scene scene = one_object_scene({0, 0, 0}, {0, 0, -1}, 64, 48, 40);
+  scene.camera.far_plane = 1e4f;
+  scene.effects.shading = Shading::none;
+  scene.objects[0].instances = {glm::translate(glm::mat4(1), glm::vec3(3, 2, -600))};
+  scene.lod.splat_below = 2;
+  ComputeThreeView renderer(context(), scene, pack_assets({torus()}));
+  const Framebuffer fb = renderer.render(0);
+  expect_finite(fb);
+  // The mean of the covered texels' front and back albedo over the three views.
+  glm::dvec4 sum(0);
+  double n = 0;
+  for (const ImpostorView& view : torus().views)
+    for (std::size_t t = 0; t < view.texels(); ++t)
+      if (view.covered(t)) sum += glm::dvec4(view.front.albedo[t]) + glm::dvec4(view.back.albedo[t]), n += 2;
+  const glm::dvec4 mean = sum / n;
+  const double focal = 48 / (2 * std::tan(glm::radians(40.0) / 2));
+  const glm::dvec3 center =
+      glm::dvec3(3, 2, -600) + (glm::dvec3(torus().box.min) + glm::dvec3(torus().box.max)) / 2.0;
+  const int px = int(std::floor(32 + center.x / -center.z * focal)),
+            py = int(std::floor(24 - center.y / -center.z * focal));
+  int covered = 0;
+  for (int y = 0; y < fb.height; ++y)
+    for (int x = 0; x < fb.width; ++x) {
+      const std::size_t i = std::size_t(y) * fb.width + x;
+      if (fb.instance_id[i] < 0) continue;
+      ++covered;
+      EXPECT_EQ(x, px);
+      EXPECT_EQ(y, py);
+      for (int k = 0; k < 3; ++k) EXPECT_NEAR(fb.color[i][k], mean[k], 1e-4) << k;
+      EXPECT_NEAR(fb.depth[i], -center.z, 1.0);
+    }
+  EXPECT_EQ(covered, 1);
+}
+
+TEST(ThreeViewBins, AMillionInstancesBinWithinBounds) {
+  Scene scene = one_object_scene({0, 40, 260}, {0, 0, 0}, 128, 72, 50);
+  scene.camera.far_plane = 2000;
+  scene.objects[0].instances.clear();
+  std::mt19937 random(3);
+  std::uniform_real_distribution<float> u(-250, 250);
+  for (int i = 0; i < (1 << 20); ++i)
+    scene.objects[0].instances.push_back(glm::translate(glm::mat4(1), glm::vec3(u(random), 0, u(random))));
+  scene.lod.splat_below = 1;
+  ComputeThreeView renderer(context(), scene, pack_assets({torus()}));
+  const Framebuffer fb = renderer.render(0);
+  expect_finite(fb);
+  const ComputeThreeView::Tiers tiers = renderer.tiers();
+  std::array<std::size_t, TRIVIEW_TIERS> count{};
+  for (std::uint8_t t : tiers.tier) ++count[t];
+  EXPECT_EQ(count[0] + count[1] + count[2], std::size_t(1) << 20);
+  EXPECT_GT(count[TRIVIEW_TIER_SPLAT], 10000u);
+  EXPECT_GT(count[TRIVIEW_TIER_THREEVIEW], 100u);
+  std::size_t hit = 0;
+  for (std::int32_t id : fb.instance_id) hit += id >= 0;
+  EXPECT_GT(hit, fb.instance_id.size() / 10);
+}
+
+}  // namespace
+}  // namespace triview::test
