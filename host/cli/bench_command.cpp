@@ -7,6 +7,7 @@
 #include "bench/bake_bench.hpp"
 #include "bench/crowd_bench.hpp"
 #include "bench/edt_bench.hpp"
+#include "bench/field_bench.hpp"
 #include "bench/kernel_ab_bench.hpp"
 #include "bench/raster_bench.hpp"
 #include "bench/trace_bench.hpp"
@@ -122,6 +123,37 @@ void add_bench_command(CLI::App& app, CliContext& context) {
       ->check(CLI::Range(1, 100000));
   bench_kernels->add_option("--csv", kernels_options->csv, "Also write the results as CSV to this file");
 
+  CLI::App* bench_field = bench->add_subcommand(
+      "field", "N instances on a 4 km square: level of detail, all 3-view, raster, Embree with instancing");
+  auto field_options = std::make_shared<bench::FieldBenchOptions>();
+  bench_field->add_option("--counts", field_options->counts, "Instance counts (space- or comma-separated)")
+      ->delimiter(',')
+      ->capture_default_str()
+      ->check(CLI::Range(1ll, 1ll << 20));
+  bench_field->add_option("--mesh", field_options->meshes, "Models (default the shared F-16 and bunny)");
+  bench_field->add_option("--width", field_options->width, "Frame width")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_field->add_option("--height", field_options->height, "Frame height")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_field->add_option("--res", field_options->resolution, "3-view bake resolution")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 16384));
+  bench_field
+      ->add_option("--splat-below", field_options->splat_below,
+                   "lod.splat_below of the level-of-detail rows, in projected pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 1e6f));
+  bench_field->add_option("--repeat", field_options->repeats, "Timed frames per row (after one warm-up)")
+      ->capture_default_str()
+      ->check(CLI::Range(1, 1000));
+  bench_field->add_flag("!--no-raster", field_options->raster, "Leave out the raster path's rows");
+  bench_field->add_option("--csv", field_options->csv, "Also write the results as CSV to this file");
+  bench_field->callback([&context, field_options] {
+    field_options->backend = context.gl_backend();
+    context.exit_code = bench::run_field_bench(context.cl(), *field_options, std::cout);
+  });
   bench_edt->callback([&context, edt_options] {
     context.exit_code = bench::run_edt_bench(context.cl(), *edt_options, std::cout);
   });
