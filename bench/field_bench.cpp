@@ -6,6 +6,7 @@
 #include <optional>
 
 #include "bake/bake.hpp"
+#include "bake/billboard_atlas.hpp"
 #include "bake/mesh/mesh_loader.hpp"
 #include "bench/bench_stats.hpp"
 #include "bench/embree_peer.hpp"
@@ -58,16 +59,25 @@ int run_field_bench(ClContext& cl, const FieldBenchOptions& options, std::ostrea
     }
   out << "field bench on " << cl.info().name << ", " << options.width << "x" << options.height
       << ", median of " << options.repeats << " frames after a warm-up; lod: splat below "
-      << options.splat_below << " px; iou and psnr of each image against every instance as 3-view\n";
-  out << strprintf("%9s  %-18s %-17s %10s %10s %8s %8s %8s %8s %8s\n", "count", "model", "path", "median ms",
-                   "min ms", "3-view", "splat", "culled", "iou", "psnr");
-  CsvTable csv({"count", "model", "path", "median_ms", "min_ms", "repeats", "threeview", "splat", "culled",
-                "iou", "psnr"});
+      << options.splat_below << " px, billboard below " << options.billboard_below
+      << " px; iou and psnr of each image against every instance as 3-view\n";
+  out << strprintf("%9s  %-18s %-17s %10s %10s %8s %9s %8s %8s %8s %8s\n", "count", "model", "path",
+                   "median ms", "min ms", "3-view", "billboard", "splat", "culled", "iou", "psnr");
+  CsvTable csv({"count", "model", "path", "median_ms", "min_ms", "repeats", "threeview", "billboard", "splat",
+                "culled", "iou", "psnr"});
   for (const std::filesystem::path& file : meshes) {
     const Mesh mesh = load_mesh(file);
     BakeParameters parameters;
     parameters.resolution = options.resolution;
-    const TraceAssets assets = pack_assets({bake_impostor(cl, mesh, parameters)});
+    TraceAssets assets = pack_assets({bake_impostor(cl, mesh, parameters)});
+    {  // the billboard tier's atlas, as a scene's lod bakes it
+      const Bounds box = bounds_of(mesh);
+      const glm::vec3 axis(0.5f * (box.min.x + box.max.x), 0.0f, 0.5f * (box.min.z + box.max.z));
+      Mesh centred = mesh;
+      for (glm::vec3& p : centred.positions) p -= axis;
+      add_billboard(assets, 0, bake_billboard_atlas({centred}, LevelOfDetail{}.atlas, 0.0f, mesh.source),
+                    axis);
+    }
     const std::string model = file.filename().string();
     for (long long count : options.counts) {
       Scene scene = field_scene(count, options);
@@ -75,14 +85,14 @@ int run_field_bench(ClContext& cl, const FieldBenchOptions& options, std::ostrea
       auto row = [&](const std::string& path, const Timing& t, const Tiers& tiers, const std::string& iou,
                      const std::string& psnr) {
         auto tier = [&](int k) { return tiers ? std::to_string((*tiers)[k]) : std::string("-"); };
-        out << strprintf("%9lld  %-18s %-17s %10.2f %10.2f %8s %8s %8s %8s %8s\n", count, model.c_str(),
+        out << strprintf("%9lld  %-18s %-17s %10.2f %10.2f %8s %9s %8s %8s %8s %8s\n", count, model.c_str(),
                          path.c_str(), t.median_ms, t.min_ms, tier(TRIVIEW_TIER_THREEVIEW).c_str(),
-                         tier(TRIVIEW_TIER_SPLAT).c_str(), tier(TRIVIEW_TIER_CULLED).c_str(), iou.c_str(),
-                         psnr.c_str())
+                         tier(TRIVIEW_TIER_BILLBOARD).c_str(), tier(TRIVIEW_TIER_SPLAT).c_str(),
+                         tier(TRIVIEW_TIER_CULLED).c_str(), iou.c_str(), psnr.c_str())
             << std::flush;
         csv.add_row({std::to_string(count), model, path, format_ms(t.median_ms), format_ms(t.min_ms),
-                     std::to_string(t.repeats), tier(TRIVIEW_TIER_THREEVIEW), tier(TRIVIEW_TIER_SPLAT),
-                     tier(TRIVIEW_TIER_CULLED), iou, psnr});
+                     std::to_string(t.repeats), tier(TRIVIEW_TIER_THREEVIEW), tier(TRIVIEW_TIER_BILLBOARD),
+                     tier(TRIVIEW_TIER_SPLAT), tier(TRIVIEW_TIER_CULLED), iou, psnr});
       };
       auto tier_counts = [&](ComputeThreeView& renderer) {
         std::array<long long, TRIVIEW_TIERS> n{};
@@ -98,11 +108,12 @@ int run_field_bench(ClContext& cl, const FieldBenchOptions& options, std::ostrea
       }
       {
         scene.lod.splat_below = options.splat_below;
+        scene.lod.billboard_below = options.billboard_below;
         ComputeThreeView lod(cl, scene, assets);
         const Timing t = time_runs(options.repeats, [&] { lod.render(0, frame); });
         const FrameComparison c = compare_frames(frame, reference);
         row("compute lod", t, tier_counts(lod), strprintf("%.4f", c.iou), number(c.color_psnr));
-        scene.lod.splat_below = 0;
+        scene.lod.splat_below = scene.lod.billboard_below = 0;
       }
       if (gl) {
         RasterThreeView raster(scene, assets);

@@ -1,6 +1,6 @@
 #pragma once
 // `triview bench field`: N instances of a model on a 4 km square seen from above its edge,
-// 1280x720: the level-of-detail pipeline (3-view and splats) against every instance traced as
+// 1280x720: the level-of-detail pipeline (3-view, billboards and splats) against every instance traced as
 // 3-view, the raster path, and Embree casting the same rays at the real meshes with instancing.
 #include <filesystem>
 #include <ostream>
@@ -16,7 +16,8 @@ struct FieldBenchOptions {
   std::vector<std::filesystem::path> meshes;  // empty: the shared F-16 and bunny
   int width = 1280, height = 720;
   int resolution = 256;   // of the 3-view bake
-  float splat_below = 1;  // lod.splat_below of the level-of-detail rows
+  float splat_below = 1;       // lod.splat_below of the level-of-detail rows
+  float billboard_below = 24;  // and lod.billboard_below
   int repeats = 3;        // timed frames per row, after one warm-up
   bool raster = true;     // also the raster path (every instance a proxy box)
   GlBackend backend = GlBackend::automatic;

@@ -9,7 +9,9 @@
 #include <random>
 
 #include "bake/bake.hpp"
+#include "bake/billboard_atlas.hpp"
 #include "bake/mesh/procedural.hpp"
+#include "host/core/frame_compare.hpp"
 #include "host/render/compute_threeview.hpp"
 #include "host/scene/trace_assets.hpp"
 #include "tests/test_support.hpp"
@@ -71,11 +73,12 @@ TEST(ThreeViewBins, EveryBoxAPixelsRayEntersIsInItsTileNearestFirst) {
   // Each bin nearest first, and each entry's depth a lower bound of its box's.
   for (std::size_t t = 0; t + 1 < bins.offsets.size(); ++t)
     for (std::uint32_t k = bins.offsets[t]; k < bins.offsets[t + 1]; ++k) {
-      const std::size_t i = std::size_t(bins.items[k]);
+      const std::size_t i = std::size_t(TRIVIEW_ITEM_INDEX(bins.items[k]));
       EXPECT_LE(bins.depths[k], std::max(0.0, nearest_corner_depth(scene, i, box)) + 1e-4) << i;
       if (k > bins.offsets[t]) {
         EXPECT_TRUE(bins.depths[k - 1] < bins.depths[k] ||
-                    (bins.depths[k - 1] == bins.depths[k] && bins.items[k - 1] < bins.items[k]))
+                    (bins.depths[k - 1] == bins.depths[k] &&
+                     TRIVIEW_ITEM_INDEX(bins.items[k - 1]) < TRIVIEW_ITEM_INDEX(bins.items[k])))
             << "tile " << t << " entry " << k;
       }
     }
@@ -99,7 +102,7 @@ TEST(ThreeViewBins, EveryBoxAPixelsRayEntersIsInItsTileNearestFirst) {
         ++entered;
         bool found = false;
         for (std::uint32_t k = bins.offsets[t]; k < bins.offsets[t + 1] && !found; ++k)
-          found = std::size_t(bins.items[k]) == i;
+          found = std::size_t(TRIVIEW_ITEM_INDEX(bins.items[k])) == i;
         EXPECT_TRUE(found) << "pixel " << x << "," << y << " enters instance " << i << "'s box";
         EXPECT_TRUE(x >= r.x && x <= r.z && y >= r.y && y <= r.w)
             << "pixel " << x << "," << y << " instance " << i;
@@ -164,8 +167,7 @@ TEST(ThreeViewBins, EveryInstanceIsDrawnOnceOrCulledForAReason) {
     const ComputeThreeView::Bins bins = renderer.bins();
     std::vector<int> seen_as(count, -1);
     for (const std::int32_t item : bins.items) {
-      const int i = item < 0 ? TRIVIEW_SPLAT_ITEM(item) : item;
-      const int tier = item < 0 ? TRIVIEW_TIER_SPLAT : TRIVIEW_TIER_THREEVIEW;
+      const int i = TRIVIEW_ITEM_INDEX(item), tier = TRIVIEW_ITEM_TIER(item);
       EXPECT_TRUE(seen_as[i] == -1 || seen_as[i] == tier) << "instance " << i << " in two tiers";
       seen_as[i] = tier;
     }
@@ -222,6 +224,52 @@ TEST(ThreeViewBins, ASplatIsOnePixelOfTheMeanAlbedoAtItsCentre) {
   EXPECT_EQ(covered, 1);
 }
 
+// The torus's assets with a billboard tier, its atlas baked about the torus's own axis.
+TraceAssets torus_with_billboard() {
+  TraceAssets assets = pack_assets({torus()});
+  const Mesh mesh = procedural_mesh("torus");
+  const Bounds box = bounds_of(mesh);
+  const glm::vec3 axis(0.5f * (box.min.x + box.max.x), 0, 0.5f * (box.min.z + box.max.z));
+  Mesh centred = mesh;
+  for (glm::vec3& p : centred.positions) p -= axis;
+  add_billboard(assets, 0, bake_billboard_atlas({centred}, LevelOfDetail{}.atlas, 0, "torus"), axis);
+  return assets;
+}
+
+TEST(ThreeViewBins, ABillboardStandsWhereTheImpostorIsFromEveryDirection) {
+  for (const glm::vec3 eye : {glm::vec3(0, 1, 9), glm::vec3(7, 4, -5), glm::vec3(-8, -2, 1)}) {
+    Scene scene = one_object_scene(eye, {0, 0, 0}, 96, 96, 30);
+    const Framebuffer traced = ComputeThreeView(context(), scene, torus_with_billboard()).render(0);
+    scene.lod.billboard_below = 1e5f;
+    ComputeThreeView renderer(context(), scene, torus_with_billboard());
+    const Framebuffer billboard = renderer.render(0);
+    expect_finite(billboard);
+    EXPECT_TRUE(contains(renderer.summary().front(), "1 billboard")) << renderer.summary().front();
+    const FrameComparison c = compare_frames(billboard, traced);
+    // A flat picture of the object from the nearest of 16 x 8 directions: its silhouette is
+    // the object's up to the atlas's resolution and the turn to the nearest view (up to 11
+    // degrees of elevation here: from (7, 4, -5) the eye is 9 degrees below its stack's centre).
+    EXPECT_GT(c.iou, 0.75) << "from " << eye.x << "," << eye.y << "," << eye.z;
+    EXPECT_LT(c.depth_rmse, 1.5) << "the quad stands through the object's axis";
+    EXPECT_GT(c.color_psnr, 15.0);
+  }
+}
+
+TEST(ThreeViewBins, AnObjectWithoutAMeshHasNoBillboardTier) {
+  const std::string dir = temp_dir("lod-no-mesh");
+  ASSERT_EQ(run_triview("bake builtin:torus --res 24 -o " + dir + "/torus.exr").exit_code, 0);
+  write_file(dir + "/scene.json",
+             R"({"camera": {"position": [0, 2, 30], "target": [0, 0, 0], "width": 64, "height": 48},
+    "lod": {"billboard_below": 1000},
+    "objects": [{"name": "file_only", "impostor": "torus.exr"},
+                {"name": "meshed", "mesh": "builtin:torus", "bake": {"res": 24}, "transform": {"translate": [3, 0, 0]}}]})");
+  const Process p = run_triview("render " + dir + "/scene.json -o " + dir + "/out.png --stats",
+                                "TRIVIEW_CACHE_DIR=" + dir + "/cache");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  EXPECT_TRUE(contains(p.output, "1 3-view, 1 billboard")) << p.output;
+  EXPECT_TRUE(contains(p.output, "'file_only' has no mesh, so no billboard tier")) << p.output;
+}
+
 TEST(ThreeViewBins, AMillionInstancesBinWithinBounds) {
   Scene scene = one_object_scene({0, 40, 260}, {0, 0, 0}, 128, 72, 50);
   scene.camera.far_plane = 2000;
@@ -237,7 +285,7 @@ TEST(ThreeViewBins, AMillionInstancesBinWithinBounds) {
   const ComputeThreeView::Tiers tiers = renderer.tiers();
   std::array<std::size_t, TRIVIEW_TIERS> count{};
   for (std::uint8_t t : tiers.tier) ++count[t];
-  EXPECT_EQ(count[0] + count[1] + count[2], std::size_t(1) << 20);
+  EXPECT_EQ(count[0] + count[1] + count[2] + count[3], std::size_t(1) << 20);
   EXPECT_GT(count[TRIVIEW_TIER_SPLAT], 10000u);
   EXPECT_GT(count[TRIVIEW_TIER_THREEVIEW], 100u);
   std::size_t hit = 0;

@@ -145,6 +145,11 @@ void add_bench_command(CLI::App& app, CliContext& context) {
                    "lod.splat_below of the level-of-detail rows, in projected pixels")
       ->capture_default_str()
       ->check(CLI::Range(0.0f, 1e6f));
+  bench_field
+      ->add_option("--billboard-below", field_options->billboard_below,
+                   "lod.billboard_below of the level-of-detail rows, in projected pixels")
+      ->capture_default_str()
+      ->check(CLI::Range(0.0f, 1e6f));
   bench_field->add_option("--repeat", field_options->repeats, "Timed frames per row (after one warm-up)")
       ->capture_default_str()
       ->check(CLI::Range(1, 1000));

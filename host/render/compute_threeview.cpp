@@ -20,6 +20,9 @@ ComputeThreeView::ComputeThreeView(ClContext& cl, const Scene& scene, const Trac
     throw RuntimeError("one impostor per scene object expected");
   const std::vector<TraceInstance> instances = scene_instances(scene_);
   instance_count_ = instances.size();
+  if (scene_.lod.billboard_below > 0)
+    for (std::size_t o = 0; o < scene_.objects.size(); ++o)
+      if (assets.impostors[o].billboard < 0) without_billboard_.push_back(scene_.objects[o].name);
 
   BuildOptions options;
   options.define("TECHNIQUE", assets.technique)
@@ -41,10 +44,15 @@ ComputeThreeView::ComputeThreeView(ClContext& cl, const Scene& scene, const Trac
     instance_buffer_ = upload(context, instances);
     texels_ = upload(context, assets.texels);
     attributes_ = upload(context, assets.attributes);
+    billboards_ = upload(context, assets.billboards);
+    billboard_texels_ = upload(context, assets.billboard_texels);
     rects_ = device_buffer(context, instance_count_ * 16);
     depths_ = device_buffer(context, instance_count_ * 4);
     tiers_ = device_buffer(context, instance_count_);
     tier_counts_ = device_buffer(context, TRIVIEW_TIERS * 4);
+    // Per instance the billboard quad it faces the camera with this frame (four float4), only
+    // where some object has a billboard tier.
+    billboard_quads_ = device_buffer(context, assets.billboards.empty() ? 16 : instance_count_ * 64);
   } catch (const cl::Error& error) {
     throw RuntimeError("uploading the scene: " + triview::describe(error));
   }
@@ -61,6 +69,7 @@ TraceLod ComputeThreeView::lod_params() const {
   lod.focal = float(camera.height) / (2 * lod.tan_half_fov_y);
   lod.splat_below = scene_.lod.splat_below;
   lod.splats = scene_.lod.splats ? 1 : 0;
+  lod.billboard_below = scene_.lod.billboard_below;
   return lod;
 }
 
@@ -78,8 +87,8 @@ void ComputeThreeView::bin(const TraceLod& lod) {
   // One work-group size whatever the count: a driver that specializes kernels per size (PoCL
   // does) then builds each pass once.
   const std::size_t group = std::min<std::size_t>(64, cl_.info().max_work_group_size);
-  set_args(bounds_, lod, instance_buffer_, impostor_buffer_, rects_, depths_, tiers_, tile_counts_,
-           tier_counts_);
+  set_args(bounds_, lod, instance_buffer_, impostor_buffer_, billboards_, billboard_quads_, rects_, depths_, tiers_,
+           tile_counts_, tier_counts_);
   run_1d(queue, bounds_, instance_count_, group);
   set_args(bin_offsets_, tv_int(tiles), tile_counts_, tile_offsets_);
   queue.enqueueNDRangeKernel(bin_offsets_, cl::NullRange, cl::NDRange(1), cl::NDRange(1));
@@ -143,7 +152,8 @@ void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
                normal = output(outputs_.normal, 16), iterations = output(outputs_.iterations, 4),
                instance = output(outputs_.instance_id, 4);
     set_args(trace_, frame, impostor_buffer_, instance_buffer_, tile_offsets_, entry_items_, entry_depths_,
-             entry_rects_, texels_, attributes_, color, depth, normal, iterations, instance);
+             entry_rects_, billboard_quads_, billboard_texels_, texels_, attributes_, color, depth, normal,
+             iterations, instance);
     start = Clock::now();
     queue.enqueueNDRangeKernel(trace_, cl::NullRange, cl::NDRange(round_up(width, 8), round_up(height, 8)),
                                cl::NDRange(8, 8));
@@ -163,12 +173,17 @@ void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
 
 std::vector<std::string> ComputeThreeView::summary() const {
   const auto& c = tier_counts_host_;
-  return {"objects     " + std::to_string(instance_count_) +
-              " instances: " + std::to_string(c[TRIVIEW_TIER_THREEVIEW]) + " 3-view, " +
-              std::to_string(c[TRIVIEW_TIER_SPLAT]) + " splat, " + std::to_string(c[TRIVIEW_TIER_CULLED]) +
-              " culled",
-          "bins        " + std::to_string(entries_) + " entries in " + std::to_string(tile_count_) +
-              " tiles of " + std::to_string(kTile) + "x" + std::to_string(kTile)};
+  std::vector<std::string> lines = {
+      "objects     " + std::to_string(instance_count_) +
+          " instances: " + std::to_string(c[TRIVIEW_TIER_THREEVIEW]) + " 3-view, " +
+          std::to_string(c[TRIVIEW_TIER_BILLBOARD]) + " billboard, " + std::to_string(c[TRIVIEW_TIER_SPLAT]) +
+          " splat, " + std::to_string(c[TRIVIEW_TIER_CULLED]) + " culled",
+      "bins        " + std::to_string(entries_) + " entries in " + std::to_string(tile_count_) +
+          " tiles of " + std::to_string(kTile) + "x" + std::to_string(kTile)};
+  for (const std::string& name : without_billboard_)
+    lines.push_back("object      '" + name +
+                    "' has no mesh, so no billboard tier: 3-view down to the splats");
+  return lines;
 }
 
 ComputeThreeView::Tiers ComputeThreeView::tiers() {

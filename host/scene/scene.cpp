@@ -174,10 +174,19 @@ RenderSettings read_render(const Field& f) {
 }
 
 LevelOfDetail read_lod(const Field& f) {
-  f.expect_object({"splat_below", "splat"});
+  f.expect_object({"splat_below", "splat", "billboard_below", "atlas"});
   LevelOfDetail lod;
   if (f.has("splat_below")) lod.splat_below = float(f["splat_below"].number_in(0, 1e6));
   if (f.has("splat")) lod.splats = f["splat"].choice({"none", "average"}) == 1;
+  if (f.has("billboard_below")) lod.billboard_below = float(f["billboard_below"].number_in(0, 1e6));
+  if (f.has("atlas")) {
+    const Field a = f["atlas"];
+    a.expect_object({"slices", "stacks", "cell", "hemisphere"});
+    if (a.has("slices")) lod.atlas.slices = a["slices"].integer_in(1, 256);
+    if (a.has("stacks")) lod.atlas.stacks = a["stacks"].integer_in(1, TRIVIEW_MAX_STACKS);
+    if (a.has("cell")) lod.atlas.cell = a["cell"].integer_in(4, 256);
+    if (a.has("hemisphere")) lod.atlas.hemisphere = a["hemisphere"].boolean();
+  }
   return lod;
 }
 

@@ -9,6 +9,7 @@
 #include <string>
 #include <vector>
 
+#include "bake/billboard_atlas.hpp"
 #include "bake/impostor.hpp"
 #include "host/core/outputs.hpp"
 #include "host/scene/crowd_scene.hpp"
@@ -75,6 +76,10 @@ struct RenderSettings {
 struct LevelOfDetail {
   float splat_below = 0;  // below this, one pixel of the object's mean albedo (0: never)
   bool splats = true;     // false: below splat_below an instance is not drawn at all
+  // Below this (and from splat_below up), an object with a mesh is its view-atlas billboard,
+  // baked from the mesh with `atlas` (one frame); 0: never.
+  float billboard_below = 0;
+  AtlasParameters atlas{.slices = 16, .stacks = 8, .frames = 1, .cell = 32, .hemisphere = false};
 };
 
 struct Scene {

@@ -103,7 +103,18 @@ TraceAssets load_scene_assets(ClContext& cl, const Scene& scene) {
   }
   std::vector<Impostor> impostors;
   for (const SceneObject& object : scene.objects) impostors.push_back(object_impostor(cl, object));
-  return pack_assets(impostors);
+  TraceAssets assets = pack_assets(impostors);
+  if (scene.lod.billboard_below > 0)
+    for (std::size_t o = 0; o < scene.objects.size(); ++o)
+      if (!scene.objects[o].mesh.empty()) {
+        // Baked about the vertical line through the box's centre, as a billboard turns.
+        Mesh mesh = load_mesh_or_builtin(scene.objects[o].mesh);
+        const Bounds box = bounds_of(mesh);
+        const glm::vec3 axis(0.5f * (box.min.x + box.max.x), 0.0f, 0.5f * (box.min.z + box.max.z));
+        for (glm::vec3& p : mesh.positions) p -= axis;
+        add_billboard(assets, o, bake_billboard_atlas({mesh}, scene.lod.atlas, 0.0f, mesh.source), axis);
+      }
+  return assets;
 }
 
 }  // namespace triview

@@ -1,6 +1,9 @@
 #include "host/scene/trace_assets.hpp"
 
 #include <cmath>
+#include <string>
+
+#include "host/core/errors.hpp"
 
 namespace triview {
 namespace {
@@ -13,6 +16,7 @@ TraceImpostor box_part(const Bounds& box, float h) {
     t.cells[k] = tv_int(std::lround(box.extent()[k] / h));
   }
   t.h = h;
+  t.billboard = -1;
   return t;
 }
 
@@ -104,6 +108,31 @@ TraceAssets pack_assets(const std::vector<TrueImpostor>& impostors) {
     out.boxes.push_back(imp.box);
   }
   return out;
+}
+
+void add_billboard(TraceAssets& assets, std::size_t object, const BillboardAtlas& atlas, glm::vec3 axis) {
+  const AtlasParameters& p = atlas.parameters;
+  if (p.stacks > TRIVIEW_MAX_STACKS || p.frames != 1)
+    throw RuntimeError("a billboard tier takes one frame of at most " + std::to_string(TRIVIEW_MAX_STACKS) +
+                       " stacks");
+  TraceBillboard b{};
+  for (int k = 0; k < 3; ++k) b.axis[k] = axis[k];
+  b.half_width = atlas.half_width;
+  b.center_y = 0.5f * (atlas.stack_v.front().x + atlas.stack_v.front().y);
+  b.elevation_min = atlas.elevation_min();
+  b.elevation_step = atlas.elevation_step();
+  b.slices = p.slices;
+  b.stacks = p.stacks;
+  b.cell = p.cell;
+  b.texel_offset = tv_int(assets.billboard_texels.size() / 2);
+  for (int j = 0; j < p.stacks; ++j)
+    b.stack_v[2 * j] = atlas.stack_v[j].x, b.stack_v[2 * j + 1] = atlas.stack_v[j].y;
+  for (std::size_t t = 0; t < atlas.color.size(); ++t) {
+    assets.billboard_texels.push_back(atlas.color[t]);
+    assets.billboard_texels.emplace_back(atlas.normal[t], 0.0f);
+  }
+  assets.impostors.at(object).billboard = tv_int(assets.billboards.size());
+  assets.billboards.push_back(b);
 }
 
 std::vector<TraceInstance> scene_instances(const Scene& scene) {

@@ -4,6 +4,7 @@
 #include <glm/glm.hpp>
 #include <vector>
 
+#include "bake/billboard_atlas.hpp"
 #include "bake/impostor.hpp"
 #include "bake/true_impostor.hpp"
 #include "host/scene/scene.hpp"
@@ -16,10 +17,18 @@ struct TraceAssets {
   std::vector<TraceImpostor> impostors;
   std::vector<glm::vec4> texels, attributes;
   std::vector<Bounds> boxes;  // object space
+  // The billboard tier's atlases (impostors[o].billboard indexes them) and their texels, two
+  // float4 each (colour with coverage, object-space normal).
+  std::vector<TraceBillboard> billboards;
+  std::vector<glm::vec4> billboard_texels;
 };
 
 TraceAssets pack_assets(const std::vector<Impostor>& impostors);
 TraceAssets pack_assets(const std::vector<TrueImpostor>& impostors);
+
+// Gives object `object` a billboard tier drawn from `atlas`, which was baked about the vertical
+// line through `axis` (object space).
+void add_billboard(TraceAssets& assets, std::size_t object, const BillboardAtlas& atlas, glm::vec3 axis);
 
 // Every instance of every object, in scene order: its index is its instance id on every path.
 std::vector<TraceInstance> scene_instances(const Scene& scene);

@@ -1,15 +1,19 @@
 /* Level of detail and binning for the 3-view tracer, on the device: each instance's screen
- * rectangle, nearest depth and tier; then the screen tiles' bins, each tile's entries sorted
+ * rectangle, nearest depth and tier (culled, splat, billboard or 3-view, by its projected
+ * size); then the screen tiles' bins, each tile's entries sorted
  * nearest first (depth, then instance), so that a pixel visits only the instances whose
  * rectangles hold it and stops at the first hit nearer than the next entry. The host reads
  * back two totals and nothing per instance. */
 #include "threeview/affine.h"
+#include "threeview/billboard_hit.h"
 #include "threeview/trace_shared.h"
 
 /* Instance i's rectangle (x0, y0, x1, y1; x0 > x1 when it draws nothing), the camera depth no
  * point of it is nearer than, and its tier. Counts the tiles' entries and each tier. */
 __kernel void threeview_instance_bounds(const TraceLod lod, __global const TraceInstance* instances,
-                                        __global const TraceImpostor* impostors, __global int4* rects,
+                                        __global const TraceImpostor* impostors,
+                                        __global const TraceBillboard* billboards,
+                                        __global TvBillboardQuad* billboard_quads, __global int4* rects,
                                         __global float* depths, __global uchar* tiers,
                                         __global volatile uint* tile_counts, __global volatile uint* tier_counts)
 {
@@ -20,16 +24,42 @@ __kernel void threeview_instance_bounds(const TraceLod lod, __global const Trace
     const float3 eye = load3(lod.position), forward = load3(lod.forward), right = load3(lod.right),
                  up = load3(lod.up);
     const float tx = lod.tan_half_fov_y * lod.aspect, ty = lod.tan_half_fov_y;
-    const float3 lo = load3(imp.box_min), hi = load3(imp.box_max);
-    const float3 center = affine_point(instance.to_world, 0.5f * (lo + hi));
-    float nearest = INFINITY, radius = 0.0f;
+    const float3 box_lo = load3(imp.box_min), box_hi = load3(imp.box_max);
+    const float3 center = affine_point(instance.to_world, 0.5f * (box_lo + box_hi));
+    /* The bounding sphere's diameter in pixels at its centre's depth picks the tier. */
+    float radius = 0.0f;
+    for (int k = 0; k < 8; ++k) {
+        const float3 corner = affine_point(instance.to_world, (float3)(k & 1 ? box_hi.x : box_lo.x,
+                                                                       k & 2 ? box_hi.y : box_lo.y,
+                                                                       k & 4 ? box_hi.z : box_lo.z));
+        radius = fmax(radius, length(corner - center));
+    }
+    const float3 to_center = center - eye;
+    const float zc = dot(to_center, forward);
+    const float pixels = zc > 0.0f ? 2.0f * radius * lod.focal / zc : INFINITY;
+    uchar tier = TRIVIEW_TIER_THREEVIEW;
+    if (pixels < lod.splat_below)
+        tier = TRIVIEW_TIER_SPLAT;
+    else if (pixels < lod.billboard_below && imp.billboard >= 0)
+        tier = TRIVIEW_TIER_BILLBOARD;
+    /* What is drawn lies in the impostor's box, or is the billboard's quad facing the eye. */
+    float3 corners[8];
+    int corner_count = 8;
+    if (tier == TRIVIEW_TIER_BILLBOARD) {
+        const TraceBillboard b = billboards[imp.billboard];
+        billboard_quads[i] = tv_billboard_quad(&b, instance, eye, corners);
+        corner_count = 4;
+    } else {
+        for (int k = 0; k < 8; ++k)
+            corners[k] = affine_point(instance.to_world, (float3)(k & 1 ? box_hi.x : box_lo.x,
+                                                                  k & 2 ? box_hi.y : box_lo.y,
+                                                                  k & 4 ? box_hi.z : box_lo.z));
+    }
+    float nearest = INFINITY;
     float2 ndc_lo = (float2)(INFINITY), ndc_hi = (float2)(-INFINITY);
     int behind = 0;
-    for (int k = 0; k < 8; ++k) {
-        const float3 corner = affine_point(
-            instance.to_world, (float3)(k & 1 ? hi.x : lo.x, k & 2 ? hi.y : lo.y, k & 4 ? hi.z : lo.z));
-        radius = fmax(radius, length(corner - center));
-        const float3 rel = corner - eye;
+    for (int k = 0; k < corner_count; ++k) {
+        const float3 rel = corners[k] - eye;
         const float z = dot(rel, forward);
         nearest = fmin(nearest, z);
         if (z <= lod.near_plane) {
@@ -41,7 +71,6 @@ __kernel void threeview_instance_bounds(const TraceLod lod, __global const Trace
         ndc_hi = fmax(ndc_hi, ndc);
     }
     int4 rect = (int4)(1, 0, 0, 0); /* nothing */
-    uchar tier = TRIVIEW_TIER_CULLED;
     const int w = lod.width, h = lod.height;
     if (nearest <= lod.far_plane) {
         rect = (int4)(0, 0, w - 1, h - 1);
@@ -55,13 +84,10 @@ __kernel void threeview_instance_bounds(const TraceLod lod, __global const Trace
                 rect = (int4)(max(0, (int)floor(x0)), max(0, (int)floor(y0)), min(w - 1, (int)ceil(x1)),
                               min(h - 1, (int)ceil(y1)));
         }
-        tier = rect.x <= rect.z ? TRIVIEW_TIER_THREEVIEW : TRIVIEW_TIER_CULLED;
     }
-    /* Below splat_below pixels across (its bounding sphere's diameter at its centre's depth), an
-     * instance is one pixel, where its centre projects, or nothing. */
-    const float3 to_center = center - eye;
-    const float zc = dot(to_center, forward);
-    if (tier == TRIVIEW_TIER_THREEVIEW && !behind && 2.0f * radius * lod.focal < lod.splat_below * zc) {
+    if (rect.x > rect.z) tier = TRIVIEW_TIER_CULLED;
+    /* A splat is one pixel, where its centre projects, or nothing. */
+    if (tier == TRIVIEW_TIER_SPLAT) {
         tier = TRIVIEW_TIER_CULLED;
         rect = (int4)(1, 0, 0, 0);
         const float px = (dot(to_center, right) / (zc * tx) + 1) * 0.5f * w,
@@ -109,7 +135,7 @@ __kernel void threeview_bin_fill(const TraceLod lod, __global const int4* rects,
     if (tier == TRIVIEW_TIER_CULLED) return;
     const int4 rect = rects[i];
     const float depth = depths[i];
-    const int item = tier == TRIVIEW_TIER_SPLAT ? TRIVIEW_SPLAT_ITEM(i) : i;
+    const int item = TRIVIEW_ITEM(i, (int)tier);
     for (int ty0 = rect.y / lod.tile_size; ty0 <= rect.w / lod.tile_size; ++ty0)
         for (int tx0 = rect.x / lod.tile_size; tx0 <= rect.z / lod.tile_size; ++tx0) {
             const int tile = ty0 * lod.tiles_x + tx0;
@@ -120,12 +146,10 @@ __kernel void threeview_bin_fill(const TraceLod lod, __global const int4* rects,
         }
 }
 
-inline int instance_of(const int item) { return item < 0 ? -1 - item : item; }
-
 /* Entry a before entry b: nearer, or as near and the lower instance. */
 inline int entry_before(const float da, const int ia, const float db, const int ib)
 {
-    return da < db || (da == db && instance_of(ia) < instance_of(ib));
+    return da < db || (da == db && TRIVIEW_ITEM_INDEX(ia) < TRIVIEW_ITEM_INDEX(ib));
 }
 
 /* Each tile's entries sorted nearest first, by one work-item: a shell sort in place (Ciura's

@@ -45,12 +45,14 @@
 #endif
 #include "common/shading.h"
 #include "threeview/affine.h"
+#include "threeview/billboard_hit.h"
 
 
 __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpostor* impostors,
                               __global const TraceInstance* instances, __global const int* tile_offsets,
                               __global const int* tile_items, __global const float* tile_depths,
-                              __global const int4* tile_rects,
+                              __global const int4* tile_rects, __global const TvBillboardQuad* billboard_quads,
+                              __global const float4* billboard_texels,
                               __global const float4* texels, __global const float4* attributes,
                               __global float4* out_color, __global float2* out_depth, __global float4* out_normal,
                               __global int* out_iterations, __global int* out_instance)
@@ -80,8 +82,9 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
         const int4 r = tile_rects[k];
         if (x < r.x || y < r.y || x > r.z || y > r.w) continue;
         const int item = tile_items[k];
-        if (item < 0) { /* a splat: this pixel shows the object's mean albedo at its centre */
-            const TraceInstance instance = instances[TRIVIEW_SPLAT_ITEM(item)];
+        if (TRIVIEW_ITEM_TIER(item) == TRIVIEW_TIER_SPLAT) {
+            /* This pixel shows the object's mean albedo at its centre. */
+            const TraceInstance instance = instances[TRIVIEW_ITEM_INDEX(item)];
             const TraceImpostor imp = impostors[instance.impostor];
             const float3 center =
                 affine_point(instance.to_world, 0.5f * (load3(imp.box_min) + load3(imp.box_max)));
@@ -95,7 +98,19 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
             }
             continue;
         }
-        const TraceInstance instance = instances[item];
+        if (TRIVIEW_ITEM_TIER(item) == TRIVIEW_TIER_BILLBOARD) {
+            const TvBillboardHit hit = tv_billboard_hit(&billboard_quads[TRIVIEW_ITEM_INDEX(item)], billboard_texels,
+                                                        origin, dir, frame.near_plane, best_t);
+            if (hit.texel >= 0) {
+                const TraceInstance instance = instances[TRIVIEW_ITEM_INDEX(item)];
+                best_t = hit.t;
+                best_instance = instance.id;
+                best_normal = normalize(linear3(instance.normal_to_world, billboard_texels[2 * hit.texel + 1].xyz));
+                best_albedo = (float4)(billboard_texels[2 * hit.texel].xyz, 1.0f);
+            }
+            continue;
+        }
+        const TraceInstance instance = instances[TRIVIEW_ITEM_INDEX(item)];
         const TraceImpostor imp = impostors[instance.impostor];
         const float3 o = affine_point(instance.to_object, origin);
         const float3 d_scaled = affine_vector(instance.to_object, dir);

@@ -6,6 +6,7 @@
 #include "bake/bake_shared.h" /* tv_int, tv_float */
 
 #define TRIVIEW_MAX_LIGHTS 4
+#define TRIVIEW_MAX_STACKS 32 /* of an object's billboard atlas */
 #define TRIVIEW_NO_INSTANCE (-1)
 
 /* Safe-step estimates (render.mode). */
@@ -72,10 +73,29 @@ typedef struct {
      * layer_attributes + 4 t layer_groups + l. */
     tv_int layer_groups;
     tv_int layer_attributes;
-    tv_int pad;
+    tv_int billboard; /* its TraceBillboard, or -1: the object has no billboard tier */
     /* The mean albedo of what the three views see: what a splat of the object shows. */
     tv_float average_albedo[4];
 } TraceImpostor;
+
+/* An object's view atlas (bake/billboard_atlas.hpp, one frame) as the billboard tier reads
+ * it: `slices` x `stacks` cells of `cell` texels, each the object projected onto the vertical
+ * plane through its axis, from texel `texel_offset` of the billboard texels (two float4 each:
+ * colour with coverage, object-space normal), row-major over the whole atlas; stack j's rows
+ * span heights stack_v[2j] (bottom) to stack_v[2j + 1] (top). Object space, less `axis`: the
+ * atlas was baked about the vertical line through the box's centre. */
+typedef struct {
+    tv_float axis[3];
+    tv_float half_width;
+    tv_float center_y; /* where the view direction is taken from */
+    tv_float elevation_min;
+    tv_float elevation_step;
+    tv_int slices;
+    tv_int stacks;
+    tv_int cell;
+    tv_int texel_offset;
+    tv_float stack_v[2 * TRIVIEW_MAX_STACKS];
+} TraceBillboard;
 
 /* One instance: object-to-world and its inverse (row-major 3x4), which impostor. */
 typedef struct {
@@ -89,9 +109,10 @@ typedef struct {
 
 /* Object level of detail: each instance's tier, by its projected size (scene "lod"). */
 #define TRIVIEW_TIER_CULLED 0
-#define TRIVIEW_TIER_SPLAT 1    /* one pixel of the object's mean albedo */
+#define TRIVIEW_TIER_SPLAT 1     /* one pixel of the object's mean albedo */
 #define TRIVIEW_TIER_THREEVIEW 2 /* the 3-view march */
-#define TRIVIEW_TIERS 3
+#define TRIVIEW_TIER_BILLBOARD 3 /* the view atlas's cell facing the camera */
+#define TRIVIEW_TIERS 4
 
 /* What level-of-detail selection and binning read per frame. */
 typedef struct {
@@ -101,11 +122,14 @@ typedef struct {
     tv_int tiles_y;
     tv_int count;         /* instances */
     tv_float focal;       /* pixels per scene unit at unit depth: height / (2 tan(fov_y / 2)) */
-    tv_float splat_below; /* projected diameter in pixels below which an instance is a splat */
-    tv_int splats;        /* 1: splats are drawn; 0: an instance below splat_below is culled */
+    tv_float splat_below;     /* projected diameter in pixels below which an instance is a splat */
+    tv_int splats;            /* 1: splats are drawn; 0: an instance below splat_below is culled */
+    tv_float billboard_below; /* below this, an object with a billboard atlas is its billboard */
 } TraceLod;
 
-/* A bin entry's item: an instance index, or (-1 - index) for an instance drawn as a splat. */
-#define TRIVIEW_SPLAT_ITEM(index) (-1 - (index))
+/* A bin entry's item: the instance's index and, above it, the tier it is drawn in. */
+#define TRIVIEW_ITEM(index, tier) ((index) | ((tier) << 28))
+#define TRIVIEW_ITEM_INDEX(item) ((item) & 0x0fffffff)
+#define TRIVIEW_ITEM_TIER(item) ((item) >> 28)
 
 #endif
