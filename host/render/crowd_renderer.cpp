@@ -194,16 +194,16 @@ CrowdRenderer::CrowdRenderer(ClContext& cl, const Scene& scene, CrowdAssets asse
   for (int pass : atomics64_ ? std::vector<int>{0} : std::vector<int>{1, 2}) {
     BuildOptions o = raster;
     o.define("DEPTH_PASS", pass);
-    billboards_.push_back(cl.kernel("crowd/crowd_raster.cl", "crowd_billboards", o));
-    geometry_.push_back(cl.kernel("crowd/crowd_raster.cl", "crowd_geometry", o));
-    if (pass < 2) geometry_vertices_ = cl.kernel("crowd/crowd_raster.cl", "crowd_geometry_vertices", o);
+    billboards_.push_back(cl.kernel("crowd/crowd_billboards.cl", "crowd_billboards", o));
+    geometry_.push_back(cl.kernel("crowd/crowd_geometry.cl", "crowd_geometry", o));
+    if (pass < 2) geometry_vertices_ = cl.kernel("crowd/crowd_geometry.cl", "crowd_geometry_vertices", o);
   }
   BuildOptions tiles = raster;
   tiles.define("DEPTH_PASS", atomics64_ ? 0 : 1);
-  bin_offsets_ = cl.kernel("crowd/crowd_raster.cl", "crowd_bin_offsets", tiles);
-  bin_fill_ = cl.kernel("crowd/crowd_raster.cl", "crowd_bin_fill", tiles);
-  tiles_ = cl.kernel("crowd/crowd_raster.cl", "crowd_tiles", tiles);
-  probe_ = cl.kernel("crowd/crowd_raster.cl", "crowd_view_probe", tiles);
+  bin_offsets_ = cl.kernel("crowd/crowd_bins.cl", "crowd_bin_offsets", tiles);
+  bin_fill_ = cl.kernel("crowd/crowd_bins.cl", "crowd_bin_fill", tiles);
+  tiles_ = cl.kernel("crowd/crowd_tiles.cl", "crowd_tiles", tiles);
+  probe_ = cl.kernel("crowd/crowd_view_probe.cl", "crowd_view_probe", tiles);
   variant_ = "lod " + lod.str() + " | raster " + tiles.str();
 
   // Atlas texels as RGBA8 colour and a packed normal, cell after cell, so a billboard's texels
