@@ -18,34 +18,32 @@ inline uint view_word(int cell, int stack) { return (uint)cell | (uint)stack << 
 
 /* The plane crossings of quads at (x, z) with normals (nx, 0, nz) showing the view `view`
  * (view_word), in lanes. */
-inline CrowdSpans cell_spans(__constant CrowdFrame* f, __global const float2* stack_v, uint view, float8 x, float8 z,
-                             float8 nx, float8 nz)
-{
-    const float2 v = stack_v[view >> 24]; /* the stack's rows */
-    return crowd_billboard_spans(f, x, z, nx, nz, (float8)(v.x), (float8)(v.y),
-                                 (int8)(crowd_cell_origin(f, (int)VIEW_CELL(view))));
+inline CrowdSpans cell_spans(__constant CrowdFrame* f, __global const float2* stack_v, uint view, float8 x,
+                             float8 z, float8 nx, float8 nz) {
+  const float2 v = stack_v[view >> 24]; /* the stack's rows */
+  return crowd_billboard_spans(f, x, z, nx, nz, (float8)(v.x), (float8)(v.y),
+                               (int8)(crowd_cell_origin(f, (int)VIEW_CELL(view))));
 }
 
 /* A screen rectangle (x0, x1, y0, y1) from its two words, x0 | x1 << 16 and y0 | y1 << 16. */
 inline int4 unpack_rect(uint x, uint y) { return (int4)(x & 0xffffu, x >> 16, y & 0xffffu, y >> 16); }
 
 /* A billboard's screen rectangle as crowd_billboards keeps it. */
-inline int4 billboard_rect(__global const uint* views, int id)
-{
-    return unpack_rect(views[3 * id + 1], views[3 * id + 2]);
+inline int4 billboard_rect(__global const uint* views, int id) {
+  return unpack_rect(views[3 * id + 1], views[3 * id + 2]);
 }
 
 /* Billboard `id`'s plane crossing (one billboard in every lane, as every pass sees it), from
  * its character and the view its set-up kept; its pose in *pose. */
 inline CrowdSpans billboard_spans_of(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
-                                     __global const uint* views, __global const float2* stack_v, uint id, uint* pose)
-{
-    const CrowdCharacter ch = characters[id];
-    const float8 x = (float8)(ch.x), z = (float8)(ch.z);
-    float8 nx, nz;
-    crowd_billboard_normals(f, x, z, (uint8)(ch.pose), &nx, &nz);
-    *pose = ch.pose;
-    return cell_spans(f, stack_v, views[3 * id], x, z, nx, nz);
+                                     __global const uint* views, __global const float2* stack_v, uint id,
+                                     uint* pose) {
+  const CrowdCharacter ch = characters[id];
+  const float8 x = (float8)(ch.x), z = (float8)(ch.z);
+  float8 nx, nz;
+  crowd_billboard_normals(f, x, z, (uint8)(ch.pose), &nx, &nz);
+  *pose = ch.pose;
+  return cell_spans(f, stack_v, views[3 * id], x, z, nx, nz);
 }
 
 #endif

@@ -8,16 +8,19 @@
 
 /* Screen tiles across the frame. */
 inline int crowd_tiles_x(__constant CrowdFrame* f) { return (f->width + CROWD_TILE - 1) / CROWD_TILE; }
-inline int crowd_tile_count(__constant CrowdFrame* f)
-{
-    return crowd_tiles_x(f) * ((f->height + CROWD_TILE - 1) / CROWD_TILE);
+inline int crowd_tile_count(__constant CrowdFrame* f) {
+  return crowd_tiles_x(f) * ((f->height + CROWD_TILE - 1) / CROWD_TILE);
 }
 
 /* The tile of a screen rectangle's first pixel (x0, y0), whose records hold its billboard's. */
-inline int first_tile(int4 rect, int tiles_x) { return (rect.z / CROWD_TILE) * tiles_x + rect.x / CROWD_TILE; }
+inline int first_tile(int4 rect, int tiles_x) {
+  return (rect.z / CROWD_TILE) * tiles_x + rect.x / CROWD_TILE;
+}
 
 /* Whether a billboard's screen rectangle (x0, x1, y0, y1; not empty) is small: see
  * CROWD_SMALL_BILLBOARD. */
-inline int small_billboard(int4 rect) { return (rect.y - rect.x + 1) * (rect.w - rect.z + 1) <= CROWD_SMALL_BILLBOARD; }
+inline int small_billboard(int4 rect) {
+  return (rect.y - rect.x + 1) * (rect.w - rect.z + 1) <= CROWD_SMALL_BILLBOARD;
+}
 
 #endif

@@ -24,38 +24,35 @@
 #define CROWD_TEXEL_BITS 0
 #endif
 
-inline void visibility_write(__global uint* visibility, int pixel, float depth, uint id)
-{
-    const uint d = as_uint(depth); /* depth > 0: its bits order as the floats do */
-    /* A pixel's depth only ever falls, so a fragment behind the depth read here (however
-     * stale) is behind the final one too: it skips the locked read-modify-write, most of an
-     * occluded fragment's cost on a CPU. One 32-bit read, which cannot tear. */
-    if (d > visibility[2 * pixel + 1]) return;
+inline void visibility_write(__global uint* visibility, int pixel, float depth, uint id) {
+  const uint d = as_uint(depth); /* depth > 0: its bits order as the floats do */
+  /* A pixel's depth only ever falls, so a fragment behind the depth read here (however
+   * stale) is behind the final one too: it skips the locked read-modify-write, most of an
+   * occluded fragment's cost on a CPU. One 32-bit read, which cannot tear. */
+  if (d > visibility[2 * pixel + 1]) return;
 #if DEPTH_PASS == 0
-    atom_min((volatile __global ulong*)visibility + pixel, ((ulong)d << 32) | (ulong)id);
+  atom_min((volatile __global ulong*)visibility + pixel, ((ulong)d << 32) | (ulong)id);
 #elif DEPTH_PASS == 1
-    atomic_min(visibility + 2 * pixel + 1, d);
+  atomic_min(visibility + 2 * pixel + 1, d);
 #else
-    if (visibility[2 * pixel + 1] == d) atomic_min(visibility + 2 * pixel, id);
+  if (visibility[2 * pixel + 1] == d) atomic_min(visibility + 2 * pixel, id);
 #endif
 }
 
 /* The pass that shades a pixel (the tile pass, or the triangles' shade walk) also
  * clears it for the next frame: its cache line is already at hand, where a separate clear
  * would stream the whole buffer once more. */
-inline void visibility_clear(__global uint* visibility, int pixel)
-{
-    vstore2((uint2)(CROWD_NO_HIT), pixel, visibility);
+inline void visibility_clear(__global uint* visibility, int pixel) {
+  vstore2((uint2)(CROWD_NO_HIT), pixel, visibility);
 }
 
 /* A small billboard's fragment as the visibility buffer keeps it: id `id`, the texel `t`
  * within its cell (see CROWD_TEXEL_BITS). */
-inline uint small_billboard_key(uint id, int t)
-{
+inline uint small_billboard_key(uint id, int t) {
 #if CROWD_TEXEL_BITS
-    return id << CROWD_TEXEL_BITS | (uint)t;
+  return id << CROWD_TEXEL_BITS | (uint)t;
 #else
-    return id;
+  return id;
 #endif
 }
 
