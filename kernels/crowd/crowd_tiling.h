@@ -1,7 +1,7 @@
 #ifndef TRIVIEW_CROWD_TILING_H
 #define TRIVIEW_CROWD_TILING_H
-/* The screen tiles (CROWD_TILE, crowd_shared.h) that the billboard pass and the triangles
- * mark and count, the bins fill and the tile pass walks: how many across the frame, a screen
+/* The screen tiles (CROWD_TILE, crowd_shared.h) that the billboard pass counts and marks, the
+ * triangles mark, the bins fill and the tile pass walks: how many across the frame, a screen
  * rectangle's first tile, and which billboards are small enough to skip the bins. Included by
  * crowd_billboards.cl, crowd_bins.cl, crowd_geometry.cl and crowd_tiles.cl. */
 #include "crowd/crowd_shared.h"
