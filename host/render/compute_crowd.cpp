@@ -59,16 +59,16 @@ ComputeCrowd::ComputeCrowd(ClContext& cl, const Scene& scene, std::shared_ptr<Cr
   for (int pass : atomics64_ ? std::vector<int>{0} : std::vector<int>{1, 2}) {
     BuildOptions o = raster;
     o.define("DEPTH_PASS", pass);
-    billboards_.push_back(cl.kernel("crowd/crowd_raster.cl", "crowd_billboards", o));
-    geometry_.push_back(cl.kernel("crowd/crowd_raster.cl", "crowd_geometry", o));
-    if (pass < 2) geometry_vertices_ = cl.kernel("crowd/crowd_raster.cl", "crowd_geometry_vertices", o);
+    billboards_.push_back(cl.kernel("crowd/crowd_billboards.cl", "crowd_billboards", o));
+    geometry_.push_back(cl.kernel("crowd/crowd_geometry.cl", "crowd_geometry", o));
+    if (pass < 2) geometry_vertices_ = cl.kernel("crowd/crowd_geometry.cl", "crowd_geometry_vertices", o);
   }
   BuildOptions tiles = raster;
   tiles.define("DEPTH_PASS", atomics64_ ? 0 : 1);
-  bin_offsets_ = cl.kernel("crowd/crowd_raster.cl", "crowd_bin_offsets", tiles);
-  bin_fill_ = cl.kernel("crowd/crowd_raster.cl", "crowd_bin_fill", tiles);
-  tiles_ = cl.kernel("crowd/crowd_raster.cl", "crowd_tiles", tiles);
-  probe_ = cl.kernel("crowd/crowd_raster.cl", "crowd_view_probe", tiles);
+  bin_offsets_ = cl.kernel("crowd/crowd_bins.cl", "crowd_bin_offsets", tiles);
+  bin_fill_ = cl.kernel("crowd/crowd_bins.cl", "crowd_bin_fill", tiles);
+  tiles_ = cl.kernel("crowd/crowd_tiles.cl", "crowd_tiles", tiles);
+  probe_ = cl.kernel("crowd/crowd_view_probe.cl", "crowd_view_probe", tiles);
   variant_ = passes_->variant() + " | raster " + tiles.str();
 
   const CrowdDeviceAtlas device_atlas = crowd_device_atlas(atlas);
