@@ -13,6 +13,7 @@ add_executable(triview_tests
   test_edt_threads.cpp
   test_gl.cpp
   test_gl_cli.cpp
+  test_input_file.cpp
   test_kernel_source.cpp
   test_program_cache.cpp
   test_scene.cpp
