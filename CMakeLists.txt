@@ -35,6 +35,9 @@ find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(assimp REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# stb_image (Debian's libstb): glTF image headers are read for their size before decoding.
+find_library(STB_LIBRARY stb REQUIRED)
+find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
 # OpenCV is a benchmark peer only; everything builds without it.
 find_package(OpenCV QUIET COMPONENTS core imgproc)
 find_package(embree 3 QUIET)
@@ -65,8 +68,10 @@ target_compile_definitions(triview_cl PUBLIC
 
 triview_layer(triview_mesh FOLDERS bake/mesh
   SOURCES bake/mesh/gltf_read.cpp bake/mesh/mesh.cpp bake/mesh/mesh_closure.cpp bake/mesh/mesh_loader.cpp
-          bake/mesh/mesh_normals.cpp bake/mesh/procedural.cpp bake/mesh/skinned_model.cpp bake/mesh/walker.cpp
-  DEPENDS triview_core PRIVATE_LIBRARIES TinyGLTF::TinyGLTF assimp::assimp)
+          bake/mesh/mesh_normals.cpp bake/mesh/ply_check.cpp bake/mesh/procedural.cpp bake/mesh/skinned_model.cpp
+          bake/mesh/walker.cpp
+  DEPENDS triview_core PRIVATE_LIBRARIES TinyGLTF::TinyGLTF assimp::assimp ${STB_LIBRARY})
+target_include_directories(triview_mesh PRIVATE ${STB_INCLUDE_DIR})
 
 triview_layer(triview_bake FOLDERS bake
   SOURCES bake/bake.cpp bake/billboard_atlas.cpp bake/edt.cpp bake/impostor_file.cpp bake/true_impostor.cpp

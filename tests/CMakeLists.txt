@@ -15,6 +15,7 @@ add_executable(triview_tests
   test_gl_cli.cpp
   test_input_file.cpp
   test_kernel_source.cpp
+  test_mesh_hostile.cpp
   test_program_cache.cpp
   test_scene.cpp
   test_trace.cpp

@@ -1,9 +1,12 @@
 #pragma once
 // Reading glTF accessors, node transforms and images through tinygltf: shared by the mesh
 // loader (bake/mesh/mesh_loader.cpp) and the skinned-model loader (bake/mesh/skinned_model.cpp).
+// Every accessor is checked against the bytes its buffer view and buffer hold, with sums and
+// products that cannot wrap, before anything is allocated for it.
 #include <tiny_gltf.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <glm/glm.hpp>
@@ -12,36 +15,50 @@
 
 #include "bake/mesh/mesh.hpp"
 #include "host/core/errors.hpp"
+#include "host/core/memory_budget.hpp"
 
 namespace triview {
 
+// Where one accessor's elements lie: element i starts at data + i * stride. data is null for
+// an accessor without a buffer view (all zeros, as the specification says).
+struct AccessorBytes {
+  const unsigned char* data = nullptr;
+  std::size_t stride = 0;
+  std::size_t count = 0;
+};
+
+// Accessor `index` checked against its view and buffer for elements of `element_bytes`
+// bytes; InputError naming `file` and `what` (e.g. "POSITION accessor 3") otherwise, and for
+// a count whose `out_bytes`-byte elements would not fit the memory budget.
+AccessorBytes accessor_bytes(const tinygltf::Model& model, int index, std::size_t element_bytes,
+                             std::size_t out_bytes, const std::string& file, const std::string& what);
+
 // One accessor's elements as floats, N components each, honouring byte strides and
-// normalized integer types.
+// normalized integer types. InputError for an element that is not finite.
 template <int N>
 std::vector<glm::vec<N, float>> read_floats(const tinygltf::Model& model, int index,
                                             const std::string& file) {
-  const tinygltf::Accessor& accessor = model.accessors.at(index);
-  std::vector<glm::vec<N, float>> out(accessor.count, glm::vec<N, float>(0.0f));
-  if (accessor.bufferView < 0) return out;  // all zeros, as the specification says
-  const tinygltf::BufferView& view = model.bufferViews.at(accessor.bufferView);
-  const tinygltf::Buffer& buffer = model.buffers.at(view.buffer);
+  const std::string what = "accessor " + std::to_string(index);
+  if (index < 0 || std::size_t(index) >= model.accessors.size())
+    throw InputError(file + ": " + what + " does not exist");
+  const tinygltf::Accessor& accessor = model.accessors[std::size_t(index)];
   const int components = tinygltf::GetNumComponentsInType(accessor.type);
   const int component_size = tinygltf::GetComponentSizeInBytes(accessor.componentType);
-  if (components < 1 || component_size < 1)
-    throw InputError(file + ": accessor " + std::to_string(index) + " has an unknown type");
-  const std::size_t stride = view.byteStride ? view.byteStride : std::size_t(components) * component_size;
-  const std::size_t start = view.byteOffset + accessor.byteOffset;
-  if (accessor.count &&
-      start + stride * (accessor.count - 1) + std::size_t(components) * component_size > buffer.data.size())
-    throw InputError(file + ": accessor " + std::to_string(index) + " reaches past the end of its buffer");
-  for (std::size_t i = 0; i < accessor.count; ++i) {
-    const unsigned char* element = buffer.data.data() + start + i * stride;
+  if (components < 1 || component_size < 1) throw InputError(file + ": " + what + " has an unknown type");
+  const AccessorBytes bytes = accessor_bytes(model, index, std::size_t(components) * component_size,
+                                             sizeof(glm::vec<N, float>), file, what);
+  std::vector<glm::vec<N, float>> out(bytes.count, glm::vec<N, float>(0.0f));
+  if (!bytes.data) return out;
+  for (std::size_t i = 0; i < bytes.count; ++i) {
+    const unsigned char* element = bytes.data + i * bytes.stride;
     for (int c = 0; c < std::min(N, components); ++c) {
       const unsigned char* p = element + c * component_size;
       float value = 0;
       switch (accessor.componentType) {
         case TINYGLTF_COMPONENT_TYPE_FLOAT:
           std::memcpy(&value, p, 4);
+          if (!std::isfinite(value))
+            throw InputError(file + ": " + what + " element " + std::to_string(i) + " is not finite");
           break;
         case TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE:
           value = *p / 255.0f;
@@ -62,8 +79,7 @@ std::vector<glm::vec<N, float>> read_floats(const tinygltf::Model& model, int in
           break;
         }
         default:
-          throw InputError(file + ": accessor " + std::to_string(index) +
-                           " has an unsupported component type");
+          throw InputError(file + ": " + what + " has an unsupported component type");
       }
       out[i][c] = value;
     }
@@ -71,15 +87,27 @@ std::vector<glm::vec<N, float>> read_floats(const tinygltf::Model& model, int in
   return out;
 }
 
-// The whole model of a .gltf (binary false) or .glb file; InputError naming the file when
-// tinygltf cannot read it.
+// The whole model of a .gltf (binary false) or .glb file, read through the bounded input
+// reader (external buffers and images too); InputError naming the file when tinygltf cannot
+// read it or its JSON nests deeper than kMaxJsonNesting.
 tinygltf::Model read_gltf_model(const std::string& file, bool binary);
 
 // One index accessor as 32-bit indices.
 std::vector<std::uint32_t> read_indices(const tinygltf::Model& model, int index, const std::string& file);
 
-// A node's local transform: its matrix, or translation * rotation * scale.
-glm::mat4 node_matrix(const tinygltf::Node& node);
+// Each node's parent, -1 for a root, after checking that the nodes form trees as the
+// specification requires: every child exists, no node is the child of two parents (or twice
+// of one), and no chain of parents is a cycle. InputError naming `file` otherwise.
+std::vector<int> node_parents(const tinygltf::Model& model, const std::string& file);
+
+// The root nodes to walk: the default scene's (each a root, listed once) or, without scenes,
+// every node without a parent.
+std::vector<int> root_nodes(const tinygltf::Model& model, const std::vector<int>& parents,
+                            const std::string& file);
+
+// A node's local transform: its matrix, or translation * rotation * scale. InputError when a
+// value is not finite or too large for float.
+glm::mat4 node_matrix(const tinygltf::Node& node, const std::string& file);
 
 // An 8-bit image as RGBA in [0, 1]; empty when the image is not 8-bit.
 Texture texture_from_image(const tinygltf::Image& image);

@@ -55,15 +55,21 @@ Bounds bounds_of(const Mesh& mesh) {
   return bounds;
 }
 
-void finish_and_validate(Mesh& mesh) {
+void finish_and_validate(Mesh& mesh, std::vector<std::uint32_t>* copied_from) {
   const std::string& name = mesh.source;
   if (mesh.triangles.empty()) throw InputError(name + ": the mesh has no triangles");
   const std::size_t n = mesh.positions.size();
   for (std::size_t i = 0; i < n; ++i)
-    if (!std::isfinite(mesh.positions[i].x) || !std::isfinite(mesh.positions[i].y) ||
-        !std::isfinite(mesh.positions[i].z))
-      throw InputError(name + ": vertex " + std::to_string(i) +
-                       " has a position that is not finite (NaN or Inf)");
+    for (int k = 0; k < 3; ++k) {
+      const float c = mesh.positions[i][k];
+      if (!std::isfinite(c))
+        throw InputError(name + ": vertex " + std::to_string(i) +
+                         " has a position that is not finite (NaN or Inf)");
+      if (std::abs(c) > kMaxCoordinate)
+        throw InputError(name + ": vertex " + std::to_string(i) + " has a coordinate of " +
+                         std::to_string(c) +
+                         ", beyond the 1e18 a mesh may use (squared distances would overflow)");
+    }
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k)
       if (mesh.triangles[t][k] >= n)
@@ -80,7 +86,7 @@ void finish_and_validate(Mesh& mesh) {
   for (Material& material : mesh.materials)
     if (material.texture >= int(mesh.textures.size())) material.texture = -1;
 
-  fill_missing_normals(mesh);
+  fill_missing_normals(mesh, 60.0f, copied_from);
 }
 
 }  // namespace triview

@@ -7,6 +7,10 @@
 
 namespace triview {
 
+// The largest coordinate magnitude a mesh may have: the bake and the tracers square
+// coordinates and their differences, which stay finite in float below about 1.8e19.
+inline constexpr float kMaxCoordinate = 1e18f;
+
 // An RGBA image in [0, 1], row-major, top row first; sampled with wrapping texture coordinates.
 struct Texture {
   int width = 0;
@@ -49,7 +53,10 @@ Bounds bounds_of(const Mesh& mesh);
 
 // Fills in what a source may omit: uvs, colours, materials, and area-weighted vertex normals
 // when there are none. Then checks the mesh: at least one triangle, indices in range, finite
-// positions. Throws InputError naming `mesh.source`.
-void finish_and_validate(Mesh& mesh);
+// positions no larger than kMaxCoordinate. Throws InputError naming `mesh.source`. Computed
+// normals may split vertices at creases: the copies are appended, and `copied_from`, when
+// given, receives for each vertex past the original count the vertex it copies, so that data
+// kept beside the mesh per vertex (joints and weights) can follow.
+void finish_and_validate(Mesh& mesh, std::vector<std::uint32_t>* copied_from = nullptr);
 
 }  // namespace triview

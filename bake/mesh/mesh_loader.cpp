@@ -1,6 +1,7 @@
 #include "bake/mesh/mesh_loader.hpp"
 
 #include <OpenImageIO/imageio.h>
+#include <assimp/DefaultIOSystem.h>
 #include <assimp/postprocess.h>
 #include <assimp/scene.h>
 #include <tiny_gltf.h>
@@ -8,25 +9,43 @@
 #include <algorithm>
 #include <assimp/Importer.hpp>
 #include <cctype>
-#include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
 #include <glm/gtc/quaternion.hpp>
 #include <glm/gtc/type_ptr.hpp>
 
 #include "bake/mesh/gltf_read.hpp"
+#include "bake/mesh/ply_check.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/file_extension.hpp"
+#include "host/core/input_file.hpp"
+#include "host/core/memory_budget.hpp"
 
 namespace triview {
 namespace {
 
 // ---- glTF ------------------------------------------------------------------------------
 
+// Bytes a vertex and a triangle take in a Mesh: what the budget counts as a mesh grows.
+constexpr std::uint64_t kVertexBytes = sizeof(glm::vec3) * 2 + sizeof(glm::vec2) + sizeof(glm::vec4);
+constexpr std::uint64_t kTriangleBytes = sizeof(glm::uvec3) + sizeof(int);
+
+// Refuses a mesh about to grow past the memory budget: nodes may share one mesh, so a small
+// file can name the same triangles many times over.
+void check_mesh_budget(const Mesh& mesh, std::size_t more_vertices, std::size_t more_triangles,
+                       const std::string& file) {
+  check_budget(std::uint64_t(mesh.positions.size()) + more_vertices, kVertexBytes,
+               file + ": the mesh's vertices");
+  check_budget(std::uint64_t(mesh.triangles.size()) + more_triangles, kTriangleBytes,
+               file + ": the mesh's triangles");
+  if (mesh.positions.size() + more_vertices > UINT32_MAX)
+    throw InputError(file + ": more than 2^32 vertices");
+}
+
 void append_gltf_node(const tinygltf::Model& model, int node_index, const glm::mat4& parent, Mesh& mesh,
                       const std::string& file, int depth) {
-  if (depth > 64) throw InputError(file + ": node hierarchy deeper than 64 (a cycle?)");
+  if (depth > 64) throw InputError(file + ": node hierarchy deeper than 64");
   const tinygltf::Node& node = model.nodes.at(node_index);
-  const glm::mat4 world = parent * node_matrix(node);
+  const glm::mat4 world = parent * node_matrix(node, file);
   const glm::mat3 normal_matrix = glm::transpose(glm::inverse(glm::mat3(world)));
   if (node.mesh >= 0) {
     for (const tinygltf::Primitive& primitive : model.meshes.at(node.mesh).primitives) {
@@ -35,6 +54,7 @@ void append_gltf_node(const tinygltf::Model& model, int node_index, const glm::m
       if (position == primitive.attributes.end()) continue;
       const auto base = std::uint32_t(mesh.positions.size());
       const auto positions = read_floats<3>(model, position->second, file);
+      check_mesh_budget(mesh, positions.size(), 0, file);
       for (const glm::vec3& p : positions) mesh.positions.push_back(glm::vec3(world * glm::vec4(p, 1)));
       auto attribute = [&](const char* name) {
         auto it = primitive.attributes.find(name);
@@ -68,6 +88,7 @@ void append_gltf_node(const tinygltf::Model& model, int node_index, const glm::m
         for (std::uint32_t i = 0; i < indices.size(); ++i) indices[i] = i;
       }
       const int material = primitive.material >= 0 ? primitive.material : 0;
+      check_mesh_budget(mesh, 0, indices.size() / 3, file);
       for (std::size_t i = 0; i + 2 < indices.size(); i += 3) {
         for (int k = 0; k < 3; ++k)
           if (indices[i + k] >= positions.size())
@@ -89,13 +110,10 @@ Mesh load_gltf(const std::filesystem::path& path, bool binary) {
   mesh.source = path.filename().string();
   read_materials(model, mesh);
   try {
-    if (model.scenes.empty()) {
-      for (int n = 0; n < int(model.nodes.size()); ++n)
-        append_gltf_node(model, n, glm::mat4(1), mesh, file, 0);
-    } else {
-      const int scene = model.defaultScene >= 0 ? model.defaultScene : 0;
-      for (int n : model.scenes.at(scene).nodes) append_gltf_node(model, n, glm::mat4(1), mesh, file, 0);
-    }
+    // Trees, each node reached once: a node listed twice as a child would double the paths
+    // below it at every level.
+    const std::vector<int> parents = node_parents(model, file);
+    for (int n : root_nodes(model, parents, file)) append_gltf_node(model, n, glm::mat4(1), mesh, file, 0);
   } catch (const std::out_of_range&) {
     throw InputError(file + ": a node, mesh, accessor or buffer index is out of range");
   }
@@ -105,10 +123,23 @@ Mesh load_gltf(const std::filesystem::path& path, bool binary) {
 // ---- OBJ and PLY through Assimp ----------------------------------------------------------
 
 Texture load_texture_file(const std::filesystem::path& path, const std::string& model_file) {
+  try {
+    check_input_file(path);
+  } catch (const InputError& e) {
+    throw InputError(model_file + ": texture " + e.what());
+  }
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) throw InputError(model_file + ": cannot read texture " + path.string());
   const OIIO::ImageSpec& spec = in->spec();
-  std::vector<float> pixels(std::size_t(spec.width) * spec.height * spec.nchannels);
+  if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)
+    throw InputError(model_file + ": texture " + path.string() + " has no pixels");
+  // The header's size is checked before anything is made for it: the decoded floats and the
+  // texture's RGBA texels.
+  const std::uint64_t texels = std::uint64_t(spec.width) * std::uint64_t(spec.height);
+  check_budget(texels, sizeof(float) * std::uint64_t(spec.nchannels) + sizeof(glm::vec4),
+               model_file + ": texture " + path.string() + " (" + std::to_string(spec.width) + "x" +
+                   std::to_string(spec.height) + ")");
+  std::vector<float> pixels(texels * std::size_t(spec.nchannels));
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
     throw InputError(model_file + ": cannot decode texture " + path.string());
   Texture texture;
@@ -123,9 +154,25 @@ Texture load_texture_file(const std::filesystem::path& path, const std::string& 
   return texture;
 }
 
-Mesh load_with_assimp(const std::filesystem::path& path) {
+// Assimp's file access through the bounded reader's checks: an OBJ's mtllib naming a FIFO or
+// a device is refused, not opened.
+class CheckedIOSystem : public Assimp::DefaultIOSystem {
+ public:
+  Assimp::IOStream* Open(const char* file, const char* mode = "rb") override {
+    try {
+      check_input_file(file);
+    } catch (const InputError&) {
+      return nullptr;
+    }
+    return DefaultIOSystem::Open(file, mode);
+  }
+};
+
+Mesh load_with_assimp(const std::filesystem::path& path, bool ply) {
   const std::string file = path.string();
+  if (ply) check_ply(read_input_file(path), file);
   Assimp::Importer importer;
+  importer.SetIOHandler(new CheckedIOSystem);  // the importer owns and deletes it
   const aiScene* scene = importer.ReadFile(file, aiProcess_Triangulate | aiProcess_JoinIdenticalVertices |
                                                      aiProcess_PreTransformVertices | aiProcess_FlipUVs |
                                                      aiProcess_ValidateDataStructure);
@@ -136,6 +183,10 @@ Mesh load_with_assimp(const std::filesystem::path& path) {
   }
   Mesh mesh;
   mesh.source = path.filename().string();
+  std::size_t vertices = 0, faces = 0;
+  for (unsigned m = 0; m < scene->mNumMeshes; ++m)
+    vertices += scene->mMeshes[m]->mNumVertices, faces += scene->mMeshes[m]->mNumFaces;
+  check_mesh_budget(mesh, vertices, faces, file);
   for (unsigned m = 0; m < scene->mNumMaterials; ++m) {
     const aiMaterial* source = scene->mMaterials[m];
     Material material;
@@ -185,17 +236,13 @@ Mesh load_with_assimp(const std::filesystem::path& path) {
 
 Mesh load_mesh(const std::filesystem::path& path) {
   const std::string file = path.string();
-  {
-    std::ifstream probe(path, std::ios::binary);
-    if (!probe) throw InputError(file + ": cannot read (missing or not readable)");
-    if (std::filesystem::is_directory(path)) throw InputError(file + ": is a directory, not a mesh");
-  }
+  check_input_file(path);
   const std::string extension = lower_extension(path);
   Mesh mesh;
   if (extension == ".gltf" || extension == ".glb")
     mesh = load_gltf(path, extension == ".glb");
   else if (extension == ".obj" || extension == ".ply")
-    mesh = load_with_assimp(path);
+    mesh = load_with_assimp(path, extension == ".ply");
   else
     throw InputError(file + ": unknown mesh format '" + extension + "' (expected .gltf, .glb, .obj or .ply)");
   finish_and_validate(mesh);

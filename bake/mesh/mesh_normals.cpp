@@ -5,8 +5,9 @@
 
 namespace triview {
 
-void fill_missing_normals(Mesh& mesh, float crease_degrees) {
+void fill_missing_normals(Mesh& mesh, float crease_degrees, std::vector<std::uint32_t>* copied_from) {
   const std::size_t vertices = mesh.positions.size(), triangles = mesh.triangles.size();
+  if (copied_from) copied_from->clear();
   mesh.normals.resize(vertices, glm::vec3(0.0f));
   std::vector<bool> missing(vertices);
   bool any = false;
@@ -70,6 +71,7 @@ void fill_missing_normals(Mesh& mesh, float crease_degrees) {
           mesh.uvs.push_back(mesh.uvs[v]);
           mesh.colors.push_back(mesh.colors[v]);
           mesh.normals.emplace_back();
+          if (copied_from) copied_from->push_back(v);
         }
         mesh.normals[chosen] = n;
         copies[v].push_back(chosen);

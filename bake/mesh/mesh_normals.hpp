@@ -7,7 +7,9 @@ namespace triview {
 // the faces around its position: the area-weighted sum of those that meet its own face at
 // less than `crease_degrees`. Smooth across seams where a file splits vertices for their
 // texture coordinates, sharp across real edges: a vertex whose corners disagree is split.
-// Normals come out unit length.
-void fill_missing_normals(Mesh& mesh, float crease_degrees = 60.0f);
+// Normals come out unit length. The split copies are appended; `copied_from`, when given, is
+// set to the original vertex of each vertex past the original count.
+void fill_missing_normals(Mesh& mesh, float crease_degrees = 60.0f,
+                          std::vector<std::uint32_t>* copied_from = nullptr);
 
 }  // namespace triview

@@ -12,6 +12,7 @@
 #include "bake/mesh/procedural.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/file_extension.hpp"
+#include "host/core/memory_budget.hpp"
 
 namespace triview {
 namespace {
@@ -37,21 +38,59 @@ glm::vec4 sample(const SkinnedModel::Channel& c, float t) {
 
 // Joint indices are integers: read them raw (read_floats would normalize bytes and shorts).
 std::vector<glm::uvec4> read_joints(const tinygltf::Model& model, int index, const std::string& file) {
-  const tinygltf::Accessor& accessor = model.accessors.at(index);
-  const tinygltf::BufferView& view = model.bufferViews.at(accessor.bufferView);
-  const tinygltf::Buffer& buffer = model.buffers.at(view.buffer);
+  const std::string what = "JOINTS_0 accessor " + std::to_string(index);
+  if (index < 0 || std::size_t(index) >= model.accessors.size())
+    throw InputError(file + ": " + what + " does not exist");
+  const tinygltf::Accessor& accessor = model.accessors[std::size_t(index)];
   const int size = tinygltf::GetComponentSizeInBytes(accessor.componentType);
-  if (tinygltf::GetNumComponentsInType(accessor.type) != 4 || (size != 1 && size != 2))
-    throw InputError(file + ": JOINTS_0 accessor " + std::to_string(index) + " must be 4 bytes or shorts");
-  const std::size_t stride = view.byteStride ? view.byteStride : std::size_t(4 * size);
-  const std::size_t start = view.byteOffset + accessor.byteOffset;
-  if (accessor.count && start + stride * (accessor.count - 1) + 4 * size > buffer.data.size())
-    throw InputError(file + ": JOINTS_0 accessor " + std::to_string(index) + " reaches past its buffer");
-  std::vector<glm::uvec4> out(accessor.count);
-  for (std::size_t i = 0; i < accessor.count; ++i) {
-    const unsigned char* p = buffer.data.data() + start + i * stride;
+  if (accessor.type != TINYGLTF_TYPE_VEC4 || accessor.bufferView < 0 ||
+      (accessor.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_BYTE &&
+       accessor.componentType != TINYGLTF_COMPONENT_TYPE_UNSIGNED_SHORT))
+    throw InputError(file + ": " + what + " must be 4 unsigned bytes or shorts in a buffer view");
+  const AccessorBytes bytes =
+      accessor_bytes(model, index, std::size_t(4 * size), sizeof(glm::uvec4), file, what);
+  std::vector<glm::uvec4> out(bytes.count);
+  for (std::size_t i = 0; i < bytes.count; ++i) {
+    const unsigned char* p = bytes.data + i * bytes.stride;
     for (int c = 0; c < 4; ++c)
       out[i][c] = size == 1 ? p[c] : unsigned(p[2 * c]) | unsigned(p[2 * c + 1]) << 8;
+  }
+  return out;
+}
+
+// A skin's inverse bind matrices, one per joint, each finite.
+std::vector<glm::mat4> read_inverse_bind(const tinygltf::Model& model, int index, std::size_t joints,
+                                         const std::string& file) {
+  const std::string what = "inverseBindMatrices accessor " + std::to_string(index);
+  if (index < 0 || std::size_t(index) >= model.accessors.size())
+    throw InputError(file + ": " + what + " does not exist");
+  const tinygltf::Accessor& accessor = model.accessors[std::size_t(index)];
+  if (accessor.type != TINYGLTF_TYPE_MAT4 || accessor.componentType != TINYGLTF_COMPONENT_TYPE_FLOAT ||
+      accessor.bufferView < 0)
+    throw InputError(file + ": " + what + " must be float 4x4 matrices in a buffer view");
+  const AccessorBytes bytes = accessor_bytes(model, index, 64, sizeof(glm::mat4), file, what);
+  if (bytes.count < joints)
+    throw InputError(file + ": inverseBindMatrices is shorter than the skin's joints");
+  std::vector<glm::mat4> out;
+  for (std::size_t j = 0; j < joints; ++j) {
+    float m[16];
+    std::memcpy(m, bytes.data + j * bytes.stride, 64);
+    for (const float v : m)
+      if (!std::isfinite(v) || std::abs(v) > kMaxCoordinate)
+        throw InputError(file + ": " + what + " matrix " + std::to_string(j) +
+                         " is not finite or has a value beyond 1e18");
+    out.push_back(glm::make_mat4(m));
+  }
+  return out;
+}
+
+// A rest or animated transform value: finite, and small enough that posing keeps it so.
+glm::vec3 checked_vec3(const std::vector<double>& v, const std::string& file, const std::string& what) {
+  glm::vec3 out;
+  for (int k = 0; k < 3; ++k) {
+    if (!std::isfinite(v[std::size_t(k)]) || std::abs(v[std::size_t(k)]) > kMaxCoordinate)
+      throw InputError(file + ": " + what + " is not finite or beyond 1e18");
+    out[k] = float(v[std::size_t(k)]);
   }
   return out;
 }
@@ -84,17 +123,12 @@ SkinnedModel load_gltf_skinned(const std::string& file, const std::string& anima
     return rigid;
   }
   SkinnedModel out;
-  // Nodes, parents first: order them by a walk from the roots.
-  std::vector<int> parent(model.nodes.size(), -1);
-  for (std::size_t n = 0; n < model.nodes.size(); ++n)
-    for (int child : model.nodes[n].children) {
-      if (child < 0 || std::size_t(child) >= model.nodes.size() || parent.at(child) != -1)
-        throw InputError(file + ": node " + std::to_string(n) + " has a bad or shared child");
-      parent[child] = int(n);
-    }
+  // Nodes, parents first: order them by a walk from the roots. node_parents refuses shared
+  // children and cycles, so the walk reaches every node once.
+  const std::vector<int> parent = node_parents(model, file);
   std::vector<int> order, new_index(model.nodes.size(), -1);
   std::function<void(int, int)> visit = [&](int n, int depth) {
-    if (depth > 64) throw InputError(file + ": node hierarchy deeper than 64 (a cycle?)");
+    if (depth > 64) throw InputError(file + ": node hierarchy deeper than 64");
     new_index[n] = int(order.size());
     order.push_back(n);
     for (int child : model.nodes[n].children) visit(child, depth + 1);
@@ -103,23 +137,26 @@ SkinnedModel load_gltf_skinned(const std::string& file, const std::string& anima
     if (parent[n] == -1) visit(int(n), 0);
   for (int n : order) {
     const tinygltf::Node& src = model.nodes[n];
+    const std::string what = "node " + std::to_string(n);
     SkinnedModel::Node node;
     node.parent = parent[n] < 0 ? -1 : new_index[parent[n]];
     if (src.matrix.size() == 16) {
       // A fixed matrix: kept as is through an equivalent decomposition is not needed for
       // nodes without animation, so store it as translation + rotation + scale of the matrix.
-      const glm::mat4 m = node_matrix(src);
+      const glm::mat4 m = node_matrix(src, file);
       node.translation = glm::vec3(m[3]);
       node.scale =
           glm::vec3(glm::length(glm::vec3(m[0])), glm::length(glm::vec3(m[1])), glm::length(glm::vec3(m[2])));
       node.rotation = glm::quat_cast(glm::mat3(glm::vec3(m[0]) / node.scale.x, glm::vec3(m[1]) / node.scale.y,
                                                glm::vec3(m[2]) / node.scale.z));
     } else {
-      if (src.translation.size() == 3) node.translation = glm::vec3(glm::make_vec3(src.translation.data()));
+      node_matrix(src, file);  // checks every value is finite
+      if (src.translation.size() == 3)
+        node.translation = checked_vec3(src.translation, file, what + " translation");
       if (src.rotation.size() == 4)
         node.rotation = glm::quat(float(src.rotation[3]), float(src.rotation[0]), float(src.rotation[1]),
                                   float(src.rotation[2]));
-      if (src.scale.size() == 3) node.scale = glm::vec3(glm::make_vec3(src.scale.data()));
+      if (src.scale.size() == 3) node.scale = checked_vec3(src.scale, file, what + " scale");
     }
     out.nodes.push_back(node);
   }
@@ -134,17 +171,9 @@ SkinnedModel load_gltf_skinned(const std::string& file, const std::string& anima
       out.joint_nodes.push_back(new_index[j]);
     }
     if (skin.inverseBindMatrices >= 0) {
-      const auto& accessor = model.accessors.at(skin.inverseBindMatrices);
-      const tinygltf::BufferView& view = model.bufferViews.at(accessor.bufferView);
-      const tinygltf::Buffer& buffer = model.buffers.at(view.buffer);
-      const std::size_t start = view.byteOffset + accessor.byteOffset;
-      if (accessor.count < skin.joints.size() || start + 64 * skin.joints.size() > buffer.data.size())
-        throw InputError(file + ": inverseBindMatrices is shorter than the skin's joints");
-      for (std::size_t j = 0; j < skin.joints.size(); ++j) {
-        float m[16];
-        std::memcpy(m, buffer.data.data() + start + 64 * j, 64);
-        out.inverse_bind.push_back(glm::make_mat4(m));
-      }
+      const std::vector<glm::mat4> m =
+          read_inverse_bind(model, skin.inverseBindMatrices, skin.joints.size(), file);
+      out.inverse_bind.insert(out.inverse_bind.end(), m.begin(), m.end());
     } else {
       out.inverse_bind.insert(out.inverse_bind.end(), skin.joints.size(), glm::mat4(1));
     }
@@ -172,6 +201,10 @@ SkinnedModel load_gltf_skinned(const std::string& file, const std::string& anima
       const auto base = std::uint32_t(mesh.positions.size());
       const auto positions = read_floats<3>(model, position, file);
       const std::size_t n = positions.size();
+      // Nodes may share a mesh: a small file could name the same vertices many times over.
+      check_budget(std::uint64_t(mesh.positions.size()) + n,
+                   2 * sizeof(glm::vec3) + sizeof(glm::vec2) + 2 * sizeof(glm::vec4) + sizeof(glm::uvec4),
+                   file + ": the skinned mesh's vertices");
       mesh.positions.insert(mesh.positions.end(), positions.begin(), positions.end());
       if (int a = attribute("NORMAL"); a >= 0) {
         const auto v = read_floats<3>(model, a, file);
@@ -217,7 +250,17 @@ SkinnedModel load_gltf_skinned(const std::string& file, const std::string& anima
     }
   }
   if (mesh.triangles.empty()) throw InputError(file + ": the skin's mesh has no triangles");
-  finish_and_validate(mesh);
+  // Computed normals split vertices at creases; each copy takes its original's joints and
+  // weights, so every vertex has them when posed.
+  const std::size_t loaded = mesh.positions.size();
+  std::vector<std::uint32_t> copied_from;
+  finish_and_validate(mesh, &copied_from);
+  for (std::size_t v = 0; v < copied_from.size(); ++v) {
+    out.joints.push_back(out.joints[copied_from[v]]);
+    out.weights.push_back(out.weights[copied_from[v]]);
+  }
+  if (out.joints.size() != mesh.positions.size() || loaded + copied_from.size() != mesh.positions.size())
+    throw RuntimeError(file + ": joints and vertices disagree after computing normals");
 
   if (animation_index >= 0) {
     const tinygltf::Animation& animation = model.animations[std::size_t(animation_index)];
@@ -238,6 +281,11 @@ SkinnedModel load_gltf_skinned(const std::string& file, const std::string& anima
       c.step = s.interpolation == "STEP";
       for (const glm::vec1& t : read_floats<1>(model, s.input, file)) c.times.push_back(t.x);
       const auto values = read_floats<4>(model, s.output, file);
+      for (const glm::vec4& v : values)
+        if (c.path != SkinnedModel::Path::rotation &&
+            std::max({std::abs(v.x), std::abs(v.y), std::abs(v.z)}) > kMaxCoordinate)
+          throw InputError(file + ": animation sampler " + std::to_string(ch.sampler) +
+                           " has a value beyond 1e18");
       // CUBICSPLINE stores (in-tangent, value, out-tangent) per key: keep the values.
       const std::size_t per_key = s.interpolation == "CUBICSPLINE" ? 3 : 1;
       for (std::size_t k = 0; k < c.times.size(); ++k) {
@@ -254,6 +302,8 @@ SkinnedModel load_gltf_skinned(const std::string& file, const std::string& anima
       hi = std::max(hi, c.times.back());
       out.channels.push_back(std::move(c));
     }
+    if (!std::isfinite(hi - lo) && !out.channels.empty())
+      throw InputError(file + ": the animation's key times span more than a float holds");
     if (!out.channels.empty() && hi > lo) {
       out.start = lo;
       out.duration = hi - lo;
@@ -302,8 +352,6 @@ SkinnedModel load_skinned_model(const std::string& source, const std::string& an
   const std::filesystem::path path(source);
   const std::string extension = lower_extension(path);
   if (extension == ".gltf" || extension == ".glb") {
-    if (!std::filesystem::is_regular_file(path))
-      throw InputError(source + ": cannot read (missing or not a file)");
     try {
       return load_gltf_skinned(source, animation, field);
     } catch (const std::out_of_range&) {
@@ -324,8 +372,15 @@ std::vector<Mesh> pose_cycle(const SkinnedModel& model, int frames, float height
   const Bounds b = bounds_of(poses.front());
   const float scale = b.extent().y > 0 ? height / b.extent().y : 1.0f;
   const glm::vec3 offset(-0.5f * (b.min.x + b.max.x), -b.min.y, -0.5f * (b.min.z + b.max.z));
-  for (Mesh& m : poses)
-    for (glm::vec3& p : m.positions) p = (p + offset) * scale;
+  for (std::size_t f = 0; f < poses.size(); ++f)
+    for (std::size_t v = 0; v < poses[f].positions.size(); ++v) {
+      glm::vec3& p = poses[f].positions[v];
+      p = (p + offset) * scale;
+      for (int k = 0; k < 3; ++k)
+        if (!std::isfinite(p[k]) || std::abs(p[k]) > kMaxCoordinate)
+          throw InputError(model.mesh.source + ": posed for frame " + std::to_string(f) + ", vertex " +
+                           std::to_string(v) + " is not finite or beyond 1e18 (a transform too large?)");
+    }
   return poses;
 }
 
