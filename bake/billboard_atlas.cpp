@@ -11,6 +11,7 @@
 #include "host/core/atomic_file.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/file_extension.hpp"
+#include "host/core/input_file.hpp"
 #include "host/core/srgb.hpp"
 
 namespace triview {
@@ -247,6 +248,22 @@ void write_png_atlas(const std::filesystem::path& temp, const std::string& name,
 }  // namespace
 
 void write_billboard_atlas(const std::filesystem::path& path, const BillboardAtlas& atlas) {
+  // What read_billboard_atlas would refuse as not finite: an error now, not a file nothing reads.
+  std::string problem;
+  if (!(atlas.half_width > 0) || !std::isfinite(atlas.half_width)) problem = "the half width is not finite";
+  if (!(atlas.model_height > 0) || !std::isfinite(atlas.model_height))
+    problem = "the model height is not finite";
+  if (!(atlas.cycle_seconds >= 0) || !std::isfinite(atlas.cycle_seconds))
+    problem = "the animation cycle is not finite";
+  for (const glm::vec2& v : atlas.stack_v)
+    if (!std::isfinite(v.x) || !std::isfinite(v.y) || !(v.x < v.y)) problem = "a stack's span is not finite";
+  for (std::size_t t = 0; t < atlas.color.size() && problem.empty(); ++t)
+    for (int k = 0; k < 4; ++k)
+      if (!std::isfinite(atlas.color[t][k]) || (k < 3 && !std::isfinite(atlas.normal[t][k])))
+        problem = "texel " + std::to_string(t) + " is not finite";
+  if (!problem.empty())
+    throw InputError(path.string() + ": not written, " + problem + " (the model " + atlas.source +
+                     " is too large or its animation too long)");
   AtomicOutput file(path);
   if (lower_extension(path) == ".png")
     write_png_atlas(file.temp_path(), path.string(), atlas);
@@ -258,7 +275,7 @@ void write_billboard_atlas(const std::filesystem::path& path, const BillboardAtl
 BillboardAtlas read_billboard_atlas(const std::filesystem::path& path) {
   const std::string file = path.string();
   auto fail = [&](const std::string& what) -> void { throw InputError(file + ": " + what); };
-  if (!std::filesystem::is_regular_file(path)) fail("cannot read (missing or not a file)");
+  check_input_file(path);  // a device or FIFO would be read forever
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);  // PNG colour as written, not multiplied by alpha
   auto in = OIIO::ImageInput::open(file, &config);
@@ -311,6 +328,11 @@ BillboardAtlas read_billboard_atlas(const std::filesystem::path& path) {
     fail("is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) + ", the metadata says " +
          std::to_string(file_width) + "x" + std::to_string(atlas.height()));
   const std::size_t n = std::size_t(atlas.width()) * atlas.height();
+  // The file's pixels and the atlas's texels, before either is allocated.
+  check_budget(
+      std::uint64_t(spec.width) * std::uint64_t(spec.height),
+      sizeof(float) * std::uint64_t(std::max(spec.nchannels, 4)) + sizeof(glm::vec4) + sizeof(glm::vec3),
+      file + ": the atlas");
   atlas.color.resize(n);
   atlas.normal.resize(n);
   if (png) {

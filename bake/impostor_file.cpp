@@ -5,8 +5,10 @@
 #include <algorithm>
 #include <cmath>
 
+#include "bake/edt_shared.h"
 #include "host/core/atomic_file.hpp"
 #include "host/core/errors.hpp"
+#include "host/core/input_file.hpp"
 
 namespace triview {
 namespace {
@@ -70,9 +72,37 @@ struct Reader {
   [[noreturn]] void fail(const std::string& what) const { throw InputError(file + ": " + what); }
 };
 
+bool finite(const glm::vec3& v) { return std::isfinite(v.x) && std::isfinite(v.y) && std::isfinite(v.z); }
+bool finite(const glm::vec4& v) { return finite(glm::vec3(v)) && std::isfinite(v.w); }
+
+// What read_impostor would refuse for being out of range or not finite, or empty: checked
+// before writing, so a bake of a hostile mesh is an error instead of a file nothing reads.
+std::string unreadable(const Impostor& impostor) {
+  for (int axis = 0; axis < 3; ++axis)
+    if (!std::isfinite(impostor.box.min[axis]) || !std::isfinite(impostor.box.max[axis]) ||
+        !(impostor.box.min[axis] < impostor.box.max[axis]))
+      return "the box is not finite or empty";
+  if (!(impostor.h > 0) || !std::isfinite(impostor.h)) return "h is not a positive finite number";
+  if (!std::isfinite(impostor.parameters.radius) || !std::isfinite(impostor.parameters.epsilon))
+    return "radius or epsilon is not finite";
+  for (const ImpostorView& view : impostor.views) {
+    const std::string name = std::string("view_") + kViewNames[&view - impostor.views.data()];
+    for (std::size_t t = 0; t < view.texels(); ++t)
+      if (!std::isfinite(view.near[t]) || !std::isfinite(view.far[t]) || !std::isfinite(view.dist[t]) ||
+          !std::isfinite(view.cyl_front[t]) || !std::isfinite(view.cyl_back[t]) ||
+          !finite(view.front.albedo[t]) || !finite(view.back.albedo[t]) || !finite(view.front.normal[t]) ||
+          !finite(view.back.normal[t]))
+        return name + " texel " + std::to_string(t) + " is not finite";
+  }
+  return "";
+}
+
 }  // namespace
 
 void write_impostor(const std::filesystem::path& path, const Impostor& impostor) {
+  if (const std::string problem = unreadable(impostor); !problem.empty())
+    throw InputError(path.string() + ": not written, " + problem + " (the mesh " + impostor.source +
+                     " is too large or degenerate to bake)");
   AtomicOutput file(path);
   auto out = OIIO::ImageOutput::create("openexr");
   if (!out) throw RuntimeError("OpenImageIO has no OpenEXR writer");
@@ -93,7 +123,7 @@ void write_impostor(const std::filesystem::path& path, const Impostor& impostor)
 
 Impostor read_impostor(const std::filesystem::path& path) {
   const Reader reader{path.string()};
-  if (!std::filesystem::is_regular_file(path)) reader.fail("cannot read (missing or not a file)");
+  check_input_file(path);  // a device or FIFO would be read forever
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) reader.fail("not a readable image: " + OIIO::geterror());
   if (std::string(in->format_name()) != "openexr") reader.fail("not an OpenEXR file");
@@ -128,11 +158,10 @@ Impostor read_impostor(const std::filesystem::path& path) {
   impostor.parameters.cube = head.get_int_attribute("triview:cube", 0) != 0;
   impostor.source = head.get_string_attribute("triview:source");
   const std::string triangles = head.get_string_attribute("triview:source_triangles", "x");
-  try {
-    impostor.source_triangles = std::stoull(triangles);
-  } catch (const std::exception&) {
+  if (const std::optional<std::uint64_t> count = parse_count(triangles))
+    impostor.source_triangles = *count;
+  else
     reader.fail("triview:source_triangles '" + triangles + "' is not a count");
-  }
   for (int axis = 0; axis < 3; ++axis)
     if (!std::isfinite(impostor.box.min[axis]) || !std::isfinite(impostor.box.max[axis]) ||
         !(impostor.box.min[axis] < impostor.box.max[axis]))
@@ -150,13 +179,22 @@ Impostor read_impostor(const std::filesystem::path& path) {
     ImpostorView& view = impostor.views[v];
     if (spec.get_string_attribute("triview:view") != kViewNames[v])
       reader.fail("part " + std::to_string(v) + " is not " + part);
-    const int expected_w = int(std::lround(impostor.box.extent()[view.axis_a] / impostor.h));
-    const int expected_h = int(std::lround(impostor.box.extent()[view.axis_b] / impostor.h));
+    // In double, so a tiny h cannot overflow the conversion; no bake makes a side longer than
+    // the distance transform's limit.
+    const double along_a = std::round(double(impostor.box.extent()[view.axis_a]) / impostor.h);
+    const double along_b = std::round(double(impostor.box.extent()[view.axis_b]) / impostor.h);
+    if (!(along_a <= TRIVIEW_EDT_MAX_SIDE && along_b <= TRIVIEW_EDT_MAX_SIDE))
+      reader.fail("the box and h make " + part + " wider than the " + std::to_string(TRIVIEW_EDT_MAX_SIDE) +
+                  " texels a bake makes");
+    const int expected_w = int(along_a), expected_h = int(along_b);
     if (spec.width != expected_w || spec.height != expected_h)
       reader.fail(part + " is " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
                   ", the box and h say " + std::to_string(expected_w) + "x" + std::to_string(expected_h));
     view.width = spec.width;
     view.height = spec.height;
+    // The file's pixels and the view's arrays, before either is allocated.
+    check_budget(view.texels(), sizeof(float) * std::uint64_t(std::max(0, spec.nchannels)) + (5 + 14) * 4,
+                 path.string() + ": " + part);
     std::vector<int> index;
     for (const std::string& name : channel_names()) {
       const int c = spec.channelindex(name);

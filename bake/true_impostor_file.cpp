@@ -6,6 +6,7 @@
 
 #include "host/core/atomic_file.hpp"
 #include "host/core/errors.hpp"
+#include "host/core/input_file.hpp"
 
 namespace triview {
 namespace {
@@ -28,15 +29,42 @@ std::vector<std::string> channel_names(int layers) {
   throw InputError(path.string() + ": " + what);
 }
 
+// What read_true_impostor would refuse for being out of range or not finite: checked before
+// writing, so a bake of a hostile mesh is an error instead of a file nothing reads.
+std::string unreadable(const TrueImpostor& impostor) {
+  for (int axis = 0; axis < 3; ++axis)
+    if (!std::isfinite(impostor.box.min[axis]) || !std::isfinite(impostor.box.max[axis]) ||
+        !(impostor.box.min[axis] < impostor.box.max[axis]))
+      return "the box is not finite or empty";
+  if (!(impostor.h > 0) || !std::isfinite(impostor.h)) return "h is not a positive finite number";
+  for (std::size_t i = 0; i < impostor.depth.size(); ++i) {
+    const glm::vec3 n = impostor.normal[i];
+    const glm::vec4 a = impostor.albedo[i];
+    if (!std::isfinite(impostor.depth[i]) || !std::isfinite(n.x) || !std::isfinite(n.y) ||
+        !std::isfinite(n.z) || !std::isfinite(a.x) || !std::isfinite(a.y) || !std::isfinite(a.z) ||
+        !std::isfinite(a.w))
+      return "layer value " + std::to_string(i) + " is not finite";
+  }
+  return "";
+}
+
 }  // namespace
 
 bool is_true_impostor_file(const std::filesystem::path& path) {
+  try {
+    check_input_file(path);  // a device or FIFO would be read forever
+  } catch (const InputError&) {
+    return false;  // the reader that follows names what is wrong
+  }
   auto in = OIIO::ImageInput::open(path.string());
   return in && std::string(in->format_name()) == "openexr" &&
          in->spec().get_int_attribute(kVersionAttribute, -1) != -1;
 }
 
 void write_true_impostor(const std::filesystem::path& path, const TrueImpostor& impostor) {
+  if (const std::string problem = unreadable(impostor); !problem.empty())
+    throw InputError(path.string() + ": not written, " + problem + " (the mesh " + impostor.source +
+                     " is too large or degenerate to bake)");
   const int layers = impostor.parameters.layers;
   const std::vector<std::string> names = channel_names(layers);
   OIIO::ImageSpec spec(impostor.width, impostor.height, int(names.size()), OIIO::TypeDesc::FLOAT);
@@ -76,7 +104,7 @@ void write_true_impostor(const std::filesystem::path& path, const TrueImpostor& 
 }
 
 TrueImpostor read_true_impostor(const std::filesystem::path& path) {
-  if (!std::filesystem::is_regular_file(path)) fail(path, "cannot read (missing or not a file)");
+  check_input_file(path);
   auto in = OIIO::ImageInput::open(path.string());
   if (!in) fail(path, "not a readable image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
@@ -100,11 +128,11 @@ TrueImpostor read_true_impostor(const std::filesystem::path& path) {
   impostor.parameters.cube = spec.get_int_attribute("triview:cube", 0) != 0;
   impostor.parameters.layers = spec.get_int_attribute("triview:layers", 0);
   impostor.source = spec.get_string_attribute("triview:source");
-  try {
-    impostor.source_triangles = std::stoull(spec.get_string_attribute("triview:source_triangles", "x"));
-  } catch (const std::exception&) {
-    fail(path, "triview:source_triangles is not a count");
-  }
+  const std::string triangles = spec.get_string_attribute("triview:source_triangles", "x");
+  if (const std::optional<std::uint64_t> count = parse_count(triangles))
+    impostor.source_triangles = *count;
+  else
+    fail(path, "triview:source_triangles '" + triangles + "' is not a count");
   for (int axis = 0; axis < 3; ++axis)
     if (!std::isfinite(impostor.box.min[axis]) || !std::isfinite(impostor.box.max[axis]) ||
         !(impostor.box.min[axis] < impostor.box.max[axis]))
@@ -116,8 +144,11 @@ TrueImpostor read_true_impostor(const std::filesystem::path& path) {
     fail(path, "triview:layers must be a multiple of 4 from 4 to 64");
   impostor.width = spec.width;
   impostor.height = spec.height;
-  const int expected_w = int(std::lround(impostor.box.extent().x / impostor.h));
-  const int expected_h = int(std::lround(impostor.box.extent().y / impostor.h));
+  const double along_x = std::round(double(impostor.box.extent().x) / impostor.h);
+  const double along_y = std::round(double(impostor.box.extent().y) / impostor.h);
+  if (!(along_x <= 16384 && along_y <= 16384))
+    fail(path, "the box and h make the layers wider than the 16384 texels a bake makes");
+  const int expected_w = int(along_x), expected_h = int(along_y);
   if (spec.width != expected_w || spec.height != expected_h)
     fail(path, "the layers are " + std::to_string(spec.width) + "x" + std::to_string(spec.height) +
                    ", the box and h say " + std::to_string(expected_w) + "x" + std::to_string(expected_h));
@@ -129,6 +160,10 @@ TrueImpostor read_true_impostor(const std::filesystem::path& path) {
     if (c < 0) fail(path, "no channel '" + name + "'");
     index.push_back(c);
   }
+  // The file's pixels and the layers, before either is allocated.
+  check_budget(impostor.texels(),
+               sizeof(float) * std::uint64_t(spec.nchannels) + std::uint64_t(layers) * (1 + 3 + 4) * 4,
+               path.string() + ": the layers");
   std::vector<float> pixels(impostor.texels() * spec.nchannels);
   if (!in->read_image(0, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
     fail(path, in->geterror());

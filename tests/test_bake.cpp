@@ -1,8 +1,10 @@
 // The bake against independent CPU oracles: dense surface samples, exact footprint distances,
 // brute-force ray casts at texel centres.
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <iterator>
@@ -14,6 +16,8 @@
 #include "bake/mesh/procedural.hpp"
 #include "bake/mesh/skinned_model.hpp"
 #include "host/core/errors.hpp"
+#include "host/core/memory_budget.hpp"
+#include "tests/exr_patch.hpp"
 #include "tests/test_support.hpp"
 
 namespace triview::test {
@@ -381,6 +385,135 @@ TEST(ImpostorFile, RefusesWhatIsNotAnImpostor) {
   } catch (const InputError& e) {
     EXPECT_NE(std::string(e.what()).find("not a triview impostor"), std::string::npos) << e.what();
   }
+}
+
+// The header of an impostor file whose three parts are `side` texels square, agreeing with
+// its box and h, and no pixels at all: what a hostile file needs to make a reader allocate.
+void write_impostor_header(const std::string& path, int side) {
+  auto out = OIIO::ImageOutput::create("openexr");
+  ASSERT_TRUE(out);
+  const std::vector<std::string> channels = {
+      "near",    "far",     "dist",           "cyl_front",      "cyl_back",       "front.R", "front.G",
+      "front.B", "front.A", "front_normal.X", "front_normal.Y", "front_normal.Z", "back.R",  "back.G",
+      "back.B",  "back.A",  "back_normal.X",  "back_normal.Y",  "back_normal.Z"};
+  OIIO::ImageSpec specs[3];
+  const float box_min[3] = {0, 0, 0}, box_max[3] = {float(side), float(side), float(side)};
+  for (int v = 0; v < 3; ++v) {
+    specs[v] = OIIO::ImageSpec(side, side, int(channels.size()), OIIO::TypeDesc::FLOAT);
+    specs[v].channelnames = channels;
+    specs[v].attribute("name", std::string("view_") + kViewNames[v]);
+    specs[v].attribute("compression", "zip");
+    specs[v].attribute("triview:view", kViewNames[v]);
+  }
+  specs[0].attribute("triview:format_version", kImpostorFormatVersion);
+  specs[0].attribute("triview:box_min", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::VEC3), box_min);
+  specs[0].attribute("triview:box_max", OIIO::TypeDesc(OIIO::TypeDesc::FLOAT, OIIO::TypeDesc::VEC3), box_max);
+  specs[0].attribute("triview:h", 1.0f);
+  specs[0].attribute("triview:radius", 4.0f);
+  specs[0].attribute("triview:epsilon", 0.001f);
+  specs[0].attribute("triview:resolution", side);
+  specs[0].attribute("triview:source_triangles", "12");
+  ASSERT_TRUE(out->open(path, 3, specs)) << out->geterror();
+  out->close();
+}
+
+TEST(ImpostorFile, HugePartsAgreeingWithTheBoxAreRefusedBeforeAllocating) {
+  const std::string dir = temp_dir("impostor-huge");
+  write_impostor_header(dir + "/huge.exr", 65535);
+  ASSERT_LT(std::filesystem::file_size(dir + "/huge.exr"), 1u << 20);
+  try {
+    read_impostor(dir + "/huge.exr");
+    FAIL() << "65535 x 65535 parts must be refused";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "huge.exr: the box and h make view_z wider than the 16384")) << e.what();
+  }
+  // Within what a bake makes, but not within the budget: refused before the pixels are read.
+  write_impostor_header(dir + "/large.exr", 16384);
+  try {
+    read_impostor(dir + "/large.exr");
+    FAIL() << "16384 x 16384 parts of 19 floats exceed the budget";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "large.exr: view_z: 268435456 elements")) << e.what();
+    EXPECT_TRUE(contains(e.what(), "exceed the memory budget")) << e.what();
+  }
+}
+
+// Four texels a side of the unit box, the middle four covered.
+Impostor tiny_impostor() {
+  Impostor imp;
+  imp.box = Bounds{glm::vec3(0), glm::vec3(1)};
+  imp.h = 0.25f;
+  imp.parameters.resolution = 4;
+  imp.source = "tiny";
+  imp.source_triangles = 12;
+  for (ImpostorView& view : imp.views) {
+    view.width = view.height = 4;
+    const std::size_t n = view.texels();
+    view.near.assign(n, imp.box.max[view.axis_d]);
+    view.far.assign(n, imp.box.min[view.axis_d]);
+    view.dist.assign(n, 0.25f);
+    view.cyl_front.assign(n, 0), view.cyl_back.assign(n, 0);
+    for (std::size_t t : {5u, 6u, 9u, 10u}) view.near[t] = 0.25f, view.far[t] = 0.75f, view.dist[t] = 0;
+    view.front.normal.assign(n, glm::vec3(0, 0, 1)), view.back.normal.assign(n, glm::vec3(0, 0, -1));
+    view.front.albedo.assign(n, glm::vec4(0.5f)), view.back.albedo.assign(n, glm::vec4(0.5f));
+  }
+  return imp;
+}
+
+TEST(ImpostorFile, NegativeSourceTrianglesIsNotACount) {
+  const std::string dir = temp_dir("impostor-triangles");
+  write_impostor(dir + "/a.exr", tiny_impostor());
+  EXPECT_EQ(read_impostor(dir + "/a.exr").source_triangles, 12u);
+  for (const char* bad : {"-5", "+5", " 5", "5x"}) {
+    patch_string_attribute(dir + "/a.exr", "triview:source_triangles", bad);
+    try {
+      read_impostor(dir + "/a.exr");
+      FAIL() << bad << " read as " << read_impostor(dir + "/a.exr").source_triangles;
+    } catch (const InputError& e) {
+      EXPECT_TRUE(contains(e.what(), "triview:source_triangles '" + std::string(bad) + "' is not a count"))
+          << e.what();
+    }
+  }
+}
+
+// What the reader would refuse is never written: a bake whose box or values overflowed is an
+// error, and nothing is left under its name.
+TEST(ImpostorFile, NonFiniteImpostorsAreNotWritten) {
+  const std::string dir = temp_dir("impostor-nonfinite");
+  Impostor inf_h = tiny_impostor();
+  inf_h.h = INFINITY;
+  Impostor inf_box = tiny_impostor();
+  inf_box.box.max.x = INFINITY;
+  Impostor nan_texel = tiny_impostor();
+  nan_texel.views[1].dist[3] = NAN;
+  Impostor inf_normal = tiny_impostor();
+  inf_normal.views[2].back.normal[0].y = -INFINITY;
+  for (const Impostor& bad : {inf_h, inf_box, nan_texel, inf_normal}) {
+    try {
+      write_impostor(dir + "/bad.exr", bad);
+      FAIL() << "written";
+    } catch (const InputError& e) {
+      EXPECT_TRUE(contains(e.what(), "bad.exr: not written")) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir + "/bad.exr"));
+  }
+  for (const auto& entry : std::filesystem::directory_iterator(dir))
+    ADD_FAILURE() << "left behind: " << entry.path();
+}
+
+// Coordinates up to the mesh limit bake to a file that reads back, or to an error: never to
+// a file that `info` refuses.
+TEST(ImpostorFile, LargestCoordinatesBakeToAReadableFileOrAnError) {
+  const std::string dir = temp_dir("impostor-large");
+  Mesh mesh = procedural_mesh("sphere");
+  for (glm::vec3& p : mesh.positions) p = p * 0.9e18f;
+  try {
+    write_impostor(dir + "/big.exr", bake_impostor(context(), mesh, at_resolution(16)));
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "not written")) << e.what();
+    return;
+  }
+  EXPECT_NO_THROW(read_impostor(dir + "/big.exr"));
 }
 
 TEST(Bake, SameBytesWithOneAndTwoThreads) {

@@ -15,6 +15,7 @@
 #include "bake/mesh/skinned_model.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/frame_compare.hpp"
+#include "host/core/memory_budget.hpp"
 #include "host/render/crowd_renderer.hpp"
 #include "host/scene/scene.hpp"
 #include "tests/test_support.hpp"
@@ -896,6 +897,40 @@ TEST(CrowdAtlas, FileRoundTripsAndRejectsBadMetadata) {
   write_billboard_atlas(dir + "/b.exr", small_walker_atlas(4, 2, 3, 8));
   EXPECT_EQ(read_file(dir + "/a.exr"), read_file(dir + "/b.exr"));
   expect_not_an_atlas(dir + "/plain.exr");  // nor is a 3-view impostor file or any other EXR
+}
+
+// A bake whose model leaves float range has a half width, height or cycle that is not finite:
+// an error, never a file `info` refuses. And an atlas larger than the memory budget is
+// refused from its header, before its pixels are read.
+TEST(CrowdAtlas, NonFiniteAtlasIsNotWrittenAndTheBudgetHoldsOnReading) {
+  const std::string dir = temp_dir("atlas-values");
+  BillboardAtlas wide = small_walker_atlas(2, 1, 1, 4);
+  wide.half_width = INFINITY;
+  BillboardAtlas endless = small_walker_atlas(2, 1, 1, 4);
+  endless.cycle_seconds = INFINITY;
+  BillboardAtlas dark = small_walker_atlas(2, 1, 1, 4);
+  dark.color[3].g = NAN;
+  for (const BillboardAtlas& bad : {wide, endless, dark})
+    for (const char* name : {"/bad.exr", "/bad.png"}) {
+      try {
+        write_billboard_atlas(dir + name, bad);
+        FAIL() << "written";
+      } catch (const InputError& e) {
+        EXPECT_TRUE(contains(e.what(), std::string(name).substr(1) + ": not written")) << e.what();
+      }
+      EXPECT_FALSE(std::filesystem::exists(dir + name));
+    }
+  write_billboard_atlas(dir + "/a.exr", small_walker_atlas(4, 2, 3, 8));
+  const std::uint64_t budget = memory_budget();
+  set_memory_budget(16 << 10);
+  try {
+    read_billboard_atlas(dir + "/a.exr");
+    ADD_FAILURE() << "read within a 16 KiB budget";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "a.exr: the atlas: 1536 elements")) << e.what();
+  }
+  set_memory_budget(budget);
+  EXPECT_NO_THROW(read_billboard_atlas(dir + "/a.exr"));
 }
 
 // The PNG form: 16-bit, so colour (sRGB-coded), coverage and normals come back within a step

@@ -15,6 +15,7 @@
 #include "host/cli/render_command.hpp"
 #include "host/core/errors.hpp"
 #include "host/render/compute_renderer.hpp"
+#include "tests/exr_patch.hpp"
 #include "tests/test_support.hpp"
 #include "tests/trace_support.hpp"
 
@@ -184,6 +185,35 @@ TEST(TrueImpostor, ReaderRefusesOtherFiles) {
     FAIL() << "a backwards interval must be refused";
   } catch (const InputError& e) {
     EXPECT_TRUE(contains(e.what(), "neither an interval in the box nor marked empty")) << e.what();
+  }
+}
+
+// What the reader would refuse as not finite is never written; a source triangle count that
+// is not digits alone (a negative one read as 2^64 - 5) is refused on reading.
+TEST(TrueImpostor, NonFiniteLayersAreNotWrittenAndCountsAreDigits) {
+  const std::string dir = temp_dir("true_impostor_values");
+  TrueImpostor nan_depth = layered("sphere", 16, 4);
+  nan_depth.depth[7] = NAN;
+  TrueImpostor inf_h = layered("sphere", 16, 4);
+  inf_h.h = INFINITY;
+  for (const TrueImpostor& bad : {nan_depth, inf_h}) {
+    try {
+      write_true_impostor(dir + "/bad.exr", bad);
+      FAIL() << "written";
+    } catch (const InputError& e) {
+      EXPECT_TRUE(contains(e.what(), "bad.exr: not written")) << e.what();
+    }
+    EXPECT_FALSE(std::filesystem::exists(dir + "/bad.exr"));
+  }
+  TrueImpostor good = layered("sphere", 16, 4);
+  good.source_triangles = 12345;
+  write_true_impostor(dir + "/count.exr", good);
+  patch_string_attribute(dir + "/count.exr", "triview:source_triangles", "-1234");
+  try {
+    read_true_impostor(dir + "/count.exr");
+    FAIL() << "a negative count must be refused";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "triview:source_triangles '-1234' is not a count")) << e.what();
   }
 }
 
