@@ -80,7 +80,7 @@ triview_layer(triview_bake FOLDERS bake
 
 triview_layer(triview_scene FOLDERS host/scene
   SOURCES host/scene/crowd_assets.cpp host/scene/crowd_scene.cpp host/scene/scene.cpp
-          host/scene/scene_assets.cpp host/scene/trace_assets.cpp
+          host/scene/scene_assets.cpp host/scene/scene_json.cpp host/scene/trace_assets.cpp
   DEPENDS triview_bake LIBRARIES nlohmann_json::nlohmann_json)
 
 triview_layer(triview_render FOLDERS host/render

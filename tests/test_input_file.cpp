@@ -1,5 +1,5 @@
-// The one bounded reader every input goes through, and the memory budget: devices, FIFOs and
-// directories refused at once, never read forever.
+// The one bounded reader every input goes through, the memory budget, and the readers of
+// every file kind on devices, FIFOs and directories: refused at once, never read forever.
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
@@ -7,9 +7,13 @@
 #include <filesystem>
 #include <functional>
 
+#include "bake/billboard_atlas.hpp"
+#include "bake/impostor_file.hpp"
+#include "bake/true_impostor_file.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/input_file.hpp"
 #include "host/core/memory_budget.hpp"
+#include "host/scene/scene.hpp"
 #include "tests/test_support.hpp"
 
 namespace triview::test {
@@ -38,6 +42,20 @@ TEST(InputFile, DevicesFifosAndDirectoriesAreRefusedWithoutReading) {
   write_file(dir + "/twenty", std::string(20, 'x'));
   EXPECT_EQ(read_input_file(dir + "/twenty"), std::string(20, 'x'));
   expect_refused([&] { read_input_file(dir + "/twenty", 10); }, "is 20 bytes, more than the 10");
+}
+
+TEST(InputFile, EveryReaderRefusesADeviceFile) {
+  const std::string dir = temp_dir("input-readers");
+  ASSERT_EQ(::mkfifo((dir + "/scene.json").c_str(), 0600), 0);
+  std::filesystem::create_symlink("/dev/zero", dir + "/zero.exr");
+  for (const std::string& path : {std::string("/dev/zero"), dir + "/zero.exr"}) {
+    expect_refused([&] { read_impostor(path); }, "not a regular file");
+    EXPECT_FALSE(is_true_impostor_file(path));
+    expect_refused([&] { read_true_impostor(path); }, "not a regular file");
+    expect_refused([&] { read_billboard_atlas(path); }, "not a regular file");
+    expect_refused([&] { read_scene(path); }, "not a regular file");
+  }
+  expect_refused([&] { read_scene(dir + "/scene.json"); }, "not a regular file");
 }
 
 TEST(MemoryBudget, CountsBeyondTheBudgetOrOverflowingAreRefused) {

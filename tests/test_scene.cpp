@@ -135,6 +135,56 @@ TEST(Scene, BadFieldsAreNamed) {
   }
 }
 
+// Numbers beyond a double, beyond a float, or beyond the signed range of JSON integers are
+// named with the file and the field, never escape as a JSON library's exception or wrap.
+TEST(Scene, NumbersOutOfRangeAreNamedWithTheirField) {
+  const std::pair<std::string, std::string> cases[] = {
+      {R"({"objects": [{"mesh": "x", "transform": {"translate": [0, 1e400, 0]}}]})",
+       "objects[0].transform.translate[1]: the number 1e400 is beyond what a double holds"},
+      {R"({"camera": {"fov_y": -1e999}, "objects": [{"mesh": "x"}]})",
+       "camera.fov_y: the number -1e999 is beyond"},
+      {R"({"objects": [{"mesh": "x", "transform": {"translate": [0, 0, 1e300]}}]})",
+       "objects[0].transform.translate[2]: must be within float range"},
+      {R"({"objects": [{"mesh": "x", "transform": {"scale": 1e39}}]})",
+       "objects[0].transform.scale: must be within float range"},
+      {R"({"camera": {"width": 18446744073709551615}, "objects": [{"mesh": "x"}]})",
+       "camera.width: must be in [1, 16384], got 18446744073709551615"},
+      {R"({"camera": {"width": 9223372036854775808}, "objects": [{"mesh": "x"}]})",
+       "got 9223372036854775808"},
+      {R"({"objects": [{"mesh": "x", "instances": {"random": {"count": 18446744073709551615}}}]})",
+       "got 18446744073709551615"},
+      {R"({"objects": [{"mesh": "x"}], "lights": [{"direction": [1, 2, 3)",
+       "not valid JSON in lights[0].direction"},
+  };
+  for (const auto& [json, expected] : cases) {
+    const std::string error = error_of(json);
+    EXPECT_TRUE(contains(error, "/scenes/test.json: ")) << error;
+    EXPECT_TRUE(contains(error, expected)) << json << "\n  gave: " << error;
+  }
+}
+
+TEST(Scene, NestingTwentyThousandDeepIsRefused) {
+  const std::string deep = std::string(20000, '[') + std::string(20000, ']');
+  EXPECT_TRUE(contains(error_of(R"({"objects": [{"mesh": "x"}], "extra": )" + deep + "}"),
+                       "JSON nested deeper than 256 levels"));
+}
+
+// 2^20 instances is the whole scene's budget, not each object's: 33 objects of 2^20 are
+// refused at the second, before its instances are made.
+TEST(Scene, InstancesHaveOneBudgetForTheWholeScene) {
+  std::string objects;
+  for (int i = 0; i < 33; ++i)
+    objects +=
+        std::string(i ? ", " : "") + R"({"mesh": "x", "instances": {"grid": {"count": [1024, 1024, 1]}}})";
+  const std::string error = error_of(R"({"objects": [)" + objects + "]}");
+  EXPECT_TRUE(
+      contains(error, "objects[1].instances.grid.count: the scene's objects would have 2097152 instances"))
+      << error;
+  const std::string random =
+      error_of(R"({"objects": [{"mesh": "x", "instances": {"random": {"count": 1048576}}}, {"mesh": "y"}]})");
+  EXPECT_TRUE(contains(random, "objects[1]: the scene's objects would have more than 1048576")) << random;
+}
+
 TEST(RenderCli, WritesPngAndExrWithTheRequestedOutputs) {
   const std::string dir = temp_dir("render-cli");
   write_file(dir + "/scene.json", R"({

@@ -1,7 +1,6 @@
 #include "host/scene/scene.hpp"
 
 #include <cmath>
-#include <fstream>
 #include <glm/gtc/matrix_transform.hpp>
 #include <nlohmann/json.hpp>
 #include <random>
@@ -11,6 +10,7 @@
 #include "bake/bake.hpp"
 #include "bake/mesh/procedural.hpp"
 #include "host/core/errors.hpp"
+#include "host/core/input_file.hpp"
 #include "host/scene/scene_field.hpp"
 #include "threeview/trace_shared.h"
 
@@ -80,14 +80,25 @@ Transform read_transform(const Field& f) {
   if (f.has("rotate_deg")) t.rotate_deg = f["rotate_deg"].vec<3>();
   if (f.has("scale")) {
     const Field s = f["scale"];
-    t.scale = s.json().is_number() ? glm::vec3(float(s.number())) : s.vec<3>();
+    t.scale = s.json().is_number() ? glm::vec3(s.number_float()) : s.vec<3>();
     if (t.scale.x == 0 || t.scale.y == 0 || t.scale.z == 0) s.fail("no component may be zero");
   }
   return t;
 }
 
-// Where each instance goes, relative to the object's transform.
-std::vector<glm::vec3> read_instances(const Field& f) {
+// The instances of all the scene's objects together: each is a matrix on the host and a
+// record on the device, so the whole scene has one budget, checked before any is made.
+constexpr long long kMaxSceneInstances = 1 << 20;
+
+// Where each instance goes, relative to the object's transform; `total` counts the scene's
+// instances so far and must stay within kMaxSceneInstances.
+std::vector<glm::vec3> read_instances(const Field& f, long long& total) {
+  auto count_against_budget = [&](const Field& at, long long count) {
+    total += count;
+    if (total > kMaxSceneInstances)
+      at.fail("the scene's objects would have " + std::to_string(total) + " instances in all; at most " +
+              std::to_string(kMaxSceneInstances));
+  };
   f.expect_object({"grid", "random"});
   if (f.has("grid") == f.has("random")) f.fail("give exactly one of grid or random");
   std::vector<glm::vec3> offsets;
@@ -100,6 +111,7 @@ std::vector<glm::vec3> read_instances(const Field& f) {
                        count[std::size_t(1)].integer_in(1, 1 << 20),
                        count[std::size_t(2)].integer_in(1, 1 << 20));
     if (std::int64_t(n.x) * n.y * n.z > (1 << 20)) count.fail("at most 1048576 instances");
+    count_against_budget(count, std::int64_t(n.x) * n.y * n.z);
     const glm::vec3 spacing = g.has("spacing") ? g["spacing"].vec<3>() : glm::vec3(2.5f);
     const glm::vec3 centre = 0.5f * glm::vec3(n - 1) * spacing;
     for (int z = 0; z < n.z; ++z)
@@ -109,6 +121,7 @@ std::vector<glm::vec3> read_instances(const Field& f) {
     const Field r = f["random"];
     r.expect_object({"count", "seed", "min", "max"});
     const int count = r["count"].integer_in(1, 1 << 20);
+    count_against_budget(r["count"], count);
     const unsigned seed = r.has("seed") ? unsigned(r["seed"].integer_in(0, 0xffffffffll)) : 1u;
     const glm::vec3 lo = r.has("min") ? r["min"].vec<3>() : glm::vec3(-10, 0, -10);
     const glm::vec3 hi = r.has("max") ? r["max"].vec<3>() : glm::vec3(10, 0, 10);
@@ -126,7 +139,8 @@ std::vector<glm::vec3> read_instances(const Field& f) {
   return offsets;
 }
 
-SceneObject read_object(const Field& f, std::size_t index, const std::filesystem::path& base) {
+SceneObject read_object(const Field& f, std::size_t index, const std::filesystem::path& base,
+                        long long& instances) {
   f.expect_object({"name", "impostor", "mesh", "bake", "transform", "instances"});
   SceneObject object;
   object.name = f.has("name") ? f["name"].string() : "objects[" + std::to_string(index) + "]";
@@ -151,9 +165,11 @@ SceneObject read_object(const Field& f, std::size_t index, const std::filesystem
   }
   const glm::mat4 model = f.has("transform") ? read_transform(f["transform"]).matrix() : glm::mat4(1.0f);
   if (f.has("instances")) {
-    for (const glm::vec3& offset : read_instances(f["instances"]))
+    for (const glm::vec3& offset : read_instances(f["instances"], instances))
       object.instances.push_back(glm::translate(glm::mat4(1.0f), offset) * model);
   } else {
+    if (++instances > kMaxSceneInstances)
+      f.fail("the scene's objects would have more than " + std::to_string(kMaxSceneInstances) + " instances");
     object.instances.push_back(model);
   }
   return object;
@@ -185,13 +201,7 @@ glm::mat4 Transform::matrix() const {
 
 Scene parse_scene(const std::string& text, const std::filesystem::path& path) {
   const std::string file = path.string();
-  Json json;
-  try {
-    json = Json::parse(text);
-  } catch (const Json::parse_error& e) {
-    throw InputError(
-        file + ": not valid JSON: " + std::string(e.what()).substr(std::string(e.what()).find(']') + 2));
-  }
+  const Json json = parse_scene_json(text, file);
   const Field root(json, "", file);
   root.expect_object({"camera", "lights", "effects", "objects", "crowd", "render"});
   Scene scene;
@@ -210,19 +220,14 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& path) {
     if (!root.has("objects")) root.fail("objects: missing (a scene needs at least one object, or a crowd)");
     const Field objects = root["objects"];
     if (objects.size() == 0) objects.fail("needs at least one object");
+    long long instances = 0;
     for (std::size_t i = 0; i < objects.size(); ++i)
-      scene.objects.push_back(read_object(objects[i], i, base));
+      scene.objects.push_back(read_object(objects[i], i, base, instances));
   }
   if (root.has("render")) scene.render = read_render(root["render"]);
   return scene;
 }
 
-Scene read_scene(const std::filesystem::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  if (!in) throw InputError(path.string() + ": cannot read (missing or not readable)");
-  std::ostringstream text;
-  text << in.rdbuf();
-  return parse_scene(text.str(), path);
-}
+Scene read_scene(const std::filesystem::path& path) { return parse_scene(read_input_file(path), path); }
 
 }  // namespace triview

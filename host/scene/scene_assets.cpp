@@ -2,8 +2,6 @@
 
 #include <cstdio>
 #include <cstdlib>
-#include <fstream>
-#include <sstream>
 
 #include "bake/bake.hpp"
 #include "bake/impostor_file.hpp"
@@ -11,6 +9,7 @@
 #include "bake/true_impostor_file.hpp"
 #include "host/cl/program_cache.hpp"
 #include "host/core/errors.hpp"
+#include "host/core/input_file.hpp"
 
 namespace triview {
 namespace {
@@ -18,11 +17,11 @@ namespace {
 // What identifies the mesh: its name when built in, else its bytes.
 std::string mesh_key(const SceneObject& object) {
   if (is_builtin(object.mesh)) return object.mesh;
-  std::ifstream in(object.mesh, std::ios::binary);
-  if (!in) throw InputError(object.mesh + ": cannot read (missing or not readable), for " + object.name);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  return bytes.str();
+  try {
+    return read_input_file(object.mesh);
+  } catch (const InputError& e) {
+    throw InputError(std::string(e.what()) + ", for " + object.name);
+  }
 }
 
 // The cached result of bake() under key_text, or a fresh one, cached for next time. A damaged

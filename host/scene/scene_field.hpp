@@ -15,6 +15,10 @@ namespace triview {
 
 using Json = nlohmann::json;
 
+// A scene file's JSON; InputError naming the file, and the field where one is known, for a
+// syntax error, a number beyond a double (1e400) or nesting deeper than kMaxJsonNesting.
+Json parse_scene_json(const std::string& text, const std::string& file);
+
 // A JSON value and where it sits in the file, so every error names the field.
 class Field {
  public:
@@ -59,9 +63,12 @@ class Field {
   }
   int integer_in(long long lo, long long hi) const {
     if (!value_.is_number_integer()) fail("must be an integer");
+    const std::string range = "must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got ";
+    // Above the signed range (up to 2^64 - 1) the value is unsigned: never read it as negative.
+    if (value_.is_number_unsigned() && value_.get<unsigned long long>() > (unsigned long long)(hi))
+      fail(range + std::to_string(value_.get<unsigned long long>()));
     const long long v = value_.get<long long>();
-    if (v < lo || v > hi)
-      fail("must be in [" + std::to_string(lo) + ", " + std::to_string(hi) + "], got " + std::to_string(v));
+    if (v < lo || v > hi) fail(range + std::to_string(v));
     return int(v);
   }
   bool boolean() const {
@@ -77,8 +84,15 @@ class Field {
     if (!value_.is_array() || value_.size() != N)
       fail("must be an array of " + std::to_string(N) + " numbers");
     glm::vec<N, float> v;
-    for (int i = 0; i < N; ++i) v[i] = float((*this)[std::size_t(i)].number());
+    for (int i = 0; i < N; ++i) v[i] = (*this)[std::size_t(i)].number_float();
     return v;
+  }
+  // A number that stays finite as a float (|v| below about 3.4e38).
+  float number_float() const {
+    const double v = number();
+    if (!std::isfinite(float(v)))
+      fail("must be within float range (magnitude below 3.4e38), got " + format(v));
+    return float(v);
   }
   std::size_t size() const {
     if (!value_.is_array()) fail("must be an array");
