@@ -6,6 +6,7 @@
 #include <csignal>
 #include <cstdio>
 #include <regex>
+#include <system_error>
 
 #include "host/core/errors.hpp"
 
@@ -94,49 +95,95 @@ void check_frame_pattern(const std::string& pattern) {
 
 std::filesystem::path frame_path(const std::string& pattern, int frame) {
   std::smatch m;
-  std::regex_search(pattern, m, conversion());
-  char number[32];
-  std::snprintf(number, sizeof number, ("%" + m[1].str() + "d").c_str(), frame);
+  if (!std::regex_search(pattern, m, conversion())) check_frame_pattern(pattern);
+  // printf's %d and %0Nd: the digits (a '-' first), padded to the width with zeros after the
+  // sign, or with spaces before it when there is no 0 flag.
+  const std::string flags = m[1].str();
+  const bool zeros = !flags.empty() && flags[0] == '0';
+  const std::size_t width = flags.empty() ? 0 : std::size_t(std::stoi(zeros ? flags.substr(1) : flags));
+  const long long value = frame;
+  const std::string digits = std::to_string(value < 0 ? -value : value);
+  const std::size_t length = digits.size() + (value < 0 ? 1 : 0);
+  const std::string pad = length < width ? std::string(width - length, zeros ? '0' : ' ') : "";
+  const std::string sign = value < 0 ? "-" : "";
+  const std::string number = zeros ? sign + pad + digits : pad + sign + digits;
   return std::filesystem::path(m.prefix().str() + number + m.suffix().str());
 }
 
-std::vector<int> shard_frames(FrameRange range, Shard shard) {
+FrameSpan shard_frames(FrameRange range, Shard shard) {
   const long long length = static_cast<long long>(range.last) - range.first + 1;
-  const long long begin = range.first + length * shard.index / shard.count;
-  const long long end = range.first + length * (shard.index + 1) / shard.count;
-  std::vector<int> frames;
-  for (long long f = begin; f < end; ++f) frames.push_back(int(f));
-  return frames;
+  return FrameSpan{range.first + length * shard.index / shard.count,
+                   range.first + length * (shard.index + 1) / shard.count};
+}
+
+int remove_frame_leftovers(const std::string& pattern, FrameSpan span) {
+  std::smatch m;
+  if (!std::regex_search(pattern, m, conversion()) || span.size() <= 0) return 0;
+  const std::filesystem::path probe = frame_path(pattern, int(span.begin));
+  // Only a number in the file name is matched (a number in a directory name is left to the
+  // user): the directory is the same for every frame.
+  const std::filesystem::path dir = probe.parent_path();
+  if (frame_path(pattern, int(span.end - 1)).parent_path() != dir) return 0;
+  std::error_code error;
+  std::filesystem::directory_iterator entries(dir.empty() ? std::filesystem::path(".") : dir, error);
+  if (error) return 0;
+  static const std::regex temporary(R"(\.(.*)\.tmp-[0-9]+(\.[^.]*)?)");
+  int removed = 0;
+  for (const std::filesystem::directory_entry& entry : entries) {
+    const std::string name = entry.path().filename().string();
+    std::smatch t;
+    if (!std::regex_match(name, t, temporary)) continue;
+    // The frame whose name this temporary stands for: its stem and extension back together,
+    // then the number read out of the pattern's place and checked by formatting it again.
+    const std::string target = t[1].str() + t[2].str();
+    const std::string prefix = std::filesystem::path(m.prefix().str()).filename().string();
+    const std::string suffix = m.suffix().str();
+    if (target.size() <= prefix.size() + suffix.size() || target.compare(0, prefix.size(), prefix) != 0 ||
+        target.compare(target.size() - suffix.size(), suffix.size(), suffix) != 0)
+      continue;
+    std::string number = target.substr(prefix.size(), target.size() - prefix.size() - suffix.size());
+    const std::size_t first = number.find_first_not_of(' ');
+    if (first == std::string::npos) continue;
+    const std::string digits = number.substr(first);
+    if (digits.size() > 10 || digits.find_first_not_of("0123456789") != std::string::npos) continue;
+    const long long frame = std::stoll(digits);
+    if (frame < span.begin || frame >= span.end) continue;
+    if (frame_path(pattern, int(frame)).filename().string() != target) continue;
+    if (std::filesystem::remove(entry.path(), error)) ++removed;
+  }
+  return removed;
 }
 
 BatchReport run_batch(const BatchOptions& options, const std::function<Framebuffer(int)>& render) {
   check_frame_pattern(options.pattern);
-  const std::vector<int> frames = shard_frames(options.range, options.shard);
+  const FrameSpan frames = shard_frames(options.range, options.shard);
   BatchReport report;
+  report.leftovers_removed = remove_frame_leftovers(options.pattern, frames);
   SignalGuard guard;
   const auto start = std::chrono::steady_clock::now();
-  auto show = [&](std::size_t done) {
+  auto show = [&](long long done) {
     if (!options.progress) return;
     constexpr int width = 30;
-    const double fraction = frames.empty() ? 1.0 : double(done) / double(frames.size());
+    const double fraction = frames.size() <= 0 ? 1.0 : double(done) / double(frames.size());
     const int filled = int(fraction * width);
     const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
-    std::fprintf(stderr, "\r[%s%s] %zu/%zu frames, %.1f s", std::string(filled, '#').c_str(),
+    std::fprintf(stderr, "\r[%s%s] %lld/%lld frames, %.1f s", std::string(filled, '#').c_str(),
                  std::string(width - filled, '.').c_str(), done, frames.size(), seconds);
     std::fflush(stderr);
   };
-  for (std::size_t k = 0; k < frames.size(); ++k) {
+  for (long long k = 0; k < frames.size(); ++k) {
+    const int frame = int(frames.begin + k);
     show(k);
     if (g_signal) break;
-    const std::filesystem::path path = frame_path(options.pattern, frames[k]);
+    const std::filesystem::path path = frame_path(options.pattern, frame);
     if (!options.overwrite && std::filesystem::exists(path)) {
       ++report.skipped;
       continue;
     }
     if (path.has_parent_path()) std::filesystem::create_directories(path.parent_path());
-    const Framebuffer frame = render(frames[k]);
+    const Framebuffer image = render(frame);
     if (g_signal) break;  // the frame in hand is dropped: nothing was written under its name
-    write_framebuffer(path, frame);
+    write_framebuffer(path, image);
     ++report.rendered;
   }
   if (g_signal) {
