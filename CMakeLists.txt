@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TRIVIEW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TRIVIEW_BUILD_TESTS "Build the test suite" ON)
+option(TRIVIEW_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; see scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra)
 # GCC 12 at -O3 warns -Wrestrict on `"literal" + std::string&&`, a known false positive
@@ -22,6 +23,16 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 if(TRIVIEW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(TRIVIEW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TRIVIEW_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  # Every library instrumented for coverage and checked by ASan and UBSan; the fuzz targets
+  # alone link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -142,4 +153,7 @@ target_link_libraries(triview PRIVATE triview_cli)
 if(TRIVIEW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(TRIVIEW_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()
