@@ -115,6 +115,23 @@ TEST(HostileMesh, PlyWithoutEndHeaderIsRefusedNotReadForever) {
   expect_mesh_refused(dir + "/binary.ply", "no end_header");
 }
 
+// Found by fuzzing (fuzz_ply): faces of no vertices made Assimp's triangulation assert and
+// abort the process; a face naming a vertex past the last one is refused the same way.
+TEST(HostileMesh, PlyFacesOfFewerThanThreeOrUnknownVerticesAreRefused) {
+  const std::string dir = temp_dir("hostile-ply-faces");
+  const std::string header =
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\nproperty float z\n"
+      "element face 2\nproperty list uchar int vertex_indices\nend_header\n0 0 0\n1 0 0\n0 1 0\n";
+  write_file(dir + "/empty.ply", header + "0\n3 0 1 2\n");
+  expect_mesh_refused(dir + "/empty.ply", "face 0 has 0 vertices; a face needs 3");
+  write_file(dir + "/edge.ply", header + "3 0 1 2\n2 0 1\n");
+  expect_mesh_refused(dir + "/edge.ply", "face 1 has 2 vertices");
+  write_file(dir + "/far.ply", header + "3 0 1 2\n3 0 1 7\n");
+  expect_mesh_refused(dir + "/far.ply", "face 1 uses vertex 7 but there are 3");
+  write_file(dir + "/negative.ply", header + "3 0 1 2\n3 0 -1 2\n");
+  expect_mesh_refused(dir + "/negative.ply", "face 1 uses vertex -1");
+}
+
 // ---- device files ---------------------------------------------------------------------------
 
 TEST(HostileMesh, MeshesAndTheirBuffersOnDeviceFilesAreRefused) {
@@ -253,7 +270,9 @@ TEST(HostileMesh, PlyDeclaringMoreVerticesOrFacesThanPresentIsRefused) {
   };
   const std::string body = "0 0 0\n1 0 0\n0 1 0\n3 0 1 2\n";
   write_file(dir + "/vertices.ply", header(5, 1, "ascii") + body);
-  expect_mesh_refused(dir + "/vertices.ply", "declares 5 vertex elements");
+  expect_mesh_refused(dir + "/vertices.ply", "vertex 3 has more values than its properties");
+  write_file(dir + "/few.ply", header(5, 0, "ascii") + "0 0 0\n1 0 0\n0 1 0\n");
+  expect_mesh_refused(dir + "/few.ply", "declares 5 vertex elements but the file ends inside element 3");
   write_file(dir + "/faces.ply", header(3, 4, "ascii") + body);
   expect_mesh_refused(dir + "/faces.ply", "declares 4 face elements");
   std::string binary = header(3, 2, "binary_little_endian");

@@ -1,7 +1,9 @@
 #include "bake/mesh/ply_check.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <cstring>
+#include <optional>
 #include <vector>
 
 #include "host/core/errors.hpp"
@@ -17,6 +19,7 @@ struct Property {
   int count_size = 0;  // bytes of a list's count
   bool count_signed = false;
   int size = 0;  // bytes of a value (or of each list item)
+  bool is_signed = false, is_float = false;
   std::string name;
 };
 
@@ -65,69 +68,114 @@ bool parse_count(std::string_view text, std::uint64_t& value) {
   return count.has_value();
 }
 
+// Walks the body as the header lays it out. ASCII: one element a line, its values exactly.
+// Faces: every vertex_indices list holds at least 3 vertices, each one the file declares
+// (Assimp's post-processing asserts on shorter faces and reads past the vertices on others).
 class Body {
  public:
-  Body(std::string_view bytes, Format format, const std::string& file)
-      : bytes_(bytes), format_(format), file_(file) {}
+  Body(std::string_view bytes, Format format, const std::string& file, std::uint64_t vertices)
+      : bytes_(bytes), format_(format), file_(file), vertices_(vertices) {}
 
   void walk(const std::vector<Element>& elements) {
-    for (const Element& element : elements)
-      for (std::uint64_t i = 0; i < element.count; ++i)
+    for (const Element& element : elements) {
+      const bool faces = element.name == "face";
+      for (std::uint64_t i = 0; i < element.count; ++i) {
+        if (format_ == Format::ascii) next_line(element, i);
         for (const Property& p : element.properties) {
           if (!p.list) {
-            skip_value(p.size, element, i);
+            value(p, element, i);
             continue;
           }
+          const bool indices = faces && (p.name == "vertex_indices" || p.name == "vertex_index");
           const std::uint64_t items = list_count(p, element, i);
-          for (std::uint64_t k = 0; k < items; ++k) skip_value(p.size, element, i);
+          if (indices && items < 3)
+            fail("face " + std::to_string(i) + " has " + std::to_string(items) + " vertices; a face needs 3");
+          for (std::uint64_t k = 0; k < items; ++k) {
+            const std::int64_t v = value(p, element, i);
+            if (indices && (v < 0 || std::uint64_t(v) >= vertices_))
+              fail("face " + std::to_string(i) + " uses vertex " + std::to_string(v) + " but there are " +
+                   std::to_string(vertices_));
+          }
         }
+        if (format_ == Format::ascii && !word().empty())
+          fail(element.name + " " + std::to_string(i) + " has more values than its properties");
+      }
+    }
   }
 
  private:
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(file_ + ": " + what); }
   [[noreturn]] void short_of(const Element& element, std::uint64_t i) const {
-    throw InputError(file_ + ": the header declares " + std::to_string(element.count) + " " + element.name +
-                     " elements but the file ends inside element " + std::to_string(i));
+    fail("the header declares " + std::to_string(element.count) + " " + element.name +
+         " elements but the file ends inside element " + std::to_string(i));
   }
 
-  // The next whitespace-separated word of an ASCII body; empty at the end.
-  std::string_view word() {
-    while (at_ < bytes_.size() && std::strchr(" \t\r\n", bytes_[at_])) ++at_;
-    const std::size_t start = at_;
-    while (at_ < bytes_.size() && !std::strchr(" \t\r\n", bytes_[at_])) ++at_;
-    return bytes_.substr(start, at_ - start);
-  }
-
-  void skip_value(int size, const Element& element, std::uint64_t i) {
-    if (format_ == Format::ascii) {
-      if (word().empty()) short_of(element, i);
-      return;
+  // ASCII: the next non-empty line becomes the element's words.
+  void next_line(const Element& element, std::uint64_t i) {
+    for (;;) {
+      if (at_ >= bytes_.size()) short_of(element, i);
+      const std::size_t end = std::min(bytes_.find('\n', at_), bytes_.size());
+      line_ = bytes_.substr(at_, end - at_);
+      at_ = end + 1;
+      if (line_.find_first_not_of(" \t\r") != std::string_view::npos) return;
     }
+  }
+  // The line's next word; empty at its end.
+  std::string_view word() {
+    std::size_t i = 0;
+    while (i < line_.size() && std::strchr(" \t\r", line_[i])) ++i;
+    const std::size_t start = i;
+    while (i < line_.size() && !std::strchr(" \t\r", line_[i])) ++i;
+    const std::string_view w = line_.substr(start, i - start);
+    line_.remove_prefix(i);
+    return w;
+  }
+
+  // One value (a list item when the property is a list); its integer value where it is one.
+  std::int64_t value(const Property& p, const Element& element, std::uint64_t i) {
+    if (format_ == Format::ascii) {
+      const std::string_view w = word();
+      if (w.empty()) fail(element.name + " " + std::to_string(i) + " has fewer values than its properties");
+      const bool negative = w.front() == '-';
+      const std::optional<std::uint64_t> magnitude = triview::parse_count(negative ? w.substr(1) : w);
+      if (!magnitude || *magnitude > (std::uint64_t(1) << 62)) return p.is_float ? 0 : -1;
+      return negative ? -std::int64_t(*magnitude) : std::int64_t(*magnitude);
+    }
+    const std::uint64_t raw = integer(p.size, element, i);
+    if (p.is_float || p.size == 8) return -1;
+    const std::uint64_t sign = std::uint64_t(1) << (8 * p.size - 1);
+    return p.is_signed && (raw & sign) ? std::int64_t(raw) - std::int64_t(sign << 1) : std::int64_t(raw);
+  }
+
+  std::uint64_t integer(int size, const Element& element, std::uint64_t i) {
     if (bytes_.size() - at_ < std::size_t(size)) short_of(element, i);
+    std::uint64_t raw = 0;
+    for (int k = 0; k < size; ++k) {
+      const int shift = format_ == Format::little ? 8 * k : 8 * (size - 1 - k);
+      raw |= std::uint64_t(std::uint8_t(bytes_[at_ + std::size_t(k)])) << shift;
+    }
     at_ += std::size_t(size);
+    return raw;
   }
 
   std::uint64_t list_count(const Property& p, const Element& element, std::uint64_t i) {
     std::uint64_t count = 0;
     if (format_ == Format::ascii) {
       const std::string_view w = word();
-      if (w.empty()) short_of(element, i);
+      if (w.empty()) fail(element.name + " " + std::to_string(i) + " has fewer values than its properties");
       if (!parse_count(w, count))
-        throw InputError(file_ + ": " + element.name + " " + std::to_string(i) + " has a list length of '" +
-                         std::string(w) + "', not a count");
-    } else {
-      if (bytes_.size() - at_ < std::size_t(p.count_size)) short_of(element, i);
-      std::uint64_t raw = 0;
-      for (int k = 0; k < p.count_size; ++k) {
-        const int shift = format_ == Format::little ? 8 * k : 8 * (p.count_size - 1 - k);
-        raw |= std::uint64_t(std::uint8_t(bytes_[at_ + std::size_t(k)])) << shift;
-      }
-      at_ += std::size_t(p.count_size);
-      const std::uint64_t sign = std::uint64_t(1) << (8 * p.count_size - 1);
-      if (p.count_signed && (raw & sign))
-        throw InputError(file_ + ": " + element.name + " " + std::to_string(i) +
-                         " has a negative list length");
-      count = raw;
+        fail(element.name + " " + std::to_string(i) + " has a list length of '" + std::string(w) +
+             "', not a count");
+      // Each item is a word of at least one character and a space.
+      if (count > line_.size())
+        fail(element.name + " " + std::to_string(i) + " has fewer values than its list");
+      return count;
     }
+    const std::uint64_t raw = integer(p.count_size, element, i);
+    const std::uint64_t sign = std::uint64_t(1) << (8 * p.count_size - 1);
+    if (p.count_signed && (raw & sign))
+      fail(element.name + " " + std::to_string(i) + " has a negative list length");
+    count = raw;
     // Each item takes at least one byte: a count beyond the bytes left cannot be there.
     if (count > bytes_.size() - at_) short_of(element, i);
     return count;
@@ -136,7 +184,9 @@ class Body {
   std::string_view bytes_;
   Format format_;
   const std::string& file_;
+  std::uint64_t vertices_;
   std::size_t at_ = 0;
+  std::string_view line_;
 };
 
 }  // namespace
@@ -194,16 +244,17 @@ void check_ply(std::string_view bytes, const std::string& file) {
     } else if (w[0] == "property") {
       if (elements.empty()) fail("a property comes before any element");
       Property p;
-      bool is_signed = false;
       if (w.size() == 5 && w[1] == "list") {
         p.list = true;
         p.count_size = type_size(w[2], p.count_signed);
-        p.size = type_size(w[3], is_signed);
+        p.size = type_size(w[3], p.is_signed);
+        p.is_float = w[3].starts_with("f") || w[3] == "double";
         if (p.count_size == 0 || p.count_size == 8 || p.size == 0 || w[2].starts_with("f"))
           fail("property list '" + std::string(w[4]) + "' has a bad type");
         p.name = std::string(w[4]);
       } else if (w.size() == 3) {
-        p.size = type_size(w[1], is_signed);
+        p.size = type_size(w[1], p.is_signed);
+        p.is_float = w[1].starts_with("f") || w[1] == "double";
         if (p.size == 0)
           fail("property '" + std::string(w[2]) + "' has an unknown type '" + std::string(w[1]) + "'");
         p.name = std::string(w[2]);
@@ -221,7 +272,10 @@ void check_ply(std::string_view bytes, const std::string& file) {
     if (element.count > 0 && element.properties.empty())
       fail("element " + element.name + " declares " + std::to_string(element.count) +
            " entries but no properties");
-  Body(bytes.substr(at), format, file).walk(elements);
+  std::uint64_t vertices = 0;
+  for (const Element& element : elements)
+    if (element.name == "vertex") vertices = element.count;
+  Body(bytes.substr(at), format, file, vertices).walk(elements);
 }
 
 }  // namespace triview
