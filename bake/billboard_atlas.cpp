@@ -11,6 +11,7 @@
 #include "host/core/atomic_file.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/file_extension.hpp"
+#include "host/core/image_header.hpp"
 #include "host/core/input_file.hpp"
 #include "host/core/srgb.hpp"
 
@@ -275,13 +276,16 @@ void write_billboard_atlas(const std::filesystem::path& path, const BillboardAtl
 BillboardAtlas read_billboard_atlas(const std::filesystem::path& path) {
   const std::string file = path.string();
   auto fail = [&](const std::string& what) -> void { throw InputError(file + ": " + what); };
-  check_input_file(path);  // a device or FIFO would be read forever
+  // A device is never read; an EXR's headers or a PNG's chunks must fit the file before the
+  // library reads them.
+  const ImageFormat format = check_image_file(path);
+  if (format == ImageFormat::other) fail("not a triview billboard atlas (neither OpenEXR nor PNG)");
   OIIO::ImageSpec config;
   config.attribute("oiio:UnassociatedAlpha", 1);  // PNG colour as written, not multiplied by alpha
-  auto in = OIIO::ImageInput::open(file, &config);
+  auto in = open_image(path, format, &config);
   if (!in) fail("not a readable image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
-  const bool png = std::string(in->format_name()) == "png";
+  const bool png = format == ImageFormat::png;
   BillboardAtlas atlas;
   atlas.version = spec.get_int_attribute("triview:atlas_version", -1);
   if (atlas.version == -1) fail("not a triview billboard atlas (no triview:atlas_version)");

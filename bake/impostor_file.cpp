@@ -8,6 +8,7 @@
 #include "bake/edt_shared.h"
 #include "host/core/atomic_file.hpp"
 #include "host/core/errors.hpp"
+#include "host/core/image_header.hpp"
 #include "host/core/input_file.hpp"
 
 namespace triview {
@@ -123,8 +124,9 @@ void write_impostor(const std::filesystem::path& path, const Impostor& impostor)
 
 Impostor read_impostor(const std::filesystem::path& path) {
   const Reader reader{path.string()};
-  check_input_file(path);  // a device or FIFO would be read forever
-  auto in = OIIO::ImageInput::open(path.string());
+  // A device is never read; an EXR's headers must fit the file before OpenEXR reads them.
+  if (check_image_file(path) != ImageFormat::openexr) reader.fail("not an OpenEXR file");
+  auto in = open_image(path, ImageFormat::openexr);
   if (!in) reader.fail("not a readable image: " + OIIO::geterror());
   if (std::string(in->format_name()) != "openexr") reader.fail("not an OpenEXR file");
 

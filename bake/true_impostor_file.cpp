@@ -6,6 +6,7 @@
 
 #include "host/core/atomic_file.hpp"
 #include "host/core/errors.hpp"
+#include "host/core/image_header.hpp"
 #include "host/core/input_file.hpp"
 
 namespace triview {
@@ -52,13 +53,13 @@ std::string unreadable(const TrueImpostor& impostor) {
 
 bool is_true_impostor_file(const std::filesystem::path& path) {
   try {
-    check_input_file(path);  // a device or FIFO would be read forever
+    // A device is never read; an EXR's headers must fit the file before OpenEXR reads them.
+    if (check_image_file(path) != ImageFormat::openexr) return false;
   } catch (const InputError&) {
     return false;  // the reader that follows names what is wrong
   }
-  auto in = OIIO::ImageInput::open(path.string());
-  return in && std::string(in->format_name()) == "openexr" &&
-         in->spec().get_int_attribute(kVersionAttribute, -1) != -1;
+  auto in = open_image(path, ImageFormat::openexr);
+  return in && in->spec().get_int_attribute(kVersionAttribute, -1) != -1;
 }
 
 void write_true_impostor(const std::filesystem::path& path, const TrueImpostor& impostor) {
@@ -104,8 +105,9 @@ void write_true_impostor(const std::filesystem::path& path, const TrueImpostor& 
 }
 
 TrueImpostor read_true_impostor(const std::filesystem::path& path) {
-  check_input_file(path);
-  auto in = OIIO::ImageInput::open(path.string());
+  if (check_image_file(path) != ImageFormat::openexr)
+    fail(path, "not a True Impostors file (not an OpenEXR file)");
+  auto in = open_image(path, ImageFormat::openexr);
   if (!in) fail(path, "not a readable image: " + OIIO::geterror());
   const OIIO::ImageSpec& spec = in->spec();
   TrueImpostor impostor;

@@ -10,7 +10,12 @@
 #include "bake/billboard_atlas.hpp"
 #include "bake/impostor_file.hpp"
 #include "bake/true_impostor_file.hpp"
+#include <OpenImageIO/imageio.h>
+
+#include <cstring>
+
 #include "host/core/errors.hpp"
+#include "host/core/image_header.hpp"
 #include "host/core/input_file.hpp"
 #include "host/core/memory_budget.hpp"
 #include "host/scene/scene.hpp"
@@ -88,6 +93,72 @@ TEST(InputFile, JsonNestingCountsBracketsOutsideStrings) {
   EXPECT_EQ(json_nesting_depth(R"({"a": "[[[[\"[["})"), 1u);
   EXPECT_NO_THROW(check_json_nesting(std::string(256, '['), "f"));
   EXPECT_THROW(check_json_nesting(std::string(257, '['), "f"), InputError);
+}
+
+// A 4x4 RGBA image with one string attribute, as OpenEXR or PNG by the extension.
+void write_small_image(const std::string& path) {
+  auto out = OIIO::ImageOutput::create(path);
+  ASSERT_TRUE(out);
+  OIIO::ImageSpec spec(4, 4, 4, OIIO::TypeDesc::UINT8);
+  spec.attribute("triview:note", "a note of some length");
+  const std::vector<unsigned char> pixels(64, 128);
+  ASSERT_TRUE(out->open(path, spec) && out->write_image(OIIO::TypeDesc::UINT8, pixels.data()) && out->close());
+}
+
+// Overwrites the 4 bytes that follow `key` in the file with `value` (little or big endian).
+void patch_u32_after(const std::string& path, const std::string& key, std::uint32_t value, bool big_endian) {
+  std::string bytes = read_file(path);
+  const std::size_t at = bytes.find(key);
+  ASSERT_NE(at, std::string::npos) << key;
+  for (int k = 0; k < 4; ++k)
+    bytes[at + key.size() + std::size_t(k)] = char(value >> (big_endian ? 8 * (3 - k) : 8 * k));
+  write_file(path, bytes);
+}
+
+void patch_u32_before(const std::string& path, const std::string& key, std::uint32_t value) {
+  std::string bytes = read_file(path);
+  const std::size_t at = bytes.find(key);
+  ASSERT_NE(at, std::string::npos) << key;
+  ASSERT_GE(at, 4u);
+  for (int k = 0; k < 4; ++k) bytes[at - 4 + std::size_t(k)] = char(value >> (8 * (3 - k)));
+  write_file(path, bytes);
+}
+
+// Found by fuzzing (fuzz_impostor, fuzz_true_impostor, fuzz_atlas, fuzz_atlas_png): a 1 KB
+// file made OpenEXR allocate an attribute of 1.6 GB, and libpng a text chunk of 2 GB, at the
+// size the file stated, before finding the file short. The structure is now walked first.
+TEST(ImageHeader, AttributesChunksAndOffsetTablesMustFitTheFile) {
+  const std::string dir = temp_dir("image-header");
+  write_small_image(dir + "/a.exr");
+  write_small_image(dir + "/a.png");
+  EXPECT_EQ(check_image_file(dir + "/a.exr"), ImageFormat::openexr);
+  EXPECT_EQ(check_image_file(dir + "/a.png"), ImageFormat::png);
+  write_file(dir + "/a.txt", "no image");
+  EXPECT_EQ(check_image_file(dir + "/a.txt"), ImageFormat::other);
+
+  patch_u32_after(dir + "/a.exr", std::string("triview:note\0string\0", 20), 0x63600000u, false);
+  expect_refused([&] { check_image_file(dir + "/a.exr"); },
+                 "a.exr: attribute 'triview:note' of part 0 claims 1667235840 bytes");
+  expect_refused([&] { read_impostor(dir + "/a.exr"); }, "claims 1667235840 bytes");
+  expect_refused([&] { read_true_impostor(dir + "/a.exr"); }, "claims 1667235840 bytes");
+  EXPECT_FALSE(is_true_impostor_file(dir + "/a.exr"));
+  expect_refused([&] { read_billboard_atlas(dir + "/a.exr"); }, "claims 1667235840 bytes");
+
+  patch_u32_before(dir + "/a.png", "tEXt", 0x7c000000u);
+  expect_refused([&] { read_billboard_atlas(dir + "/a.png"); }, "a.png: chunk 'tEXt' claims 2080374788 bytes");
+
+  // A data window of 2^30 scanlines, each its own chunk: an offset table of 8 GB.
+  write_small_image(dir + "/window.exr");
+  std::string bytes = read_file(dir + "/window.exr");
+  const std::string key("dataWindow\0box2i\0", 17);
+  const std::size_t at = bytes.find(key);
+  ASSERT_NE(at, std::string::npos);
+  const std::int32_t window[4] = {0, 0, 3, (1 << 30) - 1};
+  std::memcpy(&bytes[at + key.size() + 4], window, 16);
+  const std::string compression("compression\0compression\0", 24);
+  bytes[bytes.find(compression) + compression.size() + 4] = 0;  // none: one scanline a chunk
+  write_file(dir + "/window.exr", bytes);
+  expect_refused([&] { check_image_file(dir + "/window.exr"); }, "its headers need 1073741824 chunks");
 }
 
 }  // namespace

@@ -17,6 +17,7 @@
 #include "bake/mesh/ply_check.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/file_extension.hpp"
+#include "host/core/image_header.hpp"
 #include "host/core/input_file.hpp"
 #include "host/core/memory_budget.hpp"
 
@@ -123,12 +124,13 @@ Mesh load_gltf(const std::filesystem::path& path, bool binary) {
 // ---- OBJ and PLY through Assimp ----------------------------------------------------------
 
 Texture load_texture_file(const std::filesystem::path& path, const std::string& model_file) {
+  ImageFormat format = ImageFormat::other;
   try {
-    check_input_file(path);
+    format = check_image_file(path);  // PNG chunks and EXR headers must fit the file
   } catch (const InputError& e) {
     throw InputError(model_file + ": texture " + e.what());
   }
-  auto in = OIIO::ImageInput::open(path.string());
+  auto in = open_image(path, format);
   if (!in) throw InputError(model_file + ": cannot read texture " + path.string());
   const OIIO::ImageSpec& spec = in->spec();
   if (spec.width < 1 || spec.height < 1 || spec.nchannels < 1)

@@ -1,0 +1,197 @@
+#include "host/core/image_header.hpp"
+
+#include <algorithm>
+#include <cstdint>
+#include <fstream>
+#include <string>
+
+#include "host/core/errors.hpp"
+#include "host/core/input_file.hpp"
+
+namespace triview {
+namespace {
+
+// Reads forward through a file of known size, never past it.
+class Cursor {
+ public:
+  Cursor(const std::filesystem::path& path, std::uint64_t size)
+      : file_(path.string()), in_(path, std::ios::binary), size_(size) {}
+
+  [[noreturn]] void fail(const std::string& what) const { throw InputError(file_ + ": " + what); }
+  std::uint64_t left() const { return size_ - at_; }
+  std::uint64_t at() const { return at_; }
+
+  void read(void* out, std::uint64_t n, const char* what) {
+    if (n > left()) fail(std::string("ends inside ") + what);
+    if (!in_.read(static_cast<char*>(out), std::streamsize(n))) fail("cannot be read");
+    at_ += n;
+  }
+  void skip(std::uint64_t n, const std::string& what) {
+    if (n > left())
+      fail(what + " claims " + std::to_string(n) + " bytes, more than the file's " + std::to_string(left()) +
+           " left");
+    in_.seekg(std::streamoff(n), std::ios::cur);
+    at_ += n;
+  }
+  std::uint32_t u32le(const char* what) {
+    unsigned char b[4];
+    read(b, 4, what);
+    return std::uint32_t(b[0]) | std::uint32_t(b[1]) << 8 | std::uint32_t(b[2]) << 16 |
+           std::uint32_t(b[3]) << 24;
+  }
+  std::uint32_t u32be(const char* what) {
+    unsigned char b[4];
+    read(b, 4, what);
+    return std::uint32_t(b[3]) | std::uint32_t(b[2]) << 8 | std::uint32_t(b[1]) << 16 |
+           std::uint32_t(b[0]) << 24;
+  }
+  int peek(const char* what) {
+    if (left() == 0) fail(std::string("ends inside ") + what);
+    return in_.peek();
+  }
+  // A null-terminated name of at most 255 characters.
+  std::string name(const char* what) {
+    std::string out;
+    for (;;) {
+      char c;
+      read(&c, 1, what);
+      if (c == '\0') return out;
+      if (out.size() == 255) fail(std::string(what) + " is longer than 255 characters");
+      out += c;
+    }
+  }
+
+ private:
+  std::string file_;
+  std::ifstream in_;
+  std::uint64_t size_, at_ = 0;
+};
+
+// Scanlines a chunk holds for each OpenEXR compression.
+int lines_per_chunk(int compression) {
+  switch (compression) {
+    case 0:  // none
+    case 1:  // RLE
+    case 2:  // ZIPS
+      return 1;
+    case 3:  // ZIP
+    case 5:  // PXR24
+      return 16;
+    case 9:  // DWAB
+      return 256;
+    default:  // PIZ, B44, B44A, DWAA
+      return 32;
+  }
+}
+
+void check_openexr(Cursor& c) {
+  c.skip(4, "the magic number");
+  const std::uint32_t version = c.u32le("the version");
+  const bool tiled = version & 0x200, multipart = version & 0x1000;
+  std::uint64_t chunks = 0;
+  for (int part = 0;; ++part) {
+    std::int64_t x0 = 0, y0 = 0, x1 = -1, y1 = -1, chunk_count = -1, tile_w = 0, tile_h = 0;
+    int compression = 0;
+    bool window = false, part_tiled = tiled;
+    for (;;) {
+      const std::string name = c.name("an attribute name");
+      if (name.empty()) break;
+      const std::string type = c.name("an attribute type");
+      const std::uint32_t size = c.u32le("an attribute size");
+      if (size > 0x7fffffffu) c.fail("attribute '" + name + "' has a negative size");
+      const std::string what = "attribute '" + name + "' of part " + std::to_string(part);
+      if (name == "dataWindow" && type == "box2i" && size == 16) {
+        x0 = std::int32_t(c.u32le("the data window")), y0 = std::int32_t(c.u32le("the data window"));
+        x1 = std::int32_t(c.u32le("the data window")), y1 = std::int32_t(c.u32le("the data window"));
+        window = true;
+      } else if (name == "chunkCount" && type == "int" && size == 4) {
+        chunk_count = std::int32_t(c.u32le("the chunk count"));
+      } else if (name == "compression" && size == 1) {
+        unsigned char v;
+        c.read(&v, 1, "the compression");
+        compression = v;
+      } else if (name == "tiles" && type == "tiledesc" && size == 9) {
+        tile_w = c.u32le("the tile size"), tile_h = c.u32le("the tile size");
+        c.skip(1, what);
+        part_tiled = true;
+      } else if (name == "type" && type == "string") {
+        std::string kind(size, '\0');
+        c.read(kind.data(), size, "the part type");
+        part_tiled = part_tiled || kind.find("tile") != std::string::npos;
+      } else {
+        c.skip(size, what);
+      }
+    }
+    // The part's offset table: one 8-byte entry a chunk, all in the file after the headers.
+    std::uint64_t part_chunks = 0;
+    if (chunk_count >= 0) {
+      part_chunks = std::uint64_t(chunk_count);
+    } else if (window && x1 >= x0 && y1 >= y0) {
+      const std::uint64_t width = std::uint64_t(x1 - x0 + 1), height = std::uint64_t(y1 - y0 + 1);
+      if (part_tiled && tile_w > 0 && tile_h > 0)
+        part_chunks = ((width + std::uint64_t(tile_w) - 1) / std::uint64_t(tile_w)) *
+                      ((height + std::uint64_t(tile_h) - 1) / std::uint64_t(tile_h));
+      else if (!part_tiled)
+        part_chunks = (height + std::uint64_t(lines_per_chunk(compression)) - 1) /
+                      std::uint64_t(lines_per_chunk(compression));
+    }
+    chunks += part_chunks;
+    if (!multipart) break;
+    // Parts follow one another until an empty header (a lone null byte) ends the list.
+    if (c.peek("the list of parts") == 0) {
+      c.skip(1, "the end of the parts");
+      break;
+    }
+  }
+  if (chunks > c.left() / 8)
+    c.fail("its headers need " + std::to_string(chunks) + " chunks, but the " + std::to_string(c.left()) +
+           " bytes after them cannot hold even their offset table");
+}
+
+void check_png(Cursor& c) {
+  c.skip(8, "the signature");
+  while (c.left() > 0) {
+    const std::uint32_t length = c.u32be("a chunk length");
+    char type[4];
+    c.read(type, 4, "a chunk type");
+    const std::string name(type, 4);
+    if (name == "IDAT" || name == "IEND") return;
+    c.skip(std::uint64_t(length) + 4, "chunk '" + name + "'");
+  }
+}
+
+}  // namespace
+
+std::unique_ptr<OIIO::ImageInput> open_image(const std::filesystem::path& path, ImageFormat format,
+                                             const OIIO::ImageSpec* config) {
+  if (format == ImageFormat::other) return OIIO::ImageInput::open(path.string(), config);
+  auto in = OIIO::ImageInput::create(format == ImageFormat::png ? "png" : "openexr");
+  OIIO::ImageSpec spec;
+  if (!in || !(config ? in->open(path.string(), spec, *config) : in->open(path.string(), spec)))
+    return nullptr;
+  return in;
+}
+
+ImageFormat check_image_file(const std::filesystem::path& path) {
+  const std::uint64_t size = check_input_file(path);
+  unsigned char magic[8] = {};
+  {
+    std::ifstream in(path, std::ios::binary);
+    in.read(reinterpret_cast<char*>(magic), 8);
+  }
+  static constexpr unsigned char kExr[4] = {0x76, 0x2f, 0x31, 0x01};
+  static constexpr unsigned char kPng[8] = {0x89, 'P', 'N', 'G', '\r', '\n', 0x1a, '\n'};
+  if (size >= 8 && std::equal(kExr, kExr + 4, magic)) {
+    Cursor c(path, size);
+    check_openexr(c);
+    return ImageFormat::openexr;
+  }
+  if (size >= 8 && std::equal(kPng, kPng + 8, magic)) {
+    Cursor c(path, size);
+    check_png(c);
+    return ImageFormat::png;
+  }
+  return ImageFormat::other;
+}
+
+}  // namespace triview
