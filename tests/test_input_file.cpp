@@ -1,19 +1,17 @@
 // The one bounded reader every input goes through, the memory budget, and the readers of
 // every file kind on devices, FIFOs and directories: refused at once, never read forever.
+#include <OpenImageIO/imageio.h>
 #include <gtest/gtest.h>
 #include <sys/stat.h>
 
 #include <chrono>
+#include <cstring>
 #include <filesystem>
 #include <functional>
 
 #include "bake/billboard_atlas.hpp"
 #include "bake/impostor_file.hpp"
 #include "bake/true_impostor_file.hpp"
-#include <OpenImageIO/imageio.h>
-
-#include <cstring>
-
 #include "host/core/errors.hpp"
 #include "host/core/image_header.hpp"
 #include "host/core/input_file.hpp"
@@ -102,7 +100,8 @@ void write_small_image(const std::string& path) {
   OIIO::ImageSpec spec(4, 4, 4, OIIO::TypeDesc::UINT8);
   spec.attribute("triview:note", "a note of some length");
   const std::vector<unsigned char> pixels(64, 128);
-  ASSERT_TRUE(out->open(path, spec) && out->write_image(OIIO::TypeDesc::UINT8, pixels.data()) && out->close());
+  ASSERT_TRUE(out->open(path, spec) && out->write_image(OIIO::TypeDesc::UINT8, pixels.data()) &&
+              out->close());
 }
 
 // Overwrites the 4 bytes that follow `key` in the file with `value` (little or big endian).
@@ -145,7 +144,8 @@ TEST(ImageHeader, AttributesChunksAndOffsetTablesMustFitTheFile) {
   expect_refused([&] { read_billboard_atlas(dir + "/a.exr"); }, "claims 1667235840 bytes");
 
   patch_u32_before(dir + "/a.png", "tEXt", 0x7c000000u);
-  expect_refused([&] { read_billboard_atlas(dir + "/a.png"); }, "a.png: chunk 'tEXt' claims 2080374788 bytes");
+  expect_refused([&] { read_billboard_atlas(dir + "/a.png"); },
+                 "a.png: chunk 'tEXt' claims 2080374788 bytes");
 
   // A data window of 2^30 scanlines, each its own chunk: an offset table of 8 GB.
   write_small_image(dir + "/window.exr");
@@ -159,6 +159,18 @@ TEST(ImageHeader, AttributesChunksAndOffsetTablesMustFitTheFile) {
   bytes[bytes.find(compression) + compression.size() + 4] = 0;  // none: one scanline a chunk
   write_file(dir + "/window.exr", bytes);
   expect_refused([&] { check_image_file(dir + "/window.exr"); }, "its headers need 1073741824 chunks");
+
+  // OpenEXR reads a channel list, or an attribute of fixed size, by its content: a stated size
+  // that disagrees once made it read the rest of the header from inside a value, where the
+  // fuzzer had put a 1.6 GB attribute. Both parsers must agree on where each attribute ends.
+  write_small_image(dir + "/channels.exr");
+  const std::string channels("channels\0chlist\0", 16);
+  patch_u32_after(dir + "/channels.exr", channels, std::uint32_t(read_file(dir + "/channels.exr").size() / 2),
+                  false);
+  expect_refused([&] { read_impostor(dir + "/channels.exr"); }, "but its channels take others");
+  write_small_image(dir + "/fixed.exr");
+  patch_u32_after(dir + "/fixed.exr", compression, 5, false);
+  expect_refused([&] { read_true_impostor(dir + "/fixed.exr"); }, "is a compression of 5 bytes, not 1");
 }
 
 }  // namespace

@@ -84,6 +84,42 @@ int lines_per_chunk(int compression) {
   }
 }
 
+// The bytes OpenEXR reads for each attribute type of fixed size; -1 for the others (strings,
+// vectors, channel lists, previews and types it does not know, read by their stated size).
+int fixed_size(const std::string& type) {
+  struct Fixed {
+    const char* type;
+    int size;
+  };
+  static constexpr Fixed kFixed[] = {{"box2i", 16},
+                                     {"box2f", 16},
+                                     {"chromaticities", 32},
+                                     {"compression", 1},
+                                     {"deepImageState", 1},
+                                     {"double", 8},
+                                     {"envmap", 1},
+                                     {"float", 4},
+                                     {"int", 4},
+                                     {"keycode", 28},
+                                     {"lineOrder", 1},
+                                     {"m33f", 36},
+                                     {"m33d", 72},
+                                     {"m44f", 64},
+                                     {"m44d", 128},
+                                     {"rational", 8},
+                                     {"tiledesc", 9},
+                                     {"timecode", 8},
+                                     {"v2i", 8},
+                                     {"v2f", 8},
+                                     {"v2d", 16},
+                                     {"v3i", 12},
+                                     {"v3f", 12},
+                                     {"v3d", 24}};
+  for (const Fixed& f : kFixed)
+    if (type == f.type) return f.size;
+  return -1;
+}
+
 void check_openexr(Cursor& c) {
   c.skip(4, "the magic number");
   const std::uint32_t version = c.u32le("the version");
@@ -100,17 +136,24 @@ void check_openexr(Cursor& c) {
       const std::uint32_t size = c.u32le("an attribute size");
       if (size > 0x7fffffffu) c.fail("attribute '" + name + "' has a negative size");
       const std::string what = "attribute '" + name + "' of part " + std::to_string(part);
-      if (name == "dataWindow" && type == "box2i" && size == 16) {
+      if (size > c.left()) c.skip(size, what);  // refused: more than the file holds
+      // OpenEXR reads a known type by its content, not by the size written before it: a size
+      // that disagrees would have it parse the rest of the header from another offset.
+      const int fixed = fixed_size(type);
+      if (fixed >= 0 && size != std::uint32_t(fixed))
+        c.fail(what + " is a " + type + " of " + std::to_string(size) + " bytes, not " +
+               std::to_string(fixed));
+      if (name == "dataWindow" && type == "box2i") {
         x0 = std::int32_t(c.u32le("the data window")), y0 = std::int32_t(c.u32le("the data window"));
         x1 = std::int32_t(c.u32le("the data window")), y1 = std::int32_t(c.u32le("the data window"));
         window = true;
-      } else if (name == "chunkCount" && type == "int" && size == 4) {
+      } else if (name == "chunkCount" && type == "int") {
         chunk_count = std::int32_t(c.u32le("the chunk count"));
-      } else if (name == "compression" && size == 1) {
+      } else if (name == "compression" && type == "compression") {
         unsigned char v;
         c.read(&v, 1, "the compression");
         compression = v;
-      } else if (name == "tiles" && type == "tiledesc" && size == 9) {
+      } else if (name == "tiles" && type == "tiledesc") {
         tile_w = c.u32le("the tile size"), tile_h = c.u32le("the tile size");
         c.skip(1, what);
         part_tiled = true;
@@ -118,6 +161,28 @@ void check_openexr(Cursor& c) {
         std::string kind(size, '\0');
         c.read(kind.data(), size, "the part type");
         part_tiled = part_tiled || kind.find("tile") != std::string::npos;
+      } else if (type == "chlist") {
+        const std::uint64_t end = c.at() + size;
+        while (!c.name("a channel name").empty()) c.skip(16, "a channel");
+        if (c.at() != end)
+          c.fail(what + " holds " + std::to_string(size) + " bytes but its channels take others");
+      } else if (type == "stringvector") {
+        for (std::uint64_t left = size; left > 0;) {
+          if (left < 4) c.fail(what + " ends inside a string length");
+          const std::uint32_t length = c.u32le("a string length");
+          if (length > left - 4) c.fail(what + " holds a string longer than the attribute");
+          c.skip(length, what);
+          left -= 4 + std::uint64_t(length);
+        }
+      } else if (type == "preview") {
+        if (size < 8) c.fail(what + " is too short for a preview");
+        const std::uint64_t w = c.u32le("the preview size"), h = c.u32le("the preview size");
+        if ((size - 8) % 4 != 0 || w * h != (size - 8) / 4)
+          c.fail(what + " is a " + std::to_string(w) + "x" + std::to_string(h) + " preview in " +
+                 std::to_string(size) + " bytes");
+        c.skip(size - 8, what);
+      } else if (type == "idmanifest") {
+        c.fail(what + " is an ID manifest, which no triview file holds");
       } else {
         c.skip(size, what);
       }
