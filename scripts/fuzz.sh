@@ -97,6 +97,8 @@ for t in "${targets[@]}"; do
   summary+=("$line")
   echo "$line"
 done
-echo "== summary"
-printf '%s\n' "${summary[@]}"
+if ((${#targets[@]} > 1)); then
+  echo "== summary"
+  printf '%s\n' "${summary[@]}"
+fi
 exit $status
