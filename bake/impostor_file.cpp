@@ -174,6 +174,7 @@ Impostor read_impostor(const std::filesystem::path& path) {
     reader.fail("triview:radius and triview:epsilon must not be negative");
 
   std::vector<float> pixels;
+  std::uint64_t held = 0;
   for (int v = 0; v < 3; ++v) {
     const std::string part = std::string("view_") + kViewNames[v];
     if (!in->seek_subimage(v, 0)) reader.fail("part " + part + " is missing");
@@ -194,9 +195,14 @@ Impostor read_impostor(const std::filesystem::path& path) {
                   ", the box and h say " + std::to_string(expected_w) + "x" + std::to_string(expected_h));
     view.width = spec.width;
     view.height = spec.height;
-    // The file's pixels and the view's arrays, before either is allocated.
-    check_budget(view.texels(), sizeof(float) * std::uint64_t(std::max(0, spec.nchannels)) + (5 + 14) * 4,
-                 path.string() + ": " + part);
+    // The file's pixels and the view's arrays, before either is allocated: all three views
+    // together within the budget.
+    held +=
+        check_budget(view.texels(), sizeof(float) * std::uint64_t(std::max(0, spec.nchannels)) + (5 + 14) * 4,
+                     path.string() + ": " + part);
+    if (held > memory_budget())
+      reader.fail("the three views together exceed the memory budget of " +
+                  std::to_string(memory_budget() >> 20) + " MiB");
     std::vector<int> index;
     for (const std::string& name : channel_names()) {
       const int c = spec.channelindex(name);

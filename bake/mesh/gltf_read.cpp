@@ -275,11 +275,11 @@ void read_materials(const tinygltf::Model& model, Mesh& mesh) {
   for (const tinygltf::Material& m : model.materials) {
     Material material;
     const auto& factor = m.pbrMetallicRoughness.baseColorFactor;
-    if (factor.size() == 4) material.base_color = glm::vec4(factor[0], factor[1], factor[2], factor[3]);
-    for (int k = 0; k < 4; ++k)
-      if (!std::isfinite(material.base_color[k]))
+    for (const double f : factor)
+      if (!std::isfinite(f) || std::abs(f) > 1e6)
         throw InputError(mesh.source + ": material " + std::to_string(mesh.materials.size()) +
-                         " has a base colour factor that is not finite");
+                         " has a base colour factor that is not finite (or beyond 1e6)");
+    if (factor.size() == 4) material.base_color = glm::vec4(factor[0], factor[1], factor[2], factor[3]);
     const int texture = m.pbrMetallicRoughness.baseColorTexture.index;
     if (texture >= 0 && texture < int(model.textures.size()))
       material.texture = model.textures[texture].source;
