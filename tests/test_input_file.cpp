@@ -171,6 +171,17 @@ TEST(ImageHeader, AttributesChunksAndOffsetTablesMustFitTheFile) {
   write_small_image(dir + "/fixed.exr");
   patch_u32_after(dir + "/fixed.exr", compression, 5, false);
   expect_refused([&] { read_true_impostor(dir + "/fixed.exr"); }, "is a compression of 5 bytes, not 1");
+
+  // Found by fuzzing (fuzz_impostor): a channel of pixel type 3 made OpenImageIO assert and
+  // abort the process while opening the file.
+  write_small_image(dir + "/type.exr");
+  std::string image = read_file(dir + "/type.exr");
+  const std::size_t list = image.find(channels);
+  ASSERT_NE(list, std::string::npos);
+  const std::size_t type_at = image.find('\0', list + channels.size() + 4) + 1;  // after the name
+  image[type_at] = 3;
+  write_file(dir + "/type.exr", image);
+  expect_refused([&] { read_impostor(dir + "/type.exr"); }, "has pixel type 3");
 }
 
 }  // namespace

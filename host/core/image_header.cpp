@@ -163,7 +163,18 @@ void check_openexr(Cursor& c) {
         part_tiled = part_tiled || kind.find("tile") != std::string::npos;
       } else if (type == "chlist") {
         const std::uint64_t end = c.at() + size;
-        while (!c.name("a channel name").empty()) c.skip(16, "a channel");
+        // Each channel: pixel type (0 uint, 1 half, 2 float; OpenImageIO aborts on any other),
+        // linear flag, 3 reserved bytes, x and y sampling (at least 1).
+        for (std::string channel = c.name("a channel name"); !channel.empty();
+             channel = c.name("a channel name")) {
+          const std::uint32_t pixel_type = c.u32le("a channel");
+          c.skip(4, "a channel");
+          const std::int32_t x_sampling = std::int32_t(c.u32le("a channel")),
+                             y_sampling = std::int32_t(c.u32le("a channel"));
+          if (pixel_type > 2)
+            c.fail("channel '" + channel + "' has pixel type " + std::to_string(pixel_type));
+          if (x_sampling < 1 || y_sampling < 1) c.fail("channel '" + channel + "' has a sampling below 1");
+        }
         if (c.at() != end)
           c.fail(what + " holds " + std::to_string(size) + " bytes but its channels take others");
       } else if (type == "stringvector") {
