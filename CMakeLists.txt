@@ -13,6 +13,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 
 option(TRIVIEW_SANITIZE "Build with AddressSanitizer and UndefinedBehaviorSanitizer" OFF)
 option(TRIVIEW_BUILD_TESTS "Build the test suite" ON)
+option(TRIVIEW_FUZZ "Build the libFuzzer targets of tests/fuzz (clang only; see scripts/fuzz.sh)" OFF)
 
 add_compile_options(-Wall -Wextra)
 # GCC 12 at -O3 warns -Wrestrict on `"literal" + std::string&&`, a known false positive
@@ -22,6 +23,16 @@ if(CMAKE_CXX_COMPILER_ID STREQUAL "GNU" AND CMAKE_CXX_COMPILER_VERSION VERSION_L
 endif()
 if(TRIVIEW_SANITIZE)
   add_compile_options(-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined)
+  add_link_options(-fsanitize=address,undefined)
+endif()
+if(TRIVIEW_FUZZ)
+  if(NOT CMAKE_CXX_COMPILER_ID STREQUAL "Clang")
+    message(FATAL_ERROR "TRIVIEW_FUZZ needs clang (libFuzzer): configure with CXX=clang++")
+  endif()
+  # Every library instrumented for coverage and checked by ASan and UBSan; the fuzz targets
+  # alone link libFuzzer's main.
+  add_compile_options(-fsanitize=fuzzer-no-link,address,undefined -fno-omit-frame-pointer
+                      -fno-sanitize-recover=undefined)
   add_link_options(-fsanitize=address,undefined)
 endif()
 
@@ -35,6 +46,9 @@ find_package(glm REQUIRED)
 find_package(TinyGLTF REQUIRED)
 find_package(assimp REQUIRED)
 find_package(nlohmann_json REQUIRED)
+# stb_image (Debian's libstb): glTF image headers are read for their size before decoding.
+find_library(STB_LIBRARY stb REQUIRED)
+find_path(STB_INCLUDE_DIR stb/stb_image.h REQUIRED)
 # OpenCV is a benchmark peer only; everything builds without it.
 find_package(OpenCV QUIET COMPONENTS core imgproc)
 find_package(embree 3 QUIET)
@@ -53,7 +67,8 @@ configure_file(host/core/version.hpp.in ${PROJECT_BINARY_DIR}/generated/version.
 # bench <- cli. Each folder's README.md says what it holds.
 triview_layer(triview_core FOLDERS host/core
   SOURCES host/core/atomic_file.cpp host/core/frame_compare.cpp host/core/framebuffer.cpp
-          host/core/image_io.cpp host/core/strprintf.cpp
+          host/core/image_header.cpp host/core/image_io.cpp host/core/input_file.cpp host/core/memory_budget.cpp
+          host/core/strprintf.cpp
   LIBRARIES glm::glm Threads::Threads PRIVATE_LIBRARIES OpenImageIO::OpenImageIO)
 
 triview_layer(triview_cl FOLDERS host/cl
@@ -65,8 +80,10 @@ target_compile_definitions(triview_cl PUBLIC
 
 triview_layer(triview_mesh FOLDERS bake/mesh
   SOURCES bake/mesh/gltf_read.cpp bake/mesh/mesh.cpp bake/mesh/mesh_closure.cpp bake/mesh/mesh_loader.cpp
-          bake/mesh/mesh_normals.cpp bake/mesh/procedural.cpp bake/mesh/skinned_model.cpp bake/mesh/walker.cpp
-  DEPENDS triview_core PRIVATE_LIBRARIES TinyGLTF::TinyGLTF assimp::assimp)
+          bake/mesh/mesh_normals.cpp bake/mesh/ply_check.cpp bake/mesh/procedural.cpp bake/mesh/skinned_model.cpp
+          bake/mesh/walker.cpp
+  DEPENDS triview_core PRIVATE_LIBRARIES TinyGLTF::TinyGLTF assimp::assimp ${STB_LIBRARY})
+target_include_directories(triview_mesh PRIVATE ${STB_INCLUDE_DIR})
 
 triview_layer(triview_bake FOLDERS bake
   SOURCES bake/bake.cpp bake/billboard_atlas.cpp bake/edt.cpp bake/impostor_file.cpp bake/true_impostor.cpp
@@ -75,7 +92,7 @@ triview_layer(triview_bake FOLDERS bake
 
 triview_layer(triview_scene FOLDERS host/scene
   SOURCES host/scene/builtin_scenes.cpp host/scene/crowd_assets.cpp host/scene/crowd_scene.cpp host/scene/scene.cpp
-          host/scene/scene_assets.cpp host/scene/trace_assets.cpp
+          host/scene/scene_assets.cpp host/scene/scene_json.cpp host/scene/trace_assets.cpp
   DEPENDS triview_bake LIBRARIES nlohmann_json::nlohmann_json)
 
 triview_layer(triview_render FOLDERS host/render
@@ -139,4 +156,7 @@ target_link_libraries(triview PRIVATE triview_cli)
 if(TRIVIEW_BUILD_TESTS)
   enable_testing()
   add_subdirectory(tests)
+endif()
+if(TRIVIEW_FUZZ)
+  add_subdirectory(tests/fuzz)
 endif()

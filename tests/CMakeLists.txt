@@ -13,7 +13,9 @@ add_executable(triview_tests
   test_edt_threads.cpp
   test_gl.cpp
   test_gl_cli.cpp
+  test_input_file.cpp
   test_kernel_source.cpp
+  test_mesh_hostile.cpp
   test_program_cache.cpp
   test_scene.cpp
   test_threeview_bins.cpp

@@ -208,6 +208,7 @@ TEST(CrowdCli, BadBatchSpecsExitTwo) {
       {"--frames 0-3 --shard 1 -o " + dir + "/f_%04d.png", "--shard: '1' is not a valid spec"},
       {"--frames 0-3 -o " + dir + "/frame.png", "needs exactly one %d"},
       {"--shard 0/2 -o " + dir + "/f.png", "--shard: needs --frames"},
+      {"--frames '' -o " + dir + "/f_%04d.png", "--frames"},
       {"-o " + dir + "/f.png --heat-map " + dir + "/heat.png", "--heat-map: " + scene + " is a crowd scene"},
   };
   for (const auto& [args, message] : cases) {

@@ -28,12 +28,13 @@ struct RenderCommand {
   std::filesystem::path heat_map;  // empty: none
   int frame = 0;                   // the scene time rendered (crowds move with it)
   std::string frames;              // batch: "A-B"; output is then a %04d pattern
+  bool batch = false;              // --frames given (an empty one is an error, not "no batch")
   std::string shard;               // batch: "i/n"
   bool overwrite = false;          // batch: render frames already on disk
 };
 
 std::optional<BatchOptions> batch_options(const RenderCommand& command) {
-  if (command.frames.empty()) {
+  if (!command.batch) {
     if (!command.shard.empty()) throw InputError("--shard: needs --frames");
     return std::nullopt;
   }
@@ -113,12 +114,15 @@ void add_render_command(CLI::App& app, CliContext& context) {
   render->add_option("--frame", command->frame, "Scene time as a frame number (crowds move with it)")
       ->capture_default_str()
       ->check(CLI::Range(0, 1 << 30));
-  render->add_option("--frames", command->frames,
-                     "Batch: render frames A-B (or A) to -o, a name with a %04d-style number");
+  CLI::Option* frames = render->add_option(
+      "--frames", command->frames, "Batch: render frames A-B (or A) to -o, a name with a %04d-style number");
   render->add_option("--shard", command->shard,
                      "Batch: render part i of n (0-based) of the frames, for job arrays");
   render->add_flag("--overwrite", command->overwrite, "Batch: render frames that already exist");
-  render->callback([&context, command] { context.exit_code = run_render(context, *command, std::cout); });
+  render->callback([&context, command, frames] {
+    command->batch = frames->count() > 0;
+    context.exit_code = run_render(context, *command, std::cout);
+  });
 }
 
 }  // namespace triview
