@@ -270,6 +270,48 @@ TEST(ThreeViewBins, AnObjectWithoutAMeshHasNoBillboardTier) {
   EXPECT_TRUE(contains(p.output, "'file_only' has no mesh, so no billboard tier")) << p.output;
 }
 
+TEST(ThreeViewBins, TheLodOutputSaysWhichTierDrewEachPixel) {
+  // A row going away: 3-view near, billboards in the middle, splats far.
+  Scene scene = one_object_scene({0, 2, 0}, {0, 0, -30}, 160, 90, 40);
+  scene.camera.far_plane = 5000;
+  scene.effects.outputs.lod = true;
+  scene.objects[0].instances.clear();
+  for (int i = 0; i < 300; ++i)
+    scene.objects[0].instances.push_back(
+        glm::translate(glm::mat4(1), glm::vec3(0.9f * (i % 9 - 4), 0, -4.0f - 1.5f * i)));
+  scene.lod.splat_below = 2;
+  scene.lod.billboard_below = 12;
+  ComputeThreeView renderer(context(), scene, torus_with_billboard());
+  const Framebuffer fb = renderer.render(0);
+  expect_finite(fb);
+  const ComputeThreeView::Tiers tiers = renderer.tiers();
+  ASSERT_EQ(fb.lod.size(), fb.instance_id.size());
+  std::array<int, TRIVIEW_TIERS> pixels{};
+  for (std::size_t i = 0; i < fb.lod.size(); ++i) {
+    const std::int32_t id = fb.instance_id[i];
+    EXPECT_EQ(int(fb.lod[i]), id < 0 ? 0 : int(tiers.tier[std::size_t(id)])) << "pixel " << i;
+    ++pixels[fb.lod[i]];
+  }
+  for (int tier : {TRIVIEW_TIER_SPLAT, TRIVIEW_TIER_BILLBOARD, TRIVIEW_TIER_THREEVIEW})
+    EXPECT_GT(pixels[tier], 0) << "tier " << tier << " should draw some pixels";
+}
+
+TEST(ThreeViewBins, ACrowdsLodChannelTellsBillboardsFromGeometry) {
+  const std::string dir = temp_dir("lod-crowd");
+  write_file(dir + "/crowd.json",
+             R"({"camera": {"position": [0, 3, 14], "target": [0, 0.8, 0], "width": 96, "height": 64},
+    "effects": {"outputs": ["lod"]},
+    "crowd": {"count": 400, "area": {"min": [-12, -30], "max": [12, 8]}, "seed": 3, "atlas": {"cell": 16, "frames": 2}}})");
+  const Process p = run_triview("render " + dir + "/crowd.json -o " + dir + "/crowd.exr");
+  ASSERT_EQ(p.exit_code, 0) << p.output;
+  const Process info = run_command("oiiotool --info -v " + dir + "/crowd.exr");
+  EXPECT_TRUE(contains(info.output, "lod")) << info.output;
+  EXPECT_TRUE(contains(info.output, "instance_id")) << "lod brings the ids with it\n" << info.output;
+  const Process stats =
+      run_command("oiiotool " + dir + "/crowd.exr --ch lod --printstats 2>&1 | grep -i -E 'min|max'");
+  EXPECT_TRUE(contains(stats.output, "4")) << "near characters are geometry (tier 4)\n" << stats.output;
+}
+
 TEST(ThreeViewBins, AMillionInstancesBinWithinBounds) {
   Scene scene = one_object_scene({0, 40, 260}, {0, 0, 0}, 128, 72, 50);
   scene.camera.far_plane = 2000;

@@ -70,6 +70,8 @@ void RasterThreeView::render(int, Framebuffer& fb, PassTimes* times) {
   const double draw_ms = ms_since(start);
   start = Clock::now();
   fb = target_.read(scene_.effects.outputs);
+  fill_lod(fb,
+           [](std::int32_t) { return TRIVIEW_TIER_THREEVIEW; });  // the raster path draws no other tier yet
   if (times) *times = {{"draw", draw_ms, ""}, {"read", ms_since(start), ""}};
 }
 

@@ -35,6 +35,7 @@ void write_framebuffer(const std::filesystem::path& path, const Framebuffer& fra
   if (frame.outputs.normal) names.insert(names.end(), {"N.X", "N.Y", "N.Z"});
   if (frame.outputs.iterations) names.push_back("iterations");
   if (frame.outputs.instance_id) names.push_back("instance_id");
+  if (frame.outputs.lod) names.push_back("lod");
   const std::size_t c = names.size();
   std::vector<float> pixels(n * c);
   for (std::size_t i = 0; i < n; ++i) {
@@ -45,6 +46,7 @@ void write_framebuffer(const std::filesystem::path& path, const Framebuffer& fra
       for (int k = 0; k < 3; ++k) *p++ = frame.normal[i][k];
     if (frame.outputs.iterations) *p++ = float(frame.iterations[i]);
     if (frame.outputs.instance_id) *p++ = float(frame.instance_id[i]);
+    if (frame.outputs.lod) *p++ = float(frame.lod[i]);
   }
   AtomicOutput file(path);
   auto out = OIIO::ImageOutput::create("openexr");

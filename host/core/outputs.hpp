@@ -11,6 +11,7 @@ struct Outputs {
   bool normal = false;
   bool iterations = false;
   bool instance_id = false;
+  bool lod = false;  // which tier drew each pixel (instance ids come with it)
 };
 
 }  // namespace triview

@@ -318,6 +318,7 @@ void ComputeCrowd::render(int frame, Framebuffer& fb, PassTimes* times) {
     start_pass = Clock::now();
     read_frame(queue, DeviceFrame{&color, &depth, &normal, nullptr, &instance}, fb);
     visibility_cleared_ = true;
+    if (outputs.lod) passes.fill_lod(fb);
     if (times) {
       std::string geometry_note = passes.crowd().tiers == 2 ? "" : "skipped";
       if (geometry_batches_ > 1)

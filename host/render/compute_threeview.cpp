@@ -87,8 +87,8 @@ void ComputeThreeView::bin(const TraceLod& lod) {
   // One work-group size whatever the count: a driver that specializes kernels per size (PoCL
   // does) then builds each pass once.
   const std::size_t group = std::min<std::size_t>(64, cl_.info().max_work_group_size);
-  set_args(bounds_, lod, instance_buffer_, impostor_buffer_, billboards_, billboard_quads_, rects_, depths_, tiers_,
-           tile_counts_, tier_counts_);
+  set_args(bounds_, lod, instance_buffer_, impostor_buffer_, billboards_, billboard_quads_, rects_, depths_,
+           tiers_, tile_counts_, tier_counts_);
   run_1d(queue, bounds_, instance_count_, group);
   set_args(bin_offsets_, tv_int(tiles), tile_counts_, tile_offsets_);
   queue.enqueueNDRangeKernel(bin_offsets_, cl::NullRange, cl::NDRange(1), cl::NDRange(1));
@@ -162,6 +162,11 @@ void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
 
     start = Clock::now();
     read_frame(queue, DeviceFrame{&color, &depth, &normal, &iterations, &instance}, fb);
+    if (outputs_.lod) {  // the tier each instance was drawn in this frame, by its id
+      std::vector<std::uint8_t> tier(instance_count_);
+      if (instance_count_) queue.enqueueReadBuffer(tiers_, CL_TRUE, 0, instance_count_, tier.data());
+      fill_lod(fb, [&](std::int32_t id) { return tier[std::size_t(id)]; });
+    }
     if (times)
       *times = {{"bin", bin_ms, "level of detail, tile bins"},
                 {"trace", trace_ms, ""},

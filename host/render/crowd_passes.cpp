@@ -308,6 +308,13 @@ std::vector<CrowdCharacter> CrowdPasses::characters() {
   return out;
 }
 
+void CrowdPasses::fill_lod(Framebuffer& fb) {
+  const std::vector<std::uint8_t> tier = tiers();
+  triview::fill_lod(fb, [&](std::int32_t id) {
+    return tier[std::size_t(id)] == CROWD_TIER_GEOMETRY ? TRIVIEW_TIER_GEOMETRY : TRIVIEW_TIER_BILLBOARD;
+  });
+}
+
 std::vector<float> CrowdPasses::lod_map() {
   std::vector<float> out(std::size_t(crowd_.lod_size) * crowd_.lod_size);
   cl_.queue().enqueueReadBuffer(lod_map_, CL_TRUE, 0, out.size() * 4, out.data());

@@ -57,6 +57,9 @@ class CrowdPasses {
   std::vector<std::uint8_t> tiers();
   std::vector<std::int32_t> list();  // the shared impostor / geometry list, capacity entries
 
+  // fb.lod from fb's ids and the last selection's tiers: billboard or geometry.
+  void fill_lod(Framebuffer& fb);
+
   // The characters of frame 0, placed from the crowd's seed.
   static std::vector<CrowdCharacter> initial_characters(const CrowdSpec& crowd);
   static CrowdUpdateParams update_params(const CrowdSpec& crowd, const BillboardAtlas& atlas);

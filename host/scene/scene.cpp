@@ -62,13 +62,15 @@ Effects read_effects(const Field& f) {
   if (f.has("ambient")) e.ambient = f["ambient"].vec<3>();
   if (f.has("outputs")) {
     const Field outputs = f["outputs"];
-    e.outputs = Outputs{false, false, false, false, false};
+    e.outputs = Outputs{false, false, false, false, false, false};
     // In the order of the names below.
-    bool Outputs::*const fields[] = {&Outputs::color, &Outputs::depth, &Outputs::normal, &Outputs::iterations,
-                                     &Outputs::instance_id};
+    bool Outputs::*const fields[] = {&Outputs::color,      &Outputs::depth,       &Outputs::normal,
+                                     &Outputs::iterations, &Outputs::instance_id, &Outputs::lod};
     for (std::size_t i = 0; i < outputs.size(); ++i)
-      e.outputs.*fields[outputs[i].choice({"color", "depth", "normal", "iterations", "instance_id"})] = true;
-    e.outputs.color = true;  // the picture itself is always made
+      e.outputs.*fields[outputs[i].choice({"color", "depth", "normal", "iterations", "instance_id", "lod"})] =
+          true;
+    e.outputs.color = true;                           // the picture itself is always made
+    if (e.outputs.lod) e.outputs.instance_id = true;  // the tiers are the instances' tiers
   }
   return e;
 }

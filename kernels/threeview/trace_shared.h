@@ -112,7 +112,8 @@ typedef struct {
 #define TRIVIEW_TIER_SPLAT 1     /* one pixel of the object's mean albedo */
 #define TRIVIEW_TIER_THREEVIEW 2 /* the 3-view march */
 #define TRIVIEW_TIER_BILLBOARD 3 /* the view atlas's cell facing the camera */
-#define TRIVIEW_TIERS 4
+#define TRIVIEW_TIER_GEOMETRY 4  /* the mesh itself (a crowd's near tier, the geometry path) */
+#define TRIVIEW_TIERS 5
 
 /* What level-of-detail selection and binning read per frame. */
 typedef struct {
