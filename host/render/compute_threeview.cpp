@@ -52,7 +52,8 @@ ComputeThreeView::ComputeThreeView(ClContext& cl, const Scene& scene, const Trac
     tier_counts_ = device_buffer(context, TRIVIEW_TIERS * 4);
     // Per instance the billboard quad it faces the camera with this frame (four float4), only
     // where some object has a billboard tier.
-    billboard_quads_ = device_buffer(context, assets.billboards.empty() ? 16 : instance_count_ * 64);
+    has_billboards_ = !assets.billboards.empty();
+    billboard_quads_ = device_buffer(context, has_billboards_ ? instance_count_ * 64 : 16);
   } catch (const cl::Error& error) {
     throw RuntimeError("uploading the scene: " + triview::describe(error));
   }
@@ -184,7 +185,11 @@ std::vector<std::string> ComputeThreeView::summary() const {
           std::to_string(c[TRIVIEW_TIER_BILLBOARD]) + " billboard, " + std::to_string(c[TRIVIEW_TIER_SPLAT]) +
           " splat, " + std::to_string(c[TRIVIEW_TIER_CULLED]) + " culled",
       "bins        " + std::to_string(entries_) + " entries in " + std::to_string(tile_count_) +
-          " tiles of " + std::to_string(kTile) + "x" + std::to_string(kTile)};
+          " tiles of " + std::to_string(kTile) + "x" + std::to_string(kTile),
+      // The instance (transforms and ids) and what each frame keeps of it: rectangle, depth,
+      // tier, and the billboard quad where some object has a billboard tier.
+      "memory      " + std::to_string(sizeof(TraceInstance) + 16 + 4 + 1 + (has_billboards_ ? 64 : 0)) +
+          " B per instance (" + std::to_string(sizeof(TraceInstance)) + " of them its transforms)"};
   for (const std::string& name : without_billboard_)
     lines.push_back("object      '" + name +
                     "' has no mesh, so no billboard tier: 3-view down to the splats");

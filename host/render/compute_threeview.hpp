@@ -64,6 +64,7 @@ class ComputeThreeView final : public Renderer {
   std::uint32_t entry_capacity_ = 0, entries_ = 0;
   std::array<std::uint32_t, TRIVIEW_TIERS> tier_counts_host_{};
   std::vector<std::string> without_billboard_;  // objects that have no billboard tier
+  bool has_billboards_ = false;
 };
 
 }  // namespace triview
