@@ -63,7 +63,9 @@ case "$job" in
     ;;
   asan)
     build "$root/build-asan" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DTRIVIEW_SANITIZE=ON
-    ctest --test-dir "$root/build-asan" --output-on-failure -j"$(nproc)"
+    # The installed-library, offline-kernel and Slurm tests check packaging, kernel sources and
+    # scheduling, which the sanitizers do not see into; the release suite runs them.
+    ctest --test-dir "$root/build-asan" --output-on-failure -j"$(nproc)" -LE '^(install|kernels|slurm)$'
     ;;
   *)
     echo "usage: $0 [demo|impostors|build|test|asan]" >&2
