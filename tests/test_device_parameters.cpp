@@ -26,7 +26,7 @@ TEST(DeviceParameters, PoclCpuDeviceGetsTheMeasuredCpuRow) {
   const ChosenParameters chosen = choose_device_parameters(device);
   EXPECT_EQ(chosen.row, "cpu");
   ASSERT_GE(device.max_work_group_size, 64u);  // PoCL's limit is 4096: nothing is fitted
-  EXPECT_EQ(chosen.values.trace_tile, 16);
+  EXPECT_EQ(chosen.values.trace_tile, 8);
   EXPECT_EQ(chosen.values.trace_group_x, 8);
   EXPECT_EQ(chosen.values.trace_group_y, 8);
   EXPECT_EQ(chosen.values.pass_group, 64);

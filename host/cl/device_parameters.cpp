@@ -9,8 +9,10 @@ namespace {
 // trace_tile, trace_group_x, trace_group_y, pass_group, lod_group, edt_column_block.
 constexpr DeviceParameterRow kTable[] = {
     // PoCL on the CPU, measured: 8x8 pixels a group keep a core on one tile's cache lines;
-    // 32 columns per distance-transform item fill two cache lines of ints per row.
-    {"cpu", "cpu", "", 0, 0, 1, {16, 8, 8, 64, 8, 32}},
+    // bins of 8x8 pixels, as at 100K instances a 16x16 tile near the horizon holds hundreds
+    // of entries every pixel walks (the frame 15% faster); 32 columns per distance-transform
+    // item fill two cache lines of ints per row.
+    {"cpu", "cpu", "", 0, 0, 1, {8, 8, 8, 64, 8, 32}},
     // NVIDIA: 32-wide warps; groups of four warps, a warp one 8x4 block of pixels.
     {"gpu-nvidia", "gpu", "nvidia", 0, 16 << 10, 128, {16, 8, 16, 128, 8, 1}},
     // AMD: 64-wide wavefronts (GCN), a wavefront one 8x8 block.
