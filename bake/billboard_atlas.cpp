@@ -47,6 +47,21 @@ glm::vec3 BillboardAtlas::view_direction(int slice, int stack) const {
   return glm::vec3(std::cos(e) * std::sin(a), std::sin(e), std::cos(e) * std::cos(a));
 }
 
+std::vector<glm::ivec4> opaque_cell_spans(const BillboardAtlas& atlas, const std::vector<bool>& opaque) {
+  const int cell = atlas.parameters.cell, cells_per_row = atlas.parameters.slices;
+  const std::size_t width = std::size_t(atlas.width());
+  std::vector<glm::ivec4> spans(atlas.color.size() / std::size_t(cell * cell),
+                                glm::ivec4(cell, -1, cell, -1));
+  for (std::size_t t = 0; t < opaque.size(); ++t) {
+    if (!opaque[t]) continue;
+    const int x = int(t % width), y = int(t / width);
+    glm::ivec4& b = spans[std::size_t((y / cell) * cells_per_row + x / cell)];
+    b = glm::ivec4(std::min(b.x, x % cell), std::max(b.y, x % cell), std::min(b.z, y % cell),
+                   std::max(b.w, y % cell));
+  }
+  return spans;
+}
+
 BillboardAtlas bake_billboard_atlas(const std::vector<Mesh>& poses, const AtlasParameters& parameters,
                                     float cycle_seconds, const std::string& source) {
   check_atlas_parameters(parameters);

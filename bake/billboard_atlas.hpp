@@ -54,6 +54,12 @@ struct BillboardAtlas {
 BillboardAtlas bake_billboard_atlas(const std::vector<Mesh>& poses, const AtlasParameters& parameters,
                                     float cycle_seconds, const std::string& source);
 
+// Per cell, row-major over the atlas (cell (slice, row) at row * slices + slice), the columns and
+// rows of the cell its opaque texels span: (x0, x1, y0, y1), rows from the top; x0 > x1 for a
+// cell with none. `opaque` holds one flag per atlas texel, row-major: what counts as opaque is
+// the reader's test (its texel format rounds alpha its own way).
+std::vector<glm::ivec4> opaque_cell_spans(const BillboardAtlas& atlas, const std::vector<bool>& opaque);
+
 // OpenEXR (float channels R G B A N.X N.Y N.Z) or, for a .png path, 16-bit PNG (colour and
 // normals side by side), metadata triview:* (README.md, "The billboard atlas file"); written
 // atomically, read with every field checked (InputError naming the file).

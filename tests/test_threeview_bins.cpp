@@ -255,6 +255,118 @@ TEST(ThreeViewBins, ABillboardStandsWhereTheImpostorIsFromEveryDirection) {
   }
 }
 
+// Which instance the billboard tier shows at each pixel, by a CPU ray cast in double of
+// every instance's atlas cell: the cell facing the eye picked from the geometry, its quad
+// from the slice's angle and the stack's heights, the texel under the ray's crossing.
+std::vector<std::int32_t> billboard_reference(const Scene& scene, const TraceAssets& assets) {
+  const TraceBillboard& b = assets.billboards.at(0);
+  const glm::dvec3 eye(scene.camera.position), axis(b.axis[0], b.axis[1], b.axis[2]);
+  const int width = scene.camera.width, height = scene.camera.height, row = b.slices * b.cell;
+  std::vector<std::int32_t> ids(std::size_t(width) * height, -1);
+  std::vector<double> nearest(ids.size(), INFINITY);
+  const std::vector<glm::mat4>& instances = scene.objects[0].instances;
+  for (std::size_t i = 0; i < instances.size(); ++i) {
+    const glm::dmat4 m(instances[i]);
+    const glm::dvec3 to_eye =
+        glm::dvec3(glm::inverse(m) * glm::dvec4(eye, 1)) - axis - glm::dvec3(0, b.center_y, 0);
+    const double turns = std::atan2(to_eye.x, to_eye.z) / (2 * M_PI);
+    const int slice = ((int(std::floor(turns * b.slices + 0.5)) % b.slices) + b.slices) % b.slices;
+    const double elevation = std::atan2(to_eye.y, std::hypot(to_eye.x, to_eye.z));
+    const int stack =
+        std::clamp(int(std::floor((elevation - b.elevation_min) / b.elevation_step)), 0, b.stacks - 1);
+    const double a = 2 * M_PI * slice / b.slices;
+    const glm::dvec3 r(std::cos(a), 0, -std::sin(a));
+    const double bottom = b.stack_v[2 * stack], top = b.stack_v[2 * stack + 1];
+    const glm::dvec3 corner(m * glm::dvec4(axis - double(b.half_width) * r + glm::dvec3(0, bottom, 0), 1));
+    const glm::dvec3 u(m * glm::dvec4(2.0 * b.half_width * r, 0)), v(m * glm::dvec4(0, top - bottom, 0, 0));
+    const glm::dvec3 n = glm::cross(u, v);
+    const double uu = glm::dot(u, u), uv = glm::dot(u, v), vv = glm::dot(v, v), det = uu * vv - uv * uv;
+    for (int y = 0; y < height; ++y)
+      for (int x = 0; x < width; ++x) {
+        const OracleRay ray = pixel_ray(scene, x, y, glm::dmat4(1));
+        const double t = glm::dot(corner - ray.origin, n) / glm::dot(ray.dir, n);
+        const std::size_t pixel = std::size_t(y) * width + x;
+        if (!(t > scene.camera.near_plane && t < nearest[pixel])) continue;
+        const glm::dvec3 p = ray.origin + t * ray.dir - corner;
+        const double pu = glm::dot(p, (vv * u - uv * v) / det), pv = glm::dot(p, (uu * v - uv * u) / det);
+        if (!(pu >= 0 && pu < 1 && pv >= 0 && pv < 1)) continue;
+        const int tx = int(pu * b.cell), ty = int((1 - pv) * b.cell);
+        const std::size_t texel =
+            std::size_t(b.texel_offset + (stack * b.cell + ty) * row + slice * b.cell + tx);
+        if (assets.billboard_texels.at(2 * texel).a < 0.5f) continue;
+        nearest[pixel] = t;
+        ids[pixel] = std::int32_t(i);
+      }
+  }
+  return ids;
+}
+
+TEST(ThreeViewBins, BillboardsMatchACpuRayCastOfTheirAtlasCells) {
+  // Upright tori turned about y and scaled, near and far, seen from above and from the side:
+  // every pixel the device's billboards draw against the reference's, which knows nothing of
+  // the opaque rectangles the bins cut the billboards to.
+  Scene scene = one_object_scene({0, 2.5f, 14}, {0, 0, 0}, 128, 96, 50);
+  scene.camera.far_plane = 200;
+  scene.effects.outputs.instance_id = true;
+  scene.lod.billboard_below = 1e5f;
+  scene.objects[0].instances.clear();
+  std::mt19937 random(11);
+  std::uniform_real_distribution<float> u(-1, 1);
+  for (int i = 0; i < 60; ++i) {
+    glm::mat4 m =
+        glm::translate(glm::mat4(1), glm::vec3(10 * u(random), 1.5f * u(random), -30 + 40 * u(random)));
+    m = glm::rotate(m, 3.1f * u(random), glm::vec3(0, 1, 0));
+    scene.objects[0].instances.push_back(glm::scale(m, glm::vec3(0.8f + 0.5f * u(random))));
+  }
+  const TraceAssets assets = torus_with_billboard();
+  ComputeThreeView renderer(context(), scene, assets);
+  const Framebuffer fb = renderer.render(0);
+  expect_finite(fb);
+  EXPECT_TRUE(contains(renderer.summary().front(), "0 3-view, 56 billboard, 0 splat, 4 culled"))
+      << renderer.summary().front();  // four lie off the screen
+  const std::vector<std::int32_t> reference = billboard_reference(scene, assets);
+  int covered = 0, mismatched = 0;
+  for (std::size_t p = 0; p < reference.size(); ++p) {
+    covered += reference[p] >= 0 || fb.instance_id[p] >= 0;
+    mismatched += reference[p] != fb.instance_id[p];
+  }
+  EXPECT_GT(covered, 1000) << "the billboards should cover a good part of the frame";
+  // Texel and quad edges the float kernel and the double reference may round differently
+  // (none here on PoCL); cutting one opaque column off each cell's rectangle differs in 5.
+  EXPECT_LE(mismatched, covered / 400) << mismatched << " of " << covered << " pixels";
+}
+
+TEST(ThreeViewBins, InstancesShareAPlacementPerLinearPartAndKeepTheirTransforms) {
+  Scene scene = scattered_scene(30, 5);
+  // Two objects: the second's instances differ only in where they stand.
+  scene.objects.push_back(scene.objects[0]);
+  scene.objects[1].instances.clear();
+  const glm::mat4 turned = glm::rotate(glm::scale(glm::mat4(1), glm::vec3(2)), 0.7f, glm::vec3(0, 1, 0));
+  for (int i = 0; i < 25; ++i)
+    scene.objects[1].instances.push_back(glm::translate(glm::mat4(1), glm::vec3(i, 0, -i)) * turned);
+  const SceneInstances packed = scene_instances(scene);
+  ASSERT_EQ(packed.instances.size(), 55u);
+  EXPECT_EQ(packed.placements.size(), 31u) << "30 turned apart, then one for the 25 that are not";
+  EXPECT_EQ(sizeof(TraceInstance), 16u);
+  std::size_t id = 0;
+  for (std::size_t o = 0; o < scene.objects.size(); ++o)
+    for (const glm::mat4& m : scene.objects[o].instances) {
+      const TraceInstance& instance = packed.instances[id++];
+      const TracePlacement& placement = packed.placements.at(std::size_t(instance.placement));
+      EXPECT_EQ(placement.impostor, int(o));
+      // Object-to-world and back, as the kernels apply them, against the scene's matrix.
+      const glm::dvec3 p(0.3, -0.2, 0.5), world(glm::dmat4(m) * glm::dvec4(p, 1));
+      glm::dvec3 moved(instance.position[0], instance.position[1], instance.position[2]), back(0);
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c) moved[r] += placement.to_world[3 * r + c] * p[c];
+      for (int r = 0; r < 3; ++r)
+        for (int c = 0; c < 3; ++c)
+          back[r] += placement.to_object[3 * r + c] * (world[c] - instance.position[c]);
+      EXPECT_LT(glm::length(moved - world), 1e-5 * (1 + glm::length(world))) << "instance " << id - 1;
+      EXPECT_LT(glm::length(back - p), 1e-5) << "instance " << id - 1;
+    }
+}
+
 TEST(ThreeViewBins, AnObjectWithoutAMeshHasNoBillboardTier) {
   const std::string dir = temp_dir("lod-no-mesh");
   ASSERT_EQ(run_triview("bake builtin:torus --res 24 -o " + dir + "/torus.exr").exit_code, 0);

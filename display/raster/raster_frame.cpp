@@ -13,11 +13,13 @@ GlslDefines raster_defines(const Scene& scene) {
   auto floats = [](std::size_t bytes) { return std::to_string(bytes / sizeof(float)); };
   return {
       {"INSTANCE_STRIDE", floats(sizeof(TraceInstance))},
-      {"INSTANCE_TO_WORLD", floats(offsetof(TraceInstance, to_world))},
-      {"INSTANCE_TO_OBJECT", floats(offsetof(TraceInstance, to_object))},
-      {"INSTANCE_NORMAL", floats(offsetof(TraceInstance, normal_to_world))},
-      {"INSTANCE_IMPOSTOR", floats(offsetof(TraceInstance, impostor))},
-      {"INSTANCE_ID", floats(offsetof(TraceInstance, id))},
+      {"INSTANCE_POSITION", floats(offsetof(TraceInstance, position))},
+      {"INSTANCE_PLACEMENT", floats(offsetof(TraceInstance, placement))},
+      {"PLACEMENT_STRIDE", floats(sizeof(TracePlacement))},
+      {"PLACEMENT_TO_WORLD", floats(offsetof(TracePlacement, to_world))},
+      {"PLACEMENT_TO_OBJECT", floats(offsetof(TracePlacement, to_object))},
+      {"PLACEMENT_NORMAL", floats(offsetof(TracePlacement, normal_to_world))},
+      {"PLACEMENT_IMPOSTOR", floats(offsetof(TracePlacement, impostor))},
       {"IMPOSTOR_STRIDE", floats(sizeof(TraceImpostor))},
       {"IMPOSTOR_BOX_MIN", floats(offsetof(TraceImpostor, box_min))},
       {"IMPOSTOR_BOX_MAX", floats(offsetof(TraceImpostor, box_max))},

@@ -2,6 +2,8 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <glm/glm.hpp>
+#include <vector>
 
 #include "display/raster/raster_frame.hpp"
 #include "host/core/clock.hpp"
@@ -16,6 +18,31 @@ struct MeshVertex {  // the attributes of kernels/glsl/raster_mesh.vert.glsl
   float uv[2];
   float albedo[4];
 };
+
+// Per instance, the attributes of raster_mesh.vert.glsl: object-to-world and its normal matrix
+// by rows, and the id. Per-instance attributes, which llvmpipe fetches far faster per vertex
+// than shader storage.
+struct InstanceAttributes {
+  float to_world[3][4];
+  float normal_to_world[3][3];
+  std::int32_t id;
+};
+
+std::vector<InstanceAttributes> instance_attributes(const Scene& scene) {
+  std::vector<InstanceAttributes> out;
+  for (const SceneObject& object : scene.objects)
+    for (const glm::mat4& to_world : object.instances) {
+      InstanceAttributes a{};
+      const glm::mat3 normal = glm::transpose(glm::inverse(glm::mat3(to_world)));
+      for (int r = 0; r < 3; ++r) {
+        for (int c = 0; c < 4; ++c) a.to_world[r][c] = to_world[c][r];  // glm is column-major
+        for (int c = 0; c < 3; ++c) a.normal_to_world[r][c] = normal[c][r];
+      }
+      a.id = std::int32_t(out.size());
+      out.push_back(a);
+    }
+  return out;
+}
 
 GlTexture upload_texture(const Texture& texture) {
   GlTexture t = make_texture(GL_RGBA32F, texture.width, texture.height);
@@ -92,23 +119,23 @@ RasterGeometry::RasterGeometry(const Scene& scene, const std::vector<Mesh>& mesh
     gl::glVertexArrayAttribFormat(vao, a, sizes[a], GL_FLOAT, GL_FALSE, offsets[a]);
     gl::glVertexArrayAttribBinding(vao, a, 0);
   }
-  const std::vector<TraceInstance> instances = scene_instances(scene);
-  instances_ = make_buffer(instances.data(), instances.size() * sizeof(TraceInstance));
-  // The same records as per-instance attributes (binding 1, one step per instance).
-  gl::glVertexArrayVertexBuffer(vao, 1, instances_.get(), 0, sizeof(TraceInstance));
+  const std::vector<InstanceAttributes> instances = instance_attributes(scene);
+  instances_ = make_buffer(instances.data(), instances.size() * sizeof(InstanceAttributes));
+  // Binding 1, one step per instance.
+  gl::glVertexArrayVertexBuffer(vao, 1, instances_.get(), 0, sizeof(InstanceAttributes));
   gl::glVertexArrayBindingDivisor(vao, 1, 1);
   for (GLuint row = 0; row < 3; ++row) {
     gl::glEnableVertexArrayAttrib(vao, 4 + row);
     gl::glVertexArrayAttribFormat(vao, 4 + row, 4, GL_FLOAT, GL_FALSE,
-                                  GLuint(offsetof(TraceInstance, to_world) + 16 * row));
+                                  GLuint(offsetof(InstanceAttributes, to_world) + 16 * row));
     gl::glVertexArrayAttribBinding(vao, 4 + row, 1);
     gl::glEnableVertexArrayAttrib(vao, 7 + row);
     gl::glVertexArrayAttribFormat(vao, 7 + row, 3, GL_FLOAT, GL_FALSE,
-                                  GLuint(offsetof(TraceInstance, normal_to_world) + 12 * row));
+                                  GLuint(offsetof(InstanceAttributes, normal_to_world) + 12 * row));
     gl::glVertexArrayAttribBinding(vao, 7 + row, 1);
   }
   gl::glEnableVertexArrayAttrib(vao, 10);
-  gl::glVertexArrayAttribIFormat(vao, 10, 1, GL_INT, GLuint(offsetof(TraceInstance, id)));
+  gl::glVertexArrayAttribIFormat(vao, 10, 1, GL_INT, GLuint(offsetof(InstanceAttributes, id)));
   gl::glVertexArrayAttribBinding(vao, 10, 1);
   set_frame_uniforms(program_.get(), scene_);
   gl::check_errors("uploading meshes to GL");

@@ -36,11 +36,13 @@ RasterThreeView::RasterThreeView(const Scene& scene, const TraceAssets& assets)
   const std::vector<glm::vec4>& texels = assets.texels;
   const std::vector<glm::vec4>& attributes = assets.attributes;
   const std::vector<TraceImpostor>& packed = assets.impostors;
-  const std::vector<TraceInstance> instances = scene_instances(scene);
-  instance_count_ = int(instances.size());
+  const SceneInstances instances = scene_instances(scene);
+  instance_count_ = int(instances.instances.size());
   texels_ = make_buffer(texels.data(), texels.size() * sizeof(glm::vec4));
   attributes_ = make_buffer(attributes.data(), attributes.size() * sizeof(glm::vec4));
-  instances_ = make_buffer(instances.data(), instances.size() * sizeof(TraceInstance));
+  instances_ = make_buffer(instances.instances.data(), instances.instances.size() * sizeof(TraceInstance));
+  placements_ =
+      make_buffer(instances.placements.data(), instances.placements.size() * sizeof(TracePlacement));
   impostors_ = make_buffer(packed.data(), packed.size() * sizeof(TraceImpostor));
   set_frame_uniforms(program_.get(), scene_);
   gl::check_errors("uploading the scene to GL");
@@ -61,6 +63,7 @@ void RasterThreeView::render(int, Framebuffer& fb, PassTimes* times) {
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, attributes_.get());
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, instances_.get());
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, impostors_.get());
+  gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, placements_.get());
   gl::glBindVertexArray(empty_.get());
   gl::glDrawArraysInstanced(GL_TRIANGLES, 0, 36, instance_count_);
   gl::glFinish();

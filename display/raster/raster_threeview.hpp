@@ -35,7 +35,7 @@ class RasterThreeView final : public Renderer {
   Scene scene_;
   std::string variant_;  // the GLSL definitions that vary with the scene
   GlProgram program_;
-  GlBuffer texels_, attributes_, instances_, impostors_;
+  GlBuffer texels_, attributes_, instances_, placements_, impostors_;
   GlVertexArray empty_;
   FrameTarget target_;
   int instance_count_ = 0;

@@ -19,8 +19,9 @@ ComputeThreeView::ComputeThreeView(ClContext& cl, const Scene& scene, const Trac
     : cl_(cl), scene_(scene), outputs_(scene.effects.outputs) {
   if (assets.impostors.size() != scene_.objects.size())
     throw RuntimeError("one impostor per scene object expected");
-  const std::vector<TraceInstance> instances = scene_instances(scene_);
-  instance_count_ = instances.size();
+  const SceneInstances instances = scene_instances(scene_);
+  instance_count_ = instances.instances.size();
+  placement_count_ = instances.placements.size();
   if (scene_.lod.billboard_below > 0)
     for (std::size_t o = 0; o < scene_.objects.size(); ++o)
       if (assets.impostors[o].billboard < 0) without_billboard_.push_back(scene_.objects[o].name);
@@ -43,19 +44,20 @@ ComputeThreeView::ComputeThreeView(ClContext& cl, const Scene& scene, const Trac
   try {
     const cl::Context& context = cl.context();
     impostor_buffer_ = upload(context, assets.impostors);
-    instance_buffer_ = upload(context, instances);
+    instance_buffer_ = upload(context, instances.instances);
+    placement_buffer_ = upload(context, instances.placements);
     texels_ = upload(context, assets.texels);
     attributes_ = upload(context, assets.attributes);
     billboards_ = upload(context, assets.billboards);
     billboard_texels_ = upload(context, assets.billboard_texels);
-    rects_ = device_buffer(context, instance_count_ * 16);
+    billboard_cells_ = upload(context, assets.billboard_cells);
+    rects_ = device_buffer(context, instance_count_ * 8);
     depths_ = device_buffer(context, instance_count_ * 4);
     tiers_ = device_buffer(context, instance_count_);
     tier_counts_ = device_buffer(context, TRIVIEW_TIERS * 4);
-    // Per instance the billboard quad it faces the camera with this frame (four float4), only
-    // where some object has a billboard tier.
+    // Per instance the atlas cell it shows this frame, where some object has a billboard tier.
     has_billboards_ = !assets.billboards.empty();
-    billboard_quads_ = device_buffer(context, has_billboards_ ? instance_count_ * 64 : 16);
+    views_ = device_buffer(context, has_billboards_ ? instance_count_ * 2 : 16);
   } catch (const cl::Error& error) {
     throw RuntimeError("uploading the scene: " + triview::describe(error));
   }
@@ -91,8 +93,8 @@ void ComputeThreeView::bin(const TraceLod& lod) {
   // One work-group size whatever the count: a driver that specializes kernels per size (PoCL
   // does) then builds each pass once.
   const std::size_t group = std::size_t(cl_.parameters().pass_group);
-  set_args(bounds_, lod, instance_buffer_, impostor_buffer_, billboards_, billboard_quads_, rects_, depths_,
-           tiers_, tile_counts_, tier_counts_);
+  set_args(bounds_, lod, instance_buffer_, placement_buffer_, impostor_buffer_, billboards_, billboard_cells_,
+           views_, rects_, depths_, tiers_, tile_counts_, tier_counts_);
   run_1d(queue, bounds_, instance_count_, group);
   set_args(bin_offsets_, tv_int(tiles), tile_counts_, tile_offsets_);
   queue.enqueueNDRangeKernel(bin_offsets_, cl::NullRange, cl::NDRange(1), cl::NDRange(1));
@@ -104,7 +106,7 @@ void ComputeThreeView::bin(const TraceLod& lod) {
     entry_capacity_ = std::max<std::uint32_t>(entries + entries / 8, 1);  // seldom grown again
     entry_items_ = device_buffer(context, std::size_t(entry_capacity_) * 4);
     entry_depths_ = device_buffer(context, std::size_t(entry_capacity_) * 4);
-    entry_rects_ = device_buffer(context, std::size_t(entry_capacity_) * 16);
+    entry_rects_ = device_buffer(context, std::size_t(entry_capacity_) * 8);
   }
   set_args(bin_fill_, lod, rects_, depths_, tiers_, tile_offsets_, tile_counts_, entry_items_, entry_depths_,
            entry_rects_);
@@ -155,9 +157,9 @@ void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
     cl::Buffer color = output(true, 16), depth = output(outputs_.depth, 8),
                normal = output(outputs_.normal, 16), iterations = output(outputs_.iterations, 4),
                instance = output(outputs_.instance_id, 4);
-    set_args(trace_, frame, impostor_buffer_, instance_buffer_, tile_offsets_, entry_items_, entry_depths_,
-             entry_rects_, billboard_quads_, billboard_texels_, texels_, attributes_, color, depth, normal,
-             iterations, instance);
+    set_args(trace_, frame, impostor_buffer_, instance_buffer_, placement_buffer_, tile_offsets_,
+             entry_items_, entry_depths_, entry_rects_, views_, billboards_, billboard_cells_,
+             billboard_texels_, texels_, attributes_, color, depth, normal, iterations, instance);
     start = Clock::now();
     const std::size_t group_x = std::size_t(cl_.parameters().trace_group_x),
                       group_y = std::size_t(cl_.parameters().trace_group_y);
@@ -192,10 +194,12 @@ std::vector<std::string> ComputeThreeView::summary() const {
           " splat, " + std::to_string(c[TRIVIEW_TIER_CULLED]) + " culled",
       "bins        " + std::to_string(entries_) + " entries in " + std::to_string(tile_count_) +
           " tiles of " + std::to_string(tile()) + "x" + std::to_string(tile()),
-      // The instance (transforms and ids) and what each frame keeps of it: rectangle, depth,
-      // tier, and the billboard quad where some object has a billboard tier.
-      "memory      " + std::to_string(sizeof(TraceInstance) + 16 + 4 + 1 + (has_billboards_ ? 64 : 0)) +
-          " B per instance (" + std::to_string(sizeof(TraceInstance)) + " of them its transforms)"};
+      // The instance (where it stands, which placement) and what each frame keeps of it:
+      // rectangle, depth, tier, and the atlas cell where some object has a billboard tier.
+      "memory      " + std::to_string(sizeof(TraceInstance) + 8 + 4 + 1 + (has_billboards_ ? 2 : 0)) +
+          " B per instance (" + std::to_string(sizeof(TraceInstance)) + " its position and placement), " +
+          std::to_string(placement_count_) + (placement_count_ == 1 ? " placement" : " placements") + " of " +
+          std::to_string(sizeof(TracePlacement)) + " B"};
   for (const std::string& name : without_billboard_)
     lines.push_back("object      '" + name +
                     "' has no mesh, so no billboard tier: 3-view down to the splats");
@@ -211,7 +215,10 @@ ComputeThreeView::Tiers ComputeThreeView::tiers() {
   bin(lod_params());
   cl::CommandQueue& queue = cl_.queue();
   queue.enqueueReadBuffer(tiers_, CL_TRUE, 0, instance_count_, out.tier.data());
-  queue.enqueueReadBuffer(rects_, CL_TRUE, 0, instance_count_ * 16, out.rect.data());
+  std::vector<std::int16_t> rects(4 * instance_count_);  // short4 on the device
+  queue.enqueueReadBuffer(rects_, CL_TRUE, 0, rects.size() * 2, rects.data());
+  for (std::size_t i = 0; i < instance_count_; ++i)
+    out.rect[i] = glm::ivec4(rects[4 * i], rects[4 * i + 1], rects[4 * i + 2], rects[4 * i + 3]);
   queue.enqueueReadBuffer(depths_, CL_TRUE, 0, instance_count_ * 4, out.depth.data());
   return out;
 }

@@ -59,12 +59,13 @@ class ComputeThreeView final : public Renderer {
   void bin(const TraceLod& lod);
 
   cl::Kernel trace_, bounds_, bin_offsets_, bin_fill_, bin_sort_;
-  cl::Buffer impostor_buffer_, instance_buffer_, texels_, attributes_, billboards_, billboard_texels_;
+  cl::Buffer impostor_buffer_, instance_buffer_, placement_buffer_, texels_, attributes_, billboards_,
+      billboard_texels_, billboard_cells_;
   cl::Buffer rects_, depths_, tiers_, tier_counts_;  // per instance, and the tiers' totals
-  cl::Buffer billboard_quads_;                       // per instance of the billboard tier
+  cl::Buffer views_;                                 // per instance: its atlas cell, if a billboard
   cl::Buffer tile_counts_, tile_offsets_;            // per tile: the fill's cursor, where its entries start
   cl::Buffer entry_items_, entry_depths_, entry_rects_;
-  std::size_t instance_count_ = 0, tile_count_ = 0;
+  std::size_t instance_count_ = 0, placement_count_ = 0, tile_count_ = 0;
   std::uint32_t entry_capacity_ = 0, entries_ = 0;
   std::array<std::uint32_t, TRIVIEW_TIERS> tier_counts_host_{};
   std::vector<std::string> without_billboard_;  // objects that have no billboard tier

@@ -34,17 +34,7 @@ CrowdDeviceAtlas crowd_device_atlas(const BillboardAtlas& atlas) {
     opaque[t] = (out.texels[2 * d] >> 24) >= 128;
     if (opaque[t]) out.opaque_bits[d >> 5] |= 1u << (d & 31);
   }
-  // Per cell the columns and rows its opaque texels span (tx0, tx1, ty0, ty1); an empty cell
-  // has tx0 > tx1.
-  std::vector<glm::ivec4> cell_bounds(atlas.color.size() / std::size_t(cell * cell),
-                                      glm::ivec4(cell, -1, cell, -1));
-  for (std::size_t t = 0; t < atlas.color.size(); ++t) {
-    if (!opaque[t]) continue;
-    const int x = int(t % atlas_width), y = int(t / atlas_width);
-    glm::ivec4& b = cell_bounds[std::size_t((y / cell) * cells_per_row + x / cell)];
-    b = glm::ivec4(std::min(b.x, x % cell), std::max(b.y, x % cell), std::min(b.z, y % cell),
-                   std::max(b.w, y % cell));
-  }
+  const std::vector<glm::ivec4> cell_bounds = opaque_cell_spans(atlas, opaque);
   // Those texels as the part of the billboard they cover, widened by half a texel against
   // rounding: the billboard pass bounds its walk with them, with no per-billboard arithmetic.
   out.cell_boxes.assign(cell_bounds.size(), glm::vec4(1, -1, 0, 0));

@@ -1,6 +1,8 @@
 #include "host/scene/trace_assets.hpp"
 
+#include <array>
 #include <cmath>
+#include <map>
 #include <string>
 
 #include "host/core/errors.hpp"
@@ -127,32 +129,64 @@ void add_billboard(TraceAssets& assets, std::size_t object, const BillboardAtlas
   b.texel_offset = tv_int(assets.billboard_texels.size() / 2);
   for (int j = 0; j < p.stacks; ++j)
     b.stack_v[2 * j] = atlas.stack_v[j].x, b.stack_v[2 * j + 1] = atlas.stack_v[j].y;
+  std::vector<bool> opaque(atlas.color.size());
   for (std::size_t t = 0; t < atlas.color.size(); ++t) {
     assets.billboard_texels.push_back(atlas.color[t]);
     assets.billboard_texels.emplace_back(atlas.normal[t], 0.0f);
+    opaque[t] = !(atlas.color[t].a < 0.5f);  // the tracer's test: a texel below 0.5 is not hit
   }
+  b.cell_extents = tv_int(assets.billboard_cells.size() / 2);
+  const float texel = 1.0f / float(p.cell);
+  const std::vector<glm::ivec4> spans = opaque_cell_spans(atlas, opaque);
+  for (int stack = 0; stack < p.stacks; ++stack)
+    for (int slice = 0; slice < p.slices; ++slice) {
+      // Column x covers u in [x, x + 1) / cell; row y (from the top) covers v in
+      // (1 - (y + 1) / cell, 1 - y / cell]. Not cut to [0, 1]: at the quad's edges too the
+      // part keeps its margin against the rounding of its corners.
+      const glm::ivec4 span = spans[std::size_t(stack * p.slices + slice)];
+      assets.billboard_cells.push_back(
+          span.x > span.y
+              ? glm::vec4(1, 0, 0, 0)
+              : glm::vec4((float(span.x) - 0.5f) * texel, (float(span.y) + 1.5f) * texel,
+                          1 - (float(span.w) + 1.5f) * texel, 1 - (float(span.z) - 0.5f) * texel));
+      // The slice's direction along the quad (the view's right, turning +z towards +x) and the
+      // stack's heights, as the bake projected the cell.
+      const float a = 6.28318530718f * float(slice) / float(p.slices);
+      assets.billboard_cells.emplace_back(std::cos(a), -std::sin(a), atlas.stack_v[stack].x,
+                                          atlas.stack_v[stack].y);
+    }
   assets.impostors.at(object).billboard = tv_int(assets.billboards.size());
   assets.billboards.push_back(b);
 }
 
-std::vector<TraceInstance> scene_instances(const Scene& scene) {
-  // Row-major 3x4 transforms and 3x3 normal matrix, as the compute path packs them.
-  auto store = [](const glm::mat4& m, tv_float* out, int rows, int columns) {
-    for (int r = 0; r < rows; ++r)
-      for (int c = 0; c < columns; ++c) out[columns * r + c] = m[c][r];  // glm is column-major
+SceneInstances scene_instances(const Scene& scene) {
+  auto store = [](const glm::mat3& m, tv_float* out) {  // row-major, as the passes read it
+    for (int r = 0; r < 3; ++r)
+      for (int c = 0; c < 3; ++c) out[3 * r + c] = m[c][r];  // glm is column-major
   };
-  std::vector<TraceInstance> instances;
-  for (std::size_t o = 0; o < scene.objects.size(); ++o)
+  SceneInstances out;
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
+    std::map<std::array<float, 9>, tv_int> placement_of;  // this object's, by linear part
     for (const glm::mat4& to_world : scene.objects[o].instances) {
+      const glm::mat3 linear(to_world);
+      std::array<float, 9> key;
+      store(linear, key.data());
+      auto [at, added] = placement_of.try_emplace(key, tv_int(out.placements.size()));
+      if (added) {
+        TracePlacement p{};
+        store(linear, p.to_world);
+        store(glm::inverse(linear), p.to_object);
+        store(glm::transpose(glm::inverse(linear)), p.normal_to_world);
+        p.impostor = tv_int(o);
+        out.placements.push_back(p);
+      }
       TraceInstance instance{};
-      store(to_world, instance.to_world, 3, 4);
-      store(glm::inverse(to_world), instance.to_object, 3, 4);
-      store(glm::mat4(glm::transpose(glm::inverse(glm::mat3(to_world)))), instance.normal_to_world, 3, 3);
-      instance.impostor = tv_int(o);
-      instance.id = tv_int(instances.size());
-      instances.push_back(instance);
+      for (int k = 0; k < 3; ++k) instance.position[k] = to_world[3][k];
+      instance.placement = at->second;
+      out.instances.push_back(instance);
     }
-  return instances;
+  }
+  return out;
 }
 
 }  // namespace triview

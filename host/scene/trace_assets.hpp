@@ -21,6 +21,11 @@ struct TraceAssets {
   // float4 each (colour with coverage, object-space normal).
   std::vector<TraceBillboard> billboards;
   std::vector<glm::vec4> billboard_texels;
+  // Per atlas cell (stack * slices + slice) two float4: the part of its quad the opaque texels
+  // cover, widened by half a texel (u in [x, y], v from the bottom in [z, w]; x > y for a cell
+  // with none), so that pixels beside the figure skip it; then the quad's direction (x, z) and
+  // its bottom and top heights.
+  std::vector<glm::vec4> billboard_cells;
 };
 
 TraceAssets pack_assets(const std::vector<Impostor>& impostors);
@@ -30,7 +35,13 @@ TraceAssets pack_assets(const std::vector<TrueImpostor>& impostors);
 // line through `axis` (object space).
 void add_billboard(TraceAssets& assets, std::size_t object, const BillboardAtlas& atlas, glm::vec3 axis);
 
-// Every instance of every object, in scene order: its index is its instance id on every path.
-std::vector<TraceInstance> scene_instances(const Scene& scene);
+// Every instance of every object, in scene order (its index is its instance id on every
+// path), and the placements they share: one per object and linear part of its instances'
+// transforms (a scene file gives an object's instances one).
+struct SceneInstances {
+  std::vector<TracePlacement> placements;
+  std::vector<TraceInstance> instances;
+};
+SceneInstances scene_instances(const Scene& scene);
 
 }  // namespace triview

@@ -1,6 +1,7 @@
 /* Per-frame uniforms and the scene's instances, shared by the raster-path shaders. The
- * instance records are TraceInstance (trace_shared.h) read as floats at the offsets the host
- * defines (INSTANCE_*), so GLSL and OpenCL read one layout. */
+ * instance and placement records are TraceInstance and TracePlacement (trace_shared.h) read as
+ * floats at the offsets the host defines (INSTANCE_*, PLACEMENT_*), so GLSL and OpenCL read one
+ * layout, and move points between spaces as kernels/threeview/affine.h does. */
 uniform mat4 view_projection;
 uniform vec3 camera_position;
 uniform vec3 camera_forward;
@@ -21,30 +22,44 @@ uniform float min_step;
 uniform int mode;
 
 layout(std430, binding = 2) readonly buffer Instances { float instance_data[]; };
+layout(std430, binding = 4) readonly buffer Placements { float placement_data[]; };
 
-int instance_int(int instance, int field) { return floatBitsToInt(instance_data[instance * INSTANCE_STRIDE + field]); }
-
-/* Row-major 3x4 affine transforms and 3x3 linear maps, as in the OpenCL kernel. */
-vec3 instance_point(int instance, int field, vec3 p)
+/* Where the instance's placement record starts in placement_data. */
+int instance_placement(int instance)
 {
-    int b = instance * INSTANCE_STRIDE + field;
-    return vec3(instance_data[b + 0] * p.x + instance_data[b + 1] * p.y + instance_data[b + 2] * p.z + instance_data[b + 3],
-                instance_data[b + 4] * p.x + instance_data[b + 5] * p.y + instance_data[b + 6] * p.z + instance_data[b + 7],
-                instance_data[b + 8] * p.x + instance_data[b + 9] * p.y + instance_data[b + 10] * p.z + instance_data[b + 11]);
+    return floatBitsToInt(instance_data[instance * INSTANCE_STRIDE + INSTANCE_PLACEMENT]) * PLACEMENT_STRIDE;
 }
 
-vec3 instance_vector(int instance, int field, vec3 v)
+int instance_impostor(int instance)
 {
-    int b = instance * INSTANCE_STRIDE + field;
-    return vec3(instance_data[b + 0] * v.x + instance_data[b + 1] * v.y + instance_data[b + 2] * v.z,
-                instance_data[b + 4] * v.x + instance_data[b + 5] * v.y + instance_data[b + 6] * v.z,
-                instance_data[b + 8] * v.x + instance_data[b + 9] * v.y + instance_data[b + 10] * v.z);
+    return floatBitsToInt(placement_data[instance_placement(instance) + PLACEMENT_IMPOSTOR]);
 }
 
-vec3 instance_normal(int instance, vec3 v)
+vec3 instance_position(int instance)
 {
-    int b = instance * INSTANCE_STRIDE + INSTANCE_NORMAL;
-    return vec3(instance_data[b + 0] * v.x + instance_data[b + 1] * v.y + instance_data[b + 2] * v.z,
-                instance_data[b + 3] * v.x + instance_data[b + 4] * v.y + instance_data[b + 5] * v.z,
-                instance_data[b + 6] * v.x + instance_data[b + 7] * v.y + instance_data[b + 8] * v.z);
+    int b = instance * INSTANCE_STRIDE + INSTANCE_POSITION;
+    return vec3(instance_data[b], instance_data[b + 1], instance_data[b + 2]);
 }
+
+/* The row-major 3x3 `field` of the instance's placement. */
+mat3 instance_linear(int instance, int field)
+{
+    int b = instance_placement(instance) + field;
+    return mat3(placement_data[b + 0], placement_data[b + 3], placement_data[b + 6], placement_data[b + 1],
+                placement_data[b + 4], placement_data[b + 7], placement_data[b + 2], placement_data[b + 5],
+                placement_data[b + 8]);
+}
+
+vec3 instance_to_world(int instance, vec3 p)
+{
+    return instance_linear(instance, PLACEMENT_TO_WORLD) * p + instance_position(instance);
+}
+
+vec3 instance_to_object(int instance, vec3 p)
+{
+    return instance_linear(instance, PLACEMENT_TO_OBJECT) * (p - instance_position(instance));
+}
+
+vec3 instance_to_object_vector(int instance, vec3 v) { return instance_linear(instance, PLACEMENT_TO_OBJECT) * v; }
+
+vec3 instance_normal(int instance, vec3 n) { return instance_linear(instance, PLACEMENT_NORMAL) * n; }

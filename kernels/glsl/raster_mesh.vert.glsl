@@ -1,7 +1,7 @@
 /* The raster path's real geometry: a mesh's indexed triangles (vertex attributes: position,
  * normal, uv, albedo), instanced over the object's instances. The instance's transforms come
- * as per-instance attributes read from the TraceInstance records (rows of the row-major
- * matrices), which llvmpipe fetches far faster per vertex than shader storage. */
+ * as per-instance attributes (rows of the row-major matrices; display/raster/raster_geometry.cpp),
+ * which llvmpipe fetches far faster per vertex than shader storage. */
 #include "common/tv_prelude_glsl.h"
 #include "glsl/raster_frame.glsl"
 

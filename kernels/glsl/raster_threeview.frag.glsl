@@ -28,12 +28,12 @@ ivec3 impostor_ivec3(int base)
 void main()
 {
     vec3 dir = pixel_ray();
-    vec3 o = instance_point(instance, INSTANCE_TO_OBJECT, camera_position);
-    vec3 d_scaled = instance_vector(instance, INSTANCE_TO_OBJECT, dir);
+    vec3 o = instance_to_object(instance, camera_position);
+    vec3 d_scaled = instance_to_object_vector(instance, dir);
     float scale = length(d_scaled); /* object units per world unit along this ray */
     vec3 d = d_scaled / scale;
 
-    int imp = instance_int(instance, INSTANCE_IMPOSTOR) * IMPOSTOR_STRIDE;
+    int imp = instance_impostor(instance) * IMPOSTOR_STRIDE;
     TvBox box;
     box.lo = impostor_vec3(imp + IMPOSTOR_BOX_MIN);
     box.hi = impostor_vec3(imp + IMPOSTOR_BOX_MAX);
@@ -66,5 +66,5 @@ void main()
     out_color = shade(albedo.xyz, normal, dir);
     out_depth = vec2(z_eye, window_depth);
     out_normal = vec4(normal, 0.0f);
-    out_ids = ivec2(m.iterations, instance_int(instance, INSTANCE_ID));
+    out_ids = ivec2(m.iterations, instance);
 }

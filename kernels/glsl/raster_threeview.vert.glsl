@@ -20,17 +20,14 @@ const int kCorners[36] = int[36](0, 2, 3, 0, 3, 1,  /* -z */
 void main()
 {
     instance = gl_InstanceID;
-    int imp = instance_int(instance, INSTANCE_IMPOSTOR) * IMPOSTOR_STRIDE;
+    int imp = instance_impostor(instance) * IMPOSTOR_STRIDE;
     vec3 lo = vec3(impostor_data[imp + IMPOSTOR_BOX_MIN], impostor_data[imp + IMPOSTOR_BOX_MIN + 1],
                    impostor_data[imp + IMPOSTOR_BOX_MIN + 2]);
     vec3 hi = vec3(impostor_data[imp + IMPOSTOR_BOX_MAX], impostor_data[imp + IMPOSTOR_BOX_MAX + 1],
                    impostor_data[imp + IMPOSTOR_BOX_MAX + 2]);
     /* A mirroring transform turns the winding around; so does reading the corners backwards. */
-    int b = instance * INSTANCE_STRIDE + INSTANCE_TO_WORLD;
-    mat3 linear = mat3(instance_data[b + 0], instance_data[b + 4], instance_data[b + 8], instance_data[b + 1],
-                       instance_data[b + 5], instance_data[b + 9], instance_data[b + 2], instance_data[b + 6],
-                       instance_data[b + 10]);
+    mat3 linear = instance_linear(instance, PLACEMENT_TO_WORLD);
     int k = kCorners[determinant(linear) < 0.0 ? 35 - gl_VertexID : gl_VertexID];
     vec3 corner = vec3((k & 1) != 0 ? hi.x : lo.x, (k & 2) != 0 ? hi.y : lo.y, (k & 4) != 0 ? hi.z : lo.z);
-    gl_Position = view_projection * vec4(instance_point(instance, INSTANCE_TO_WORLD, corner), 1.0);
+    gl_Position = view_projection * vec4(instance_to_world(instance, corner), 1.0);
 }

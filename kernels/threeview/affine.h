@@ -1,23 +1,23 @@
 #ifndef TRIVIEW_AFFINE_H
 #define TRIVIEW_AFFINE_H
-/* Row-major 3x4 affine and 3x3 linear transforms of TraceInstance, for the OpenCL passes that
- * move points and rays between world and object space. */
+/* Points, directions and normals between world and an instance's object space (TraceInstance,
+ * TracePlacement: a row-major 3x3 linear part, then the instance's position), for the OpenCL
+ * passes. raster_frame.glsl does the same for the raster path. */
+#include "threeview/trace_shared.h"
 
 inline float3 load3(const float* v) { return (float3)(v[0], v[1], v[2]); }
-
-inline float3 affine_point(const float* m, const float3 p) {
-  return (float3)(m[0] * p.x + m[1] * p.y + m[2] * p.z + m[3], m[4] * p.x + m[5] * p.y + m[6] * p.z + m[7],
-                  m[8] * p.x + m[9] * p.y + m[10] * p.z + m[11]);
-}
-
-inline float3 affine_vector(const float* m, const float3 v) {
-  return (float3)(m[0] * v.x + m[1] * v.y + m[2] * v.z, m[4] * v.x + m[5] * v.y + m[6] * v.z,
-                  m[8] * v.x + m[9] * v.y + m[10] * v.z);
-}
 
 inline float3 linear3(const float* m, const float3 v) {
   return (float3)(m[0] * v.x + m[1] * v.y + m[2] * v.z, m[3] * v.x + m[4] * v.y + m[5] * v.z,
                   m[6] * v.x + m[7] * v.y + m[8] * v.z);
+}
+
+inline float3 instance_to_world(const TracePlacement* p, const TraceInstance* i, const float3 x) {
+  return linear3(p->to_world, x) + load3(i->position);
+}
+
+inline float3 instance_to_object(const TracePlacement* p, const TraceInstance* i, const float3 x) {
+  return linear3(p->to_object, x - load3(i->position));
 }
 
 #endif

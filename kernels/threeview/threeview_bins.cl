@@ -11,28 +11,32 @@
 /* Instance i's rectangle (x0, y0, x1, y1; x0 > x1 when it draws nothing), the camera depth no
  * point of it is nearer than, and its tier. Counts the tiles' entries and each tier. */
 __kernel void threeview_instance_bounds(const TraceLod lod, __global const TraceInstance* instances,
+                                        __global const TracePlacement* placements,
                                         __global const TraceImpostor* impostors,
                                         __global const TraceBillboard* billboards,
-                                        __global TvBillboardQuad* billboard_quads, __global int4* rects,
-                                        __global float* depths, __global uchar* tiers,
+                                        __global const float4* billboard_cells, __global ushort* views,
+                                        __global short4* rects, __global float* depths, __global uchar* tiers,
                                         __global volatile uint* tile_counts,
                                         __global volatile uint* tier_counts) {
   const int i = get_global_id(0);
   if (i >= lod.count) return;
   const TraceInstance instance = instances[i];
-  const TraceImpostor imp = impostors[instance.impostor];
+  const TracePlacement placement = placements[instance.placement];
+  const TraceImpostor imp = impostors[placement.impostor];
   const float3 eye = load3(lod.position), forward = load3(lod.forward), right = load3(lod.right),
                up = load3(lod.up);
   const float tx = lod.tan_half_fov_y * lod.aspect, ty = lod.tan_half_fov_y;
   const float3 box_lo = load3(imp.box_min), box_hi = load3(imp.box_max);
-  const float3 center = affine_point(instance.to_world, 0.5f * (box_lo + box_hi));
-  /* The bounding sphere's diameter in pixels at its centre's depth picks the tier. */
+  const float3 center = instance_to_world(&placement, &instance, 0.5f * (box_lo + box_hi));
+  /* The box's corners in world space: the bounding sphere's diameter in pixels at its centre's
+   * depth picks the tier, and what is drawn of a 3-view or splat instance lies within them. */
+  float3 corners[8];
   float radius = 0.0f;
   for (int k = 0; k < 8; ++k) {
-    const float3 corner = affine_point(
-        instance.to_world,
+    corners[k] = instance_to_world(
+        &placement, &instance,
         (float3)(k & 1 ? box_hi.x : box_lo.x, k & 2 ? box_hi.y : box_lo.y, k & 4 ? box_hi.z : box_lo.z));
-    radius = fmax(radius, length(corner - center));
+    radius = fmax(radius, length(corners[k] - center));
   }
   const float3 to_center = center - eye;
   const float zc = dot(to_center, forward);
@@ -42,18 +46,13 @@ __kernel void threeview_instance_bounds(const TraceLod lod, __global const Trace
     tier = TRIVIEW_TIER_SPLAT;
   else if (pixels < lod.billboard_below && imp.billboard >= 0)
     tier = TRIVIEW_TIER_BILLBOARD;
-  /* What is drawn lies in the impostor's box, or is the billboard's quad facing the eye. */
-  float3 corners[8];
+  /* A billboard is drawn within the opaque part of its quad facing the eye. */
   int corner_count = 8;
   if (tier == TRIVIEW_TIER_BILLBOARD) {
-    const TraceBillboard b = billboards[imp.billboard];
-    billboard_quads[i] = tv_billboard_quad(&b, instance, eye, corners);
-    corner_count = 4;
-  } else {
-    for (int k = 0; k < 8; ++k)
-      corners[k] = affine_point(
-          instance.to_world,
-          (float3)(k & 1 ? box_hi.x : box_lo.x, k & 2 ? box_hi.y : box_lo.y, k & 4 ? box_hi.z : box_lo.z));
+    __global const TraceBillboard* b = &billboards[imp.billboard];
+    const int cell = tv_billboard_cell(b, &placement, &instance, eye);
+    views[i] = (ushort)cell;
+    tv_billboard_quad(b, billboard_cells, &placement, &instance, cell, corners, &corner_count);
   }
   float nearest = INFINITY;
   float2 ndc_lo = (float2)(INFINITY), ndc_hi = (float2)(-INFINITY);
@@ -98,7 +97,7 @@ __kernel void threeview_instance_bounds(const TraceLod lod, __global const Trace
       nearest = zc;
     }
   }
-  rects[i] = rect;
+  rects[i] = convert_short4(rect); /* frames are at most 16384 pixels a side */
   depths[i] = fmax(0.0f, nearest);
   tiers[i] = tier;
   atomic_inc(&tier_counts[tier]);
@@ -123,15 +122,16 @@ __kernel void threeview_bin_offsets(const int tiles, __global uint* tile_counts,
 
 /* Instance i into the bin of every tile its rectangle touches, in whatever order the atomics
  * run: the sort below gives each bin its one order. */
-__kernel void threeview_bin_fill(const TraceLod lod, __global const int4* rects, __global const float* depths,
-                                 __global const uchar* tiers, __global const uint* offsets,
-                                 __global volatile uint* cursors, __global int* items,
-                                 __global float* entry_depths, __global int4* entry_rects) {
+__kernel void threeview_bin_fill(const TraceLod lod, __global const short4* rects,
+                                 __global const float* depths, __global const uchar* tiers,
+                                 __global const uint* offsets, __global volatile uint* cursors,
+                                 __global int* items, __global float* entry_depths,
+                                 __global short4* entry_rects) {
   const int i = get_global_id(0);
   if (i >= lod.count) return;
   const uchar tier = tiers[i];
   if (tier == TRIVIEW_TIER_CULLED) return;
-  const int4 rect = rects[i];
+  const int4 rect = convert_int4(rects[i]);
   const float depth = depths[i];
   const int item = TRIVIEW_ITEM(i, (int)tier);
   for (int ty0 = rect.y / lod.tile_size; ty0 <= rect.w / lod.tile_size; ++ty0)
@@ -140,7 +140,7 @@ __kernel void threeview_bin_fill(const TraceLod lod, __global const int4* rects,
       const uint at = offsets[tile] + atomic_inc(&cursors[tile]);
       items[at] = item;
       entry_depths[at] = depth;
-      entry_rects[at] = rect;
+      entry_rects[at] = convert_short4(rect);
     }
 }
 
@@ -152,7 +152,7 @@ inline int entry_before(const float da, const int ia, const float db, const int 
 /* Each tile's entries sorted nearest first, by one work-item: a shell sort in place (Ciura's
  * gaps), as a bin may hold thousands where the instances crowd the horizon. */
 __kernel void threeview_bin_sort(const int tiles, __global const uint* offsets, __global int* items,
-                                 __global float* entry_depths, __global int4* entry_rects) {
+                                 __global float* entry_depths, __global short4* entry_rects) {
   const int t = get_global_id(0);
   if (t >= tiles) return;
   const int first = offsets[t], n = offsets[t + 1] - first;
@@ -162,7 +162,7 @@ __kernel void threeview_bin_sort(const int tiles, __global const uint* offsets, 
     for (int k = gap; k < n; ++k) {
       const int item = items[first + k];
       const float depth = entry_depths[first + k];
-      const int4 rect = entry_rects[first + k];
+      const short4 rect = entry_rects[first + k];
       int j = k;
       while (j >= gap && entry_before(depth, item, entry_depths[first + j - gap], items[first + j - gap])) {
         items[first + j] = items[first + j - gap];

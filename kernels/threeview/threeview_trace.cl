@@ -75,14 +75,16 @@
 #include "threeview/billboard_hit.h"
 
 __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpostor* impostors,
-                              __global const TraceInstance* instances, __global const int* tile_offsets,
+                              __global const TraceInstance* instances,
+                              __global const TracePlacement* placements, __global const int* tile_offsets,
                               __global const int* tile_items, __global const float* tile_depths,
-                              __global const int4* tile_rects,
-                              __global const TvBillboardQuad* billboard_quads,
-                              __global const float4* billboard_texels, __global const float4* texels,
-                              __global const float4* attributes, __global float4* out_color,
-                              __global float2* out_depth, __global float4* out_normal,
-                              __global int* out_iterations, __global int* out_instance) {
+                              __global const short4* tile_rects, __global const ushort* views,
+                              __global const TraceBillboard* billboards,
+                              __global const float4* billboard_cells, __global const float4* billboard_texels,
+                              __global const float4* texels, __global const float4* attributes,
+                              __global float4* out_color, __global float2* out_depth,
+                              __global float4* out_normal, __global int* out_iterations,
+                              __global int* out_instance) {
   const int x = get_global_id(0), y = get_global_id(1);
   if (x >= frame.width || y >= frame.height) return;
   const int pixel = y * frame.width + x;
@@ -113,20 +115,22 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
     if (tile_depths[k] > best_t) break; /* every later instance lies farther */
     /* Outside the instance's screen rectangle the pixel's ray misses its box: skip it
      * without reading the instance. */
-    const int4 r = tile_rects[k];
-    TRACE_COUNT(16);
+    const int4 r = convert_int4(tile_rects[k]);
+    TRACE_COUNT(8);
     if (x < r.x || y < r.y || x > r.z || y > r.w) continue;
-    const int item = tile_items[k];
+    const int item = tile_items[k], index = TRIVIEW_ITEM_INDEX(item);
     TRACE_COUNT(4);
     if (TRIVIEW_ITEM_TIER(item) == TRIVIEW_TIER_SPLAT) {
       /* This pixel shows the object's mean albedo at its centre. */
-      const TraceInstance instance = instances[TRIVIEW_ITEM_INDEX(item)];
-      const TraceImpostor imp = impostors[instance.impostor];
-      const float3 center = affine_point(instance.to_world, 0.5f * (load3(imp.box_min) + load3(imp.box_max)));
+      const TraceInstance instance = instances[index];
+      const TracePlacement placement = placements[instance.placement];
+      const TraceImpostor imp = impostors[placement.impostor];
+      const float3 center =
+          instance_to_world(&placement, &instance, 0.5f * (load3(imp.box_min) + load3(imp.box_max)));
       const float t = length(center - origin);
       if (t < best_t) {
         best_t = t;
-        best_instance = instance.id;
+        best_instance = index;
         best_normal = -dir;
         best_albedo = (float4)(imp.average_albedo[0], imp.average_albedo[1], imp.average_albedo[2],
                                imp.average_albedo[3]);
@@ -134,26 +138,33 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
       continue;
     }
     if (TRIVIEW_ITEM_TIER(item) == TRIVIEW_TIER_BILLBOARD) {
-      const TvBillboardHit hit = tv_billboard_hit(&billboard_quads[TRIVIEW_ITEM_INDEX(item)],
-                                                  billboard_texels, origin, dir, frame.near_plane, best_t);
+      const TraceInstance instance = instances[index];
+      const TracePlacement placement = placements[instance.placement];
+      float3 corners[4];
+      int corner_count;
+      const TvBillboardQuad quad =
+          tv_billboard_quad(&billboards[impostors[placement.impostor].billboard], billboard_cells, &placement,
+                            &instance, views[index], corners, &corner_count);
+      const TvBillboardHit hit =
+          tv_billboard_hit(&quad, billboard_texels, origin, dir, frame.near_plane, best_t);
       if (hit.texel >= 0) {
-        const TraceInstance instance = instances[TRIVIEW_ITEM_INDEX(item)];
         best_t = hit.t;
-        best_instance = instance.id;
-        best_normal = normalize(linear3(instance.normal_to_world, billboard_texels[2 * hit.texel + 1].xyz));
+        best_instance = index;
+        best_normal = normalize(linear3(placement.normal_to_world, billboard_texels[2 * hit.texel + 1].xyz));
         best_albedo = (float4)(billboard_texels[2 * hit.texel].xyz, 1.0f);
       }
       continue;
     }
-    const TraceInstance instance = instances[TRIVIEW_ITEM_INDEX(item)];
-    const TraceImpostor imp = impostors[instance.impostor];
-    TRACE_COUNT((int)(sizeof(TraceInstance) + sizeof(TraceImpostor)));
+    const TraceInstance instance = instances[index];
+    const TracePlacement placement = placements[instance.placement];
+    const TraceImpostor imp = impostors[placement.impostor];
+    TRACE_COUNT((int)(sizeof(TraceInstance) + sizeof(TracePlacement) + sizeof(TraceImpostor)));
 #if TRACE_STOP == 1
-    phase_sum += instance.to_object[0] + imp.h;
+    phase_sum += placement.to_object[0] + imp.h;
     continue;
 #endif
-    const float3 o = affine_point(instance.to_object, origin);
-    const float3 d_scaled = affine_vector(instance.to_object, dir);
+    const float3 o = instance_to_object(&placement, &instance, origin);
+    const float3 d_scaled = linear3(placement.to_object, dir);
     const float scale = length(d_scaled); /* object units per world unit along this ray */
     const float3 d = d_scaled / scale;
 
@@ -190,7 +201,7 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
     const float t_world = m.t / scale;
     if (t_world >= best_t) continue;
     best_t = t_world;
-    best_instance = instance.id;
+    best_instance = index;
 
 #if TECHNIQUE == TRIVIEW_TECHNIQUE_TRUE_IMPOSTOR
     const int attribute = 2 * (imp.layer_attributes + 4 * imp.layer_groups * m.texel + m.layer);
@@ -204,7 +215,7 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
     const int attribute = 4 * (view_offset + j * view_width + i) + 2 * surface.back;
 #endif
     const float3 n_object = attributes[attribute].xyz;
-    best_normal = normalize(linear3(instance.normal_to_world, n_object));
+    best_normal = normalize(linear3(placement.normal_to_world, n_object));
     best_albedo = attributes[attribute + 1];
     TRACE_COUNT(32);
 #if TRACE_STOP == 4

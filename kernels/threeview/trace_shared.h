@@ -94,17 +94,26 @@ typedef struct {
   tv_int stacks;
   tv_int cell;
   tv_int texel_offset;
+  tv_int cell_extents; /* cell c = stack * slices + slice is cell cell_extents + c of
+                          TraceAssets::billboard_cells */
   tv_float stack_v[2 * TRIVIEW_MAX_STACKS];
 } TraceBillboard;
 
-/* One instance: object-to-world and its inverse (row-major 3x4), which impostor. */
+/* How instances of an object are turned and scaled: the linear part of object-to-world, its
+ * inverse and inverse transpose (row-major 3x3), and the object's impostor. Instances that
+ * differ only in where they stand share one (host/scene/trace_assets.cpp). */
 typedef struct {
-  tv_float to_world[12];
-  tv_float to_object[12];
-  tv_float normal_to_world[9]; /* inverse transpose of the linear part */
+  tv_float to_world[9];
+  tv_float to_object[9];
+  tv_float normal_to_world[9];
   tv_int impostor;
-  tv_int id;
-  tv_int pad;
+} TracePlacement;
+
+/* One instance, 16 bytes: object-to-world is its placement's linear part, then `position`
+ * added. Its index among the scene's instances is its id. */
+typedef struct {
+  tv_float position[3];
+  tv_int placement;
 } TraceInstance;
 
 /* Object level of detail: each instance's tier, by its projected size (scene "lod"). */
