@@ -424,6 +424,72 @@ TEST(ThreeViewBins, ACrowdsLodChannelTellsBillboardsFromGeometry) {
   EXPECT_TRUE(contains(stats.output, "4")) << "near characters are geometry (tier 4)\n" << stats.output;
 }
 
+TEST(ThreeViewBins, NoInstanceDrawsTheBackgroundAndOneDrawsItself) {
+  Scene scene = one_object_scene({0, 1, 4}, {0, 0, 0}, 48, 40);
+  scene.lod.splat_below = 1;
+  scene.objects[0].instances.clear();
+  ComputeThreeView none(context(), scene, pack_assets({torus()}));
+  const Framebuffer empty = none.render(0);
+  expect_finite(empty);
+  EXPECT_TRUE(contains(none.summary().front(), "0 instances: 0 3-view")) << none.summary().front();
+  EXPECT_TRUE(std::ranges::all_of(empty.instance_id, [](std::int32_t id) { return id < 0; }));
+  EXPECT_TRUE(std::ranges::all_of(empty.color, [](const glm::vec4& c) { return c == glm::vec4(0); }));
+  scene.objects[0].instances.push_back(glm::mat4(1));
+  ComputeThreeView one(context(), scene, pack_assets({torus()}));
+  const Framebuffer fb = one.render(0);
+  expect_finite(fb);
+  EXPECT_TRUE(contains(one.summary().front(), "1 instances: 1 3-view")) << one.summary().front();
+  EXPECT_GT(std::ranges::count(fb.instance_id, 0), 200);
+}
+
+TEST(ThreeViewBins, ObjectsOfDifferentImpostorsAndResolutionsShareOneFrame) {
+  // A torus at res 24 with a billboard tier and a sphere at res 40 without, instances of both
+  // scattered among each other: each pixel of the frame is the nearer of the two objects'
+  // frames rendered alone, the sphere's ids after the torus's.
+  BakeParameters sphere_parameters;
+  sphere_parameters.resolution = 40;
+  const Impostor sphere = bake_impostor(context(), procedural_mesh("sphere"), sphere_parameters);
+  Scene both = scattered_scene(40, 9);
+  both.lod.splat_below = 6;
+  both.lod.billboard_below = 14;
+  both.objects.push_back(scattered_scene(30, 10).objects[0]);
+  both.objects[1].name = "sphere";
+  TraceAssets assets = pack_assets({torus(), sphere});
+  {
+    const TraceAssets with_billboard = torus_with_billboard();
+    assets.billboards = with_billboard.billboards;
+    assets.billboard_texels = with_billboard.billboard_texels;
+    assets.billboard_cells = with_billboard.billboard_cells;
+    assets.impostors[0].billboard = 0;
+  }
+  ComputeThreeView renderer(context(), both, assets);
+  const Framebuffer fb = renderer.render(0);
+  expect_finite(fb);
+  std::array<int, TRIVIEW_TIERS> tiers{};
+  for (std::uint8_t t : renderer.tiers().tier) ++tiers[t];
+  for (int t : {TRIVIEW_TIER_SPLAT, TRIVIEW_TIER_BILLBOARD, TRIVIEW_TIER_THREEVIEW})
+    EXPECT_GT(tiers[t], 3) << "tier " << t << " should draw a few instances";
+  Scene torus_alone = both, sphere_alone = both;
+  torus_alone.objects.pop_back();
+  sphere_alone.objects.erase(sphere_alone.objects.begin());
+  const Framebuffer a = ComputeThreeView(context(), torus_alone, torus_with_billboard()).render(0);
+  const Framebuffer b = ComputeThreeView(context(), sphere_alone, pack_assets({sphere})).render(0);
+  const std::int32_t sphere_ids = std::int32_t(both.objects[0].instances.size());
+  int mismatched = 0, drawn = 0, spheres = 0;
+  for (std::size_t p = 0; p < fb.color.size(); ++p) {
+    const bool sphere_nearer = b.instance_id[p] >= 0 && (a.instance_id[p] < 0 || b.depth[p] < a.depth[p]);
+    const std::int32_t expected = sphere_nearer ? b.instance_id[p] + sphere_ids : a.instance_id[p];
+    const glm::vec4 colour = sphere_nearer ? b.color[p] : a.color[p];
+    mismatched += fb.instance_id[p] != expected || glm::length(fb.color[p] - colour) > 1e-5f;
+    drawn += expected >= 0;
+    spheres += sphere_nearer;
+  }
+  EXPECT_GT(spheres, 100);
+  EXPECT_GT(drawn - spheres, 100);
+  // Only where the two lie at the same depth to the last bit may the order differ.
+  EXPECT_LE(mismatched, drawn / 200) << mismatched << " of " << drawn;
+}
+
 TEST(ThreeViewBins, AMillionInstancesBinWithinBounds) {
   Scene scene = one_object_scene({0, 40, 260}, {0, 0, 0}, 128, 72, 50);
   scene.camera.far_plane = 2000;
