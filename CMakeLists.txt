@@ -108,6 +108,7 @@ triview_layer(triview_scene FOLDERS host/scene
 
 triview_layer(triview_render FOLDERS host/render
   SOURCES host/render/batch.cpp host/render/compute_crowd.cpp host/render/compute_threeview.cpp
+          host/render/object_lod.cpp
           host/render/crowd_device_assets.cpp host/render/crowd_passes.cpp host/render/frame_readback.cpp
           host/render/flip_metric.cpp host/render/iteration_stats.cpp host/render/layered_renderer.cpp
           host/render/renderer.cpp

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "host/cl/cl_context.hpp"
+#include "host/render/object_lod.hpp"
 #include "host/render/renderer.hpp"
 #include "host/scene/trace_assets.hpp"
 
@@ -54,22 +55,16 @@ class ComputeThreeView final : public Renderer {
   Scene scene_;
   Outputs outputs_;
   std::string variant_;
-  TraceLod lod_params() const;
+  ObjectLod lod_;
   // Level of detail and the tile bins for `lod` on the device; reads back two totals.
   void bin(const TraceLod& lod);
 
-  cl::Kernel trace_, bounds_, bin_offsets_, bin_fill_, bin_sort_;
-  cl::Buffer impostor_buffer_, instance_buffer_, placement_buffer_, texels_, attributes_, billboards_,
-      billboard_texels_, billboard_cells_;
-  cl::Buffer rects_, depths_, tiers_, tier_counts_;  // per instance, and the tiers' totals
-  cl::Buffer views_;                                 // per instance: its atlas cell, if a billboard
-  cl::Buffer tile_counts_, tile_offsets_;            // per tile: the fill's cursor, where its entries start
+  cl::Kernel trace_, bin_offsets_, bin_fill_, bin_sort_;
+  cl::Buffer texels_, attributes_, billboard_texels_;
+  cl::Buffer tile_counts_, tile_offsets_;  // per tile: the fill's cursor, where its entries start
   cl::Buffer entry_items_, entry_depths_, entry_rects_;
-  std::size_t instance_count_ = 0, placement_count_ = 0, tile_count_ = 0;
+  std::size_t tile_count_ = 0;
   std::uint32_t entry_capacity_ = 0, entries_ = 0;
-  std::array<std::uint32_t, TRIVIEW_TIERS> tier_counts_host_{};
-  std::vector<std::string> without_billboard_;  // objects that have no billboard tier
-  bool has_billboards_ = false;
 };
 
 }  // namespace triview

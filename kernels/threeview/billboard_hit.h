@@ -7,12 +7,12 @@
  * from it; a pixel's ray then meets the plane, and the texel there, if opaque, is the hit
  * (threeview_trace.cl). */
 #include "threeview/affine.h"
+#include "threeview/billboard_quad.h"
 #include "threeview/trace_shared.h"
 
-/* A billboard quad in world space: corner, the dual basis of its edges (u and v in [0, 1]
- * across it, v from the bottom), its plane's normal, and where its cell lies in the texels. */
+/* A billboard quad in world space, and where its cell lies in the texels. */
 typedef struct {
-  float3 corner, du, dv, normal;
+  TvQuadEdges edges;
   int first_texel, cell_side, row_texels;
 } TvBillboardQuad;
 
@@ -38,24 +38,20 @@ inline TvBillboardQuad tv_billboard_quad(__global const TraceBillboard* b, __glo
                                          const TracePlacement* placement, const TraceInstance* instance,
                                          const int cell, float3 corners[4], int* corner_count) {
   const float4 extent = cells[2 * (b->cell_extents + cell)], shape = cells[2 * (b->cell_extents + cell) + 1];
-  const float3 r = (float3)(shape.x, 0.0f, shape.y), axis = (float3)(b->axis[0], b->axis[1], b->axis[2]);
-  const float3 origin =
-      instance_to_world(placement, instance, axis - b->half_width * r + (float3)(0.0f, shape.z, 0.0f));
-  const float3 u = linear3(placement->to_world, 2.0f * b->half_width * r),
-               v = linear3(placement->to_world, (float3)(0.0f, shape.w - shape.z, 0.0f));
+  const TvQuadEdges object_quad = tv_cell_quad((float3)(b->axis[0], b->axis[1], b->axis[2]), b->half_width,
+                                               (float3)(shape.x, 0.0f, shape.y), shape.z, shape.w);
+  TvBillboardQuad q;
+  q.edges.corner = instance_to_world(placement, instance, object_quad.corner);
+  q.edges.u = linear3(placement->to_world, object_quad.u);
+  q.edges.v = linear3(placement->to_world, object_quad.v);
   *corner_count = extent.x > extent.y ? 0 : 4;
   for (int k = 0; k < 4; ++k)
-    corners[k] = origin + (k & 1 ? extent.y : extent.x) * u + (k & 2 ? extent.w : extent.z) * v;
-  const float uu = dot(u, u), uv = dot(u, v), vv = dot(v, v), det = uu * vv - uv * uv;
-  const int slice = cell % b->slices, stack = cell / b->slices;
-  TvBillboardQuad q;
-  q.corner = origin;
-  q.du = (vv * u - uv * v) / det;
-  q.dv = (uu * v - uv * u) / det;
-  q.normal = cross(u, v);
+    corners[k] = q.edges.corner + (k & 1 ? extent.y : extent.x) * q.edges.u +
+                 (k & 2 ? extent.w : extent.z) * q.edges.v;
   q.cell_side = b->cell;
   q.row_texels = b->slices * b->cell;
-  q.first_texel = b->texel_offset + stack * b->cell * q.row_texels + slice * b->cell;
+  q.first_texel =
+      b->texel_offset + (cell / b->slices) * b->cell * q.row_texels + (cell % b->slices) * b->cell;
   return q;
 }
 
@@ -72,18 +68,12 @@ inline TvBillboardHit tv_billboard_hit(const TvBillboardQuad* q, __global const 
   TvBillboardHit hit;
   hit.t = INFINITY;
   hit.texel = -1;
-  const float facing = dot(dir, q->normal);
-  if (facing == 0.0f) return hit;
-  const float t = dot(q->corner - origin, q->normal) / facing;
-  if (!(t > near_t && t < best_t)) return hit;
-  const float3 p = origin + t * dir - q->corner;
-  const float u = dot(p, q->du), v = dot(p, q->dv);
-  if (!(u >= 0.0f && u < 1.0f && v >= 0.0f && v < 1.0f)) return hit;
-  const int side = q->cell_side;
-  const int x = min(side - 1, (int)(u * side)), y = min(side - 1, (int)((1.0f - v) * side));
-  const int texel = q->first_texel + y * q->row_texels + x;
+  const float3 c = tv_quad_crossing(q->edges, origin, dir);
+  if (!(c.x > near_t && c.x < best_t)) return hit;
+  if (!(c.y >= 0.0f && c.y < 1.0f && c.z >= 0.0f && c.z < 1.0f)) return hit;
+  const int texel = tv_cell_texel(c.y, c.z, q->cell_side, q->first_texel, q->row_texels);
   if (texels[2 * texel].w < 0.5f) return hit;
-  hit.t = t;
+  hit.t = c.x;
   hit.texel = texel;
   return hit;
 }

@@ -4,6 +4,7 @@
  * nearest first (depth, then instance), so that a pixel visits only the instances whose
  * rectangles hold it and stops at the first hit nearer than the next entry. The host reads
  * back two totals and nothing per instance. */
+#include "common/tv_prelude_cl.h"
 #include "threeview/affine.h"
 #include "threeview/billboard_hit.h"
 #include "threeview/trace_shared.h"
