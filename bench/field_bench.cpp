@@ -117,10 +117,19 @@ int run_field_bench(ClContext& cl, const FieldBenchOptions& options, std::ostrea
         scene.lod.splat_below = scene.lod.billboard_below = 0;
       }
       if (gl) {
-        RasterThreeView raster(scene, assets);
+        {
+          RasterThreeView raster(scene, assets);
+          const Timing t = time_runs(options.repeats, [&] { raster.render(0, frame); });
+          const FrameComparison c = compare_frames(frame, reference);
+          row("raster 3-view", t, std::nullopt, strprintf("%.4f", c.iou), number(c.color_psnr));
+        }
+        scene.lod.splat_below = options.splat_below;
+        scene.lod.billboard_below = options.billboard_below;
+        RasterThreeView raster(scene, assets, &cl);
         const Timing t = time_runs(options.repeats, [&] { raster.render(0, frame); });
         const FrameComparison c = compare_frames(frame, reference);
-        row("raster 3-view", t, std::nullopt, strprintf("%.4f", c.iou), number(c.color_psnr));
+        row("raster lod", t, std::nullopt, strprintf("%.4f", c.iou), number(c.color_psnr));
+        scene.lod.splat_below = scene.lod.billboard_below = 0;
       } else if (options.raster) {
         out << strprintf("%9lld  %-18s %-17s (no GL context: %s)\n", count, model.c_str(), "raster 3-view",
                          no_raster.c_str());

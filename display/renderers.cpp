@@ -153,7 +153,7 @@ std::unique_ptr<Renderer> SceneRenderers::make(RenderPath path, bool present) {
   } else if (path == RenderPath::compute) {
     renderer = std::make_unique<ComputeThreeView>(cl_, scene_, *trace_);
   } else if (path == RenderPath::raster) {
-    renderer = std::make_unique<RasterThreeView>(scene_, *trace_);
+    renderer = std::make_unique<RasterThreeView>(scene_, *trace_, &cl_);
   } else {
     renderer = std::make_unique<RasterGeometry>(scene_, *meshes_);
   }

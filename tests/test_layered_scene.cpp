@@ -3,15 +3,18 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <filesystem>
 #include <set>
 
 #include "display/renderers.hpp"
 #include "host/core/frame_compare.hpp"
+#include "host/core/strprintf.hpp"
 #include "host/render/layered_renderer.hpp"
 #include "host/scene/scene.hpp"
 #include "tests/test_support.hpp"
+#include "tests/trace_support.hpp"
 
 namespace triview {
 namespace {
@@ -138,6 +141,61 @@ TEST(MixedScene, ComputeAndRasterAgree) {
   EXPECT_GE(c.color_psnr, 35.0);
   EXPECT_GT(c.both, 2000u);
   EXPECT_FALSE(renderers.unavailable(RenderPath::geometry).empty());
+}
+
+// Tori out to the horizon in all three tiers, and the same with a crowd walking among them.
+const char* kTieredScene = R"({
+  "camera": {"position": [0, 4, 30], "target": [0, 0, 0], "width": 320, "height": 200, "far": 800},
+  "effects": {"outputs": ["depth", "instance_id", "lod"]},
+  "objects": [{"mesh": "builtin:torus", "bake": {"res": 32},
+               "instances": {"random": {"count": 3000, "seed": 4, "min": [-60, 0, -600], "max": [60, 0, 20]}}}],
+  "lod": {"splat_below": 3, "billboard_below": 16},
+  "render": {"background": [0.5, 0.6, 0.8, 1]}%s
+})";
+
+std::array<int, TRIVIEW_TIERS> pixels_by_tier(const Framebuffer& fb) {
+  std::array<int, TRIVIEW_TIERS> n{};
+  for (std::uint8_t t : fb.lod) ++n[t];
+  return n;
+}
+
+TEST(RasterTiers, TheRasterPathDrawsTheComputePathsTiers) {
+  const Scene scene = parse_scene(strprintf(kTieredScene, ""), "tiered.json");
+  SceneRenderers renderers(context(), scene);
+  const std::unique_ptr<Renderer> compute_path = renderers.make(RenderPath::compute);
+  const std::unique_ptr<Renderer> raster_path = renderers.make(RenderPath::raster);
+  const Framebuffer compute = compute_path->render(0), raster = raster_path->render(0);
+  expect_finite(raster);
+  EXPECT_EQ(compute_path->summary().front(), raster_path->summary().front()) << "the same selection";
+  const std::array<int, TRIVIEW_TIERS> tiers = pixels_by_tier(raster);
+  for (int t : {TRIVIEW_TIER_SPLAT, TRIVIEW_TIER_BILLBOARD, TRIVIEW_TIER_THREEVIEW})
+    EXPECT_GT(tiers[t], 30) << "tier " << t << " should draw pixels on the raster path";
+  const FrameComparison c = compare_frames(compute, raster);
+  EXPECT_LE(c.silhouette_mismatch_percent, 1.0);
+  EXPECT_GE(c.color_psnr, 35.0);
+  int same_tier = 0, both = 0;
+  for (std::size_t p = 0; p < raster.lod.size(); ++p)
+    if (compute.instance_id[p] >= 0 && compute.instance_id[p] == raster.instance_id[p])
+      ++both, same_tier += compute.lod[p] == raster.lod[p];
+  EXPECT_EQ(same_tier, both) << "a pixel of one instance shows its one tier on both paths";
+}
+
+TEST(RasterTiers, ObjectsInTiersAndACrowdAgreeBetweenThePaths) {
+  const Scene scene = parse_scene(
+      strprintf(kTieredScene, R"(, "crowd": {"count": 2000, "area": {"min": [-40, -200], "max": [40, 10]},
+                                              "behavior": "walk", "seed": 5})"),
+      "tiered-crowd.json");
+  SceneRenderers renderers(context(), scene);
+  const Framebuffer compute = renderers.make(RenderPath::compute)->render(2);
+  const Framebuffer raster = renderers.make(RenderPath::raster)->render(2);
+  expect_finite(raster);
+  const FrameComparison c = compare_frames(compute, raster);
+  EXPECT_LE(c.silhouette_mismatch_percent, 1.0);
+  EXPECT_GE(c.color_psnr, 35.0);
+  EXPECT_GT(c.both, 5000u);
+  const std::array<int, TRIVIEW_TIERS> tiers = pixels_by_tier(raster);
+  for (int t : {TRIVIEW_TIER_SPLAT, TRIVIEW_TIER_BILLBOARD, TRIVIEW_TIER_THREEVIEW})
+    EXPECT_GT(tiers[t], 30) << "tier " << t;
 }
 
 std::vector<std::string> names_in(const std::string& dir) {

@@ -1,6 +1,7 @@
 #include "display/raster/raster_threeview.hpp"
 
 #include "display/raster/raster_frame.hpp"
+#include "host/cl/cl_error.hpp"
 #include "host/core/clock.hpp"
 #include "host/core/errors.hpp"
 
@@ -24,13 +25,16 @@ void require_threeview(const Scene& scene) {
                      ": render.technique: the raster path draws threeview impostors only, got true_impostor");
 }
 
-RasterThreeView::RasterThreeView(const Scene& scene, const TraceAssets& assets)
+bool has_object_tiers(const LevelOfDetail& lod) { return lod.splat_below > 0 || lod.billboard_below > 0; }
+
+RasterThreeView::RasterThreeView(const Scene& scene, const TraceAssets& assets, ClContext* cl)
     : scene_(threeview_only(scene, assets)),
       variant_(raster_variant(scene)),
       program_(make_program("glsl/raster_threeview.vert.glsl", "glsl/raster_threeview.frag.glsl",
                             raster_defines(scene))),
       empty_(make_vertex_array()),
-      target_(scene.camera.width, scene.camera.height) {
+      target_(scene.camera.width, scene.camera.height),
+      cl_(cl) {
   if (assets.impostors.size() != scene.objects.size())
     throw RuntimeError("one impostor per scene object expected");
   const std::vector<glm::vec4>& texels = assets.texels;
@@ -45,11 +49,62 @@ RasterThreeView::RasterThreeView(const Scene& scene, const TraceAssets& assets)
       make_buffer(instances.placements.data(), instances.placements.size() * sizeof(TracePlacement));
   impostors_ = make_buffer(packed.data(), packed.size() * sizeof(TraceImpostor));
   set_frame_uniforms(program_.get(), scene_);
+  if (has_object_tiers(scene.lod)) {
+    if (!cl) throw RuntimeError("the raster path picks the objects' tiers with OpenCL: no context given");
+    lod_ = std::make_unique<ObjectLod>(*cl, scene, assets);
+    billboard_program_ = make_program("glsl/raster_billboard.vert.glsl", "glsl/raster_billboard.frag.glsl",
+                                      raster_defines(scene));
+    splat_program_ =
+        make_program("glsl/raster_splat.vert.glsl", "glsl/raster_splat.frag.glsl", raster_defines(scene));
+    set_frame_uniforms(billboard_program_.get(), scene_);
+    set_frame_uniforms(splat_program_.get(), scene_);
+    billboards_ = make_buffer(assets.billboards.data(), assets.billboards.size() * sizeof(TraceBillboard));
+    billboard_cells_ =
+        make_buffer(assets.billboard_cells.data(), assets.billboard_cells.size() * sizeof(glm::vec4));
+    billboard_texels_ =
+        make_buffer(assets.billboard_texels.data(), assets.billboard_texels.size() * sizeof(glm::vec4));
+  } else {
+    threeview_.resize(std::size_t(instance_count_));
+    for (int i = 0; i < instance_count_; ++i) threeview_[std::size_t(i)] = i;
+    threeview_list_ = make_buffer(threeview_.data(), threeview_.size() * sizeof(std::int32_t));
+  }
   gl::check_errors("uploading the scene to GL");
+}
+
+void RasterThreeView::list_tiers() {
+  const int tile = cl_->parameters().trace_tile;
+  const TraceLod lod = lod_->params(scene_.camera, tile);
+  const std::size_t tiles = std::size_t(lod.tiles_x) * lod.tiles_y;
+  if (!tile_counts_())
+    tile_counts_ = cl::Buffer(cl_->context(), CL_MEM_READ_WRITE, std::max<std::size_t>(tiles * 4, 16));
+  try {
+    cl_->queue().enqueueFillBuffer(tile_counts_, 0u, 0, tiles * 4);
+    lod_->select(lod, tile_counts_);
+    lod_->read_tier_counts(false);
+    lod_->read_tiers(tier_, view_);
+  } catch (const cl::Error& error) {
+    throw RuntimeError("picking tiers for " + scene_.file.string() + ": " + triview::describe(error));
+  }
+  threeview_.clear();
+  splats_.clear();
+  billboard_entries_.clear();
+  for (std::size_t i = 0; i < tier_.size(); ++i) {
+    const std::int32_t id = std::int32_t(i);
+    if (tier_[i] == TRIVIEW_TIER_THREEVIEW) threeview_.push_back(id);
+    if (tier_[i] == TRIVIEW_TIER_SPLAT) splats_.push_back(id);
+    if (tier_[i] == TRIVIEW_TIER_BILLBOARD) billboard_entries_.emplace_back(id, view_[i]);
+  }
+  auto list = [](const auto& items) { return make_buffer(items.data(), items.size() * sizeof(items[0])); };
+  threeview_list_ = list(threeview_);
+  splat_list_ = list(splats_);
+  billboard_list_ = list(billboard_entries_);
 }
 
 void RasterThreeView::render(int, Framebuffer& fb, PassTimes* times) {
   auto start = Clock::now();
+  if (lod_) list_tiers();
+  const double lod_ms = ms_since(start);
+  start = Clock::now();
   target_.bind_and_clear(scene_.render.background, scene_.camera.far_plane);
   gl::glEnable(GL_DEPTH_TEST);
   gl::glDepthFunc(GL_LESS);
@@ -64,18 +119,51 @@ void RasterThreeView::render(int, Framebuffer& fb, PassTimes* times) {
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 2, instances_.get());
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 3, impostors_.get());
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 4, placements_.get());
+  gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, threeview_list_.get());
   gl::glBindVertexArray(empty_.get());
-  gl::glDrawArraysInstanced(GL_TRIANGLES, 0, 36, instance_count_);
+  gl::glDrawArraysInstanced(GL_TRIANGLES, 0, 36, GLsizei(threeview_.size()));
+  gl::glDisable(GL_CULL_FACE);
+  if (!billboard_entries_.empty()) {  // two-sided, clipped at the near plane by the fragments
+    gl::glUseProgram(billboard_program_.get());
+    gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, billboards_.get());
+    gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, billboard_cells_.get());
+    gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, billboard_texels_.get());
+    gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, billboard_list_.get());
+    gl::glDrawArraysInstanced(GL_TRIANGLES, 0, 6, GLsizei(billboard_entries_.size()));
+  }
+  if (!splats_.empty()) {
+    gl::glUseProgram(splat_program_.get());
+    gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 8, splat_list_.get());
+    gl::glDrawArrays(GL_POINTS, 0, GLsizei(splats_.size()));
+  }
   gl::glFinish();
   gl::glDisable(GL_DEPTH_CLAMP);
-  gl::glDisable(GL_CULL_FACE);
   gl::check_errors("drawing 3-view impostors");
   const double draw_ms = ms_since(start);
   start = Clock::now();
   fb = target_.read(scene_.effects.outputs);
-  fill_lod(fb,
-           [](std::int32_t) { return TRIVIEW_TIER_THREEVIEW; });  // the raster path draws no other tier yet
-  if (times) *times = {{"draw", draw_ms, ""}, {"read", ms_since(start), ""}};
+  if (lod_)
+    fill_lod(fb, [&](std::int32_t id) { return tier_[std::size_t(id)]; });
+  else
+    fill_lod(fb, [](std::int32_t) { return TRIVIEW_TIER_THREEVIEW; });
+  if (times) {
+    times->clear();
+    if (lod_) times->push_back({"lod", lod_ms, "tiers on the device, their lists to GL"});
+    times->push_back({"draw", draw_ms, ""});
+    times->push_back({"read", ms_since(start), ""});
+  }
+}
+
+std::vector<std::string> RasterThreeView::summary() const {
+  if (!lod_) return {};
+  const auto& c = lod_->tier_counts();
+  std::vector<std::string> lines = {"objects     " + std::to_string(instance_count_) +
+                                    " instances: " + std::to_string(c[TRIVIEW_TIER_THREEVIEW]) + " 3-view, " +
+                                    std::to_string(c[TRIVIEW_TIER_BILLBOARD]) + " billboard, " +
+                                    std::to_string(c[TRIVIEW_TIER_SPLAT]) + " splat, " +
+                                    std::to_string(c[TRIVIEW_TIER_CULLED]) + " culled"};
+  for (const std::string& line : lod_->summary()) lines.push_back(line);
+  return lines;
 }
 
 void RasterThreeView::set_camera(const Camera& camera) {

@@ -6,7 +6,7 @@
 
 layout(std430, binding = 0) readonly buffer Texels { vec4 texels[]; };
 layout(std430, binding = 1) readonly buffer Attributes { vec4 attributes[]; };
-layout(std430, binding = 3) readonly buffer Impostors { float impostor_data[]; };
+#include "glsl/raster_impostors.glsl"
 
 #define TV_DATA_DECL ivec3 tv_offsets, ivec3 tv_widths
 #define TV_DATA tv_offsets, tv_widths
@@ -18,12 +18,6 @@ layout(std430, binding = 3) readonly buffer Impostors { float impostor_data[]; }
 
 flat in int instance;
 
-vec3 impostor_vec3(int base) { return vec3(impostor_data[base], impostor_data[base + 1], impostor_data[base + 2]); }
-ivec3 impostor_ivec3(int base)
-{
-    return ivec3(floatBitsToInt(impostor_data[base]), floatBitsToInt(impostor_data[base + 1]),
-                 floatBitsToInt(impostor_data[base + 2]));
-}
 
 void main()
 {

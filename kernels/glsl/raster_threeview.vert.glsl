@@ -1,11 +1,12 @@
-/* The raster path's 3-view proxy: each instance's impostor box as 12 triangles, wound
+/* The raster path's 3-view proxy: each listed instance's impostor box as 12 triangles, wound
  * counter-clockwise seen from outside. The renderer culls the front faces and draws the back
  * ones: the same pixels as the front faces from outside, and still every pixel when the
  * camera is inside the box (where the front faces lie behind it). */
 #include "common/tv_prelude_glsl.h"
 #include "glsl/raster_frame.glsl"
 
-layout(std430, binding = 3) readonly buffer Impostors { float impostor_data[]; };
+#include "glsl/raster_impostors.glsl"
+layout(std430, binding = 8) readonly buffer DrawList { int draw_list[]; }; /* the 3-view tier's instances */
 
 flat out int instance;
 
@@ -19,12 +20,9 @@ const int kCorners[36] = int[36](0, 2, 3, 0, 3, 1,  /* -z */
 
 void main()
 {
-    instance = gl_InstanceID;
+    instance = draw_list[gl_InstanceID];
     int imp = instance_impostor(instance) * IMPOSTOR_STRIDE;
-    vec3 lo = vec3(impostor_data[imp + IMPOSTOR_BOX_MIN], impostor_data[imp + IMPOSTOR_BOX_MIN + 1],
-                   impostor_data[imp + IMPOSTOR_BOX_MIN + 2]);
-    vec3 hi = vec3(impostor_data[imp + IMPOSTOR_BOX_MAX], impostor_data[imp + IMPOSTOR_BOX_MAX + 1],
-                   impostor_data[imp + IMPOSTOR_BOX_MAX + 2]);
+    vec3 lo = impostor_vec3(imp + IMPOSTOR_BOX_MIN), hi = impostor_vec3(imp + IMPOSTOR_BOX_MAX);
     /* A mirroring transform turns the winding around; so does reading the corners backwards. */
     mat3 linear = instance_linear(instance, PLACEMENT_TO_WORLD);
     int k = kCorners[determinant(linear) < 0.0 ? 35 - gl_VertexID : gl_VertexID];
