@@ -82,6 +82,10 @@ TEST(Scene, LevelOfDetailFields) {
   const Scene scene = parse(R"({"lod": {"splat_below": 1.5, "splat": "none"}, "objects": [{"mesh": "x"}]})");
   EXPECT_EQ(scene.lod.splat_below, 1.5f);
   EXPECT_FALSE(scene.lod.splats);
+  EXPECT_EQ(scene.lod.metric, LodMetric::pixels);
+  EXPECT_EQ(
+      parse(R"({"lod": {"metric": "weight", "splat_below": 0.2}, "objects": [{"mesh": "x"}]})").lod.metric,
+      LodMetric::weight);
 }
 
 TEST(Scene, RandomPlacementIsSeeded) {
@@ -140,6 +144,10 @@ TEST(Scene, BadFieldsAreNamed) {
       {R"({"lod": {"splat": "dot"}, "objects": [{"mesh": "x"}]})",
        "lod.splat: must be one of none | average"},
       {R"({"lod": {"billboard": 3}, "objects": [{"mesh": "x"}]})", "lod.billboard: unknown field"},
+      {R"({"lod": {"metric": "distance"}, "objects": [{"mesh": "x"}]})",
+       "lod.metric: must be one of pixels | weight"},
+      {R"({"lod": {"metric": "weight", "billboard_below": 24}, "objects": [{"mesh": "x"}]})",
+       "lod.billboard_below: must be in [0, 1]"},
   };
   for (const auto& [json, expected] : cases) {
     const std::string error = error_of(json);

@@ -367,6 +367,38 @@ TEST(ThreeViewBins, InstancesShareAPlacementPerLinearPartAndKeepTheirTransforms)
     }
 }
 
+TEST(ThreeViewBins, TiersByTheCrowdPapersWeightMatchACpuReference) {
+  // The same row, its bounds LOD weights w = (far - z) / far of each centre's camera depth:
+  // splats beyond w = 0.95 (z = 250), billboards from there to w = 0.99 (z = 50).
+  Scene scene = one_object_scene({0, 0, 0}, {0, 0, -1}, 160, 90, 40);
+  scene.camera.far_plane = 5000;
+  scene.objects[0].instances.clear();
+  for (int i = 0; i < 400; ++i)
+    scene.objects[0].instances.push_back(glm::translate(glm::mat4(1), glm::vec3(0, 0, -3.5f - 1.0f * i)));
+  scene.lod.metric = LodMetric::weight;
+  scene.lod.splat_below = 0.95f;
+  scene.lod.billboard_below = 0.99f;
+  const Bounds& box = torus().box;
+  ComputeThreeView renderer(context(), scene, torus_with_billboard());
+  const ComputeThreeView::Tiers tiers = renderer.tiers();
+  std::array<int, TRIVIEW_TIERS> count{};
+  for (std::size_t i = 0; i < tiers.tier.size(); ++i) {
+    const double z =
+        -(to_world(scene, i) * glm::dvec4((glm::dvec3(box.min) + glm::dvec3(box.max)) / 2.0, 1)).z;
+    const double w = (5000.0 - z) / 5000.0;
+    const int expected = w < 0.95   ? TRIVIEW_TIER_SPLAT
+                         : w < 0.99 ? TRIVIEW_TIER_BILLBOARD
+                                    : TRIVIEW_TIER_THREEVIEW;
+    if (std::abs(w - 0.95) > 1e-5 && std::abs(w - 0.99) > 1e-5) {
+      EXPECT_EQ(int(tiers.tier[i]), expected) << "instance " << i << " at weight " << w;
+    }
+    ++count[tiers.tier[i]];
+  }
+  EXPECT_GT(count[TRIVIEW_TIER_SPLAT], 100);
+  EXPECT_GT(count[TRIVIEW_TIER_BILLBOARD], 100);
+  EXPECT_GT(count[TRIVIEW_TIER_THREEVIEW], 30);
+}
+
 TEST(ThreeViewBins, AnObjectWithoutAMeshHasNoBillboardTier) {
   const std::string dir = temp_dir("lod-no-mesh");
   ASSERT_EQ(run_triview("bake builtin:torus --res 24 -o " + dir + "/torus.exr").exit_code, 0);

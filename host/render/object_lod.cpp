@@ -48,6 +48,7 @@ TraceLod ObjectLod::params(const Camera& camera, int tile) const {
   lod.splat_below = lod_.splat_below;
   lod.splats = lod_.splats ? 1 : 0;
   lod.billboard_below = lod_.billboard_below;
+  lod.weight_metric = lod_.metric == LodMetric::weight ? 1 : 0;
   return lod;
 }
 

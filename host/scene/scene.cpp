@@ -204,11 +204,14 @@ RenderSettings read_render(const Field& f, const std::filesystem::path& base) {
 }
 
 LevelOfDetail read_lod(const Field& f) {
-  f.expect_object({"splat_below", "splat", "billboard_below", "atlas"});
+  f.expect_object({"metric", "splat_below", "splat", "billboard_below", "atlas"});
   LevelOfDetail lod;
-  if (f.has("splat_below")) lod.splat_below = float(f["splat_below"].number_in(0, 1e6));
+  if (f.has("metric"))
+    lod.metric = f["metric"].choice({"pixels", "weight"}) == 1 ? LodMetric::weight : LodMetric::pixels;
+  const double most = lod.metric == LodMetric::weight ? 1 : 1e6;  // a weight is at most 1
+  if (f.has("splat_below")) lod.splat_below = float(f["splat_below"].number_in(0, most));
   if (f.has("splat")) lod.splats = f["splat"].choice({"none", "average"}) == 1;
-  if (f.has("billboard_below")) lod.billboard_below = float(f["billboard_below"].number_in(0, 1e6));
+  if (f.has("billboard_below")) lod.billboard_below = float(f["billboard_below"].number_in(0, most));
   if (f.has("atlas")) {
     const Field a = f["atlas"];
     a.expect_object({"slices", "stacks", "cell", "hemisphere"});

@@ -77,8 +77,13 @@ struct RenderSettings {
 };
 
 // Level of detail for objects: each instance's tier by its projected size, the diameter in
-// pixels of its bounding sphere at its centre's depth.
+// pixels of its bounding sphere at its centre's depth, or by its LOD weight.
+enum class LodMetric { pixels, weight };
+
 struct LevelOfDetail {
+  // What the bounds measure: the projected diameter in pixels, or the crowd paper's LOD weight
+  // w = (far - z) / far of the instance's centre depth z (1 at the eye, 0 at the far plane).
+  LodMetric metric = LodMetric::pixels;
   float splat_below = 0;  // below this, one pixel of the object's mean albedo (0: never)
   bool splats = true;     // false: below splat_below an instance is not drawn at all
   // Below this (and from splat_below up), an object with a mesh is its view-atlas billboard,

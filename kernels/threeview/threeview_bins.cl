@@ -41,11 +41,14 @@ __kernel void threeview_instance_bounds(const TraceLod lod, __global const Trace
   }
   const float3 to_center = center - eye;
   const float zc = dot(to_center, forward);
-  const float pixels = zc > 0.0f ? 2.0f * radius * lod.focal / zc : INFINITY;
+  /* What the bounds measure: pixels, or the crowd paper's weight (above 1 behind the eye). */
+  const float measure = lod.weight_metric ? (lod.far_plane - zc) / lod.far_plane
+                        : zc > 0.0f       ? 2.0f * radius * lod.focal / zc
+                                          : INFINITY;
   uchar tier = TRIVIEW_TIER_THREEVIEW;
-  if (pixels < lod.splat_below)
+  if (measure < lod.splat_below)
     tier = TRIVIEW_TIER_SPLAT;
-  else if (pixels < lod.billboard_below && imp.billboard >= 0)
+  else if (measure < lod.billboard_below && imp.billboard >= 0)
     tier = TRIVIEW_TIER_BILLBOARD;
   /* A billboard is drawn within the opaque part of its quad facing the eye. */
   int corner_count = 8;

@@ -135,6 +135,7 @@ typedef struct {
   tv_float splat_below;     /* projected diameter in pixels below which an instance is a splat */
   tv_int splats;            /* 1: splats are drawn; 0: an instance below splat_below is culled */
   tv_float billboard_below; /* below this, an object with a billboard atlas is its billboard */
+  tv_int weight_metric;     /* 1: the bounds are LOD weights (far - z) / far, not pixels */
 } TraceLod;
 
 /* A bin entry's item: the instance's index and, above it, the tier it is drawn in. */
