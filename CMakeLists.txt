@@ -170,7 +170,7 @@ set_property(DIRECTORY APPEND PROPERTY CMAKE_CONFIGURE_DEPENDS ${PROJECT_SOURCE_
 triview_layer(triview_cli FOLDERS host/cli
   SOURCES host/cli/bake_command.cpp host/cli/bench_command.cpp host/cli/cli_context.cpp
           host/cli/compare_command.cpp host/cli/demo_command.cpp host/cli/devices_command.cpp
-          host/cli/frame_stats.cpp host/cli/info_command.cpp host/cli/render_command.cpp
+          host/cli/effects_table.cpp host/cli/frame_stats.cpp host/cli/info_command.cpp host/cli/render_command.cpp
           host/cli/study_command.cpp host/cli/view_command.cpp
   DEPENDS triview_bench triview_study LIBRARIES CLI11::CLI11)
 target_include_directories(triview_cli PUBLIC ${PROJECT_BINARY_DIR}/generated)

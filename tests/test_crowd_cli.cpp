@@ -98,6 +98,40 @@ TEST(CrowdCli, StatsShowPassesSkipsAndBytes) {
   EXPECT_TRUE(contains(lean.output, "-DTINT=0")) << lean.output;
 }
 
+TEST(CrowdCli, StatsEffectsTableFollowsTheScene) {
+  // Two scenes that differ in the tint, the shading and the lod output: the table says so,
+  // row by row, and gives the one effect with a pass of its own that pass's time.
+  const std::string dir = temp_dir("crowd-effects");
+  const Process plain = run_triview("render " + write_crowd_scene(dir, "") + " -o " + dir + "/a.png --stats");
+  ASSERT_EQ(plain.exit_code, 0) << plain.output;
+  EXPECT_TRUE(contains(effect_row(plain.output, "shading"), "on   SHADING=1 (lambert)")) << plain.output;
+  EXPECT_TRUE(effect_row(plain.output, "tint").starts_with("on   TINT=1")) << plain.output;
+  EXPECT_TRUE(effect_row(plain.output, "output depth").starts_with("off  OUT_DEPTH=0")) << plain.output;
+  EXPECT_TRUE(effect_row(plain.output, "output lod").starts_with("off")) << plain.output;
+  EXPECT_TRUE(effect_row(plain.output, "output lod").ends_with(" -")) << plain.output;
+  EXPECT_EQ(effect_row(plain.output, "texture"), "") << "a crowd's albedo is always its own\n"
+                                                     << plain.output;
+  EXPECT_FALSE(contains(plain.output, "lod output")) << plain.output;
+
+  const std::string other = dir + "/other";
+  std::filesystem::create_directories(other);
+  std::string scene = read_file(write_crowd_scene(other, R"(, "color": false)"));
+  scene.insert(scene.find(R"("crowd")"), R"("effects": {"shading": "phong", "outputs": ["lod"]}, )");
+  write_file(other + "/crowd.json", scene);
+  const Process changed = run_triview("render " + other + "/crowd.json -o " + dir + "/b.exr --stats");
+  ASSERT_EQ(changed.exit_code, 0) << changed.output;
+  EXPECT_TRUE(contains(effect_row(changed.output, "shading"), "on   SHADING=2 (phong)")) << changed.output;
+  EXPECT_TRUE(effect_row(changed.output, "tint").starts_with("off  TINT=0")) << changed.output;
+  EXPECT_TRUE(effect_row(changed.output, "output instance_id").starts_with("on   OUT_INSTANCE=1"))
+      << "lod output comes with ids\n"
+      << changed.output;
+  const std::string lod = effect_row(changed.output, "output lod");
+  EXPECT_TRUE(lod.starts_with("on ")) << changed.output;
+  EXPECT_TRUE(contains(lod, "lod output ")) << "its own pass's time\n" << changed.output;
+  EXPECT_FALSE(lod.ends_with(" -")) << changed.output;
+  EXPECT_TRUE(contains(changed.output, "  lod output ")) << "in the passes too\n" << changed.output;
+}
+
 // The embedded kernels written out as a kernel directory, `edit` applied to crowd_view.h.
 std::string write_kernel_dir(const std::string& dir, const std::string& from = "",
                              const std::string& to = "") {

@@ -224,6 +224,7 @@ TEST(CrowdRasterCli, RenderStatsAndBatch) {
   ASSERT_EQ(p.exit_code, 0) << p.output;
   EXPECT_TRUE(contains(p.output, "on the raster path")) << p.output;
   EXPECT_TRUE(contains(p.output, "5-6 GL draw")) << p.output;
+  EXPECT_TRUE(effect_row(p.output, "tint").starts_with("on   TINT=1")) << p.output;
   EXPECT_TRUE(std::filesystem::exists(dir + "/r.png"));
   const Process batch =
       run_triview("render " + scene + " --path raster --frames 0-2 -o " + dir + "/f_%04d.png");

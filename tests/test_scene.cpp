@@ -249,6 +249,11 @@ TEST(RenderCli, WritesPngAndExrWithTheRequestedOutputs) {
   ASSERT_EQ(p.exit_code, 0) << p.output;
   for (const char* line : {"variant", "-DOUT_NORMAL=1", "passes", "traced", "iterations  average"})
     EXPECT_TRUE(contains(p.output, line)) << line << " in " << p.output;
+  // The effects table: objects have a texture and iterations; no crowd, so no tint.
+  EXPECT_TRUE(effect_row(p.output, "texture").starts_with("on   TEXTURE=1")) << p.output;
+  EXPECT_TRUE(effect_row(p.output, "output iterations").starts_with("on   OUT_ITERATIONS=1")) << p.output;
+  EXPECT_TRUE(effect_row(p.output, "output normal").starts_with("on   OUT_NORMAL=1")) << p.output;
+  EXPECT_EQ(effect_row(p.output, "tint"), "") << p.output;
   EXPECT_TRUE(std::filesystem::exists(dir + "/heat.png"));
   EXPECT_EQ(std::distance(std::filesystem::directory_iterator(dir + "/cache"), {}), 1)
       << "the bake is cached";

@@ -64,6 +64,23 @@ bool contains(const std::string& text, const std::string& part) {
   return text.find(part) != std::string::npos;
 }
 
+std::string effect_row(const std::string& stats, const std::string& effect) {
+  const std::size_t table = stats.find("\neffects ");
+  if (table == std::string::npos) return "";
+  std::size_t at = stats.find('\n', table + 1);
+  while (at != std::string::npos && stats.compare(at + 1, 2, "  ") == 0) {
+    const std::size_t end = stats.find('\n', at + 1);
+    const std::string line =
+        stats.substr(at + 3, end == std::string::npos ? std::string::npos : end - at - 3);
+    if (line.starts_with(effect + " ")) {
+      const std::size_t words = line.find_first_not_of(' ', effect.size());
+      return words == std::string::npos ? "" : line.substr(words);
+    }
+    at = end;
+  }
+  return "";
+}
+
 std::string read_file(const std::string& path) {
   std::ifstream in(path, std::ios::binary);
   return {std::istreambuf_iterator<char>(in), {}};

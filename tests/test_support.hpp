@@ -32,6 +32,9 @@ Process run_command(const std::string& command);
 Process run_triview(const std::string& arguments, const std::string& environment = "");
 
 bool contains(const std::string& text, const std::string& part);
+// The row of `--stats`' effects table for `effect` ("  tint on   TINT=1 ..."), its words
+// after the name; empty when the output has none.
+std::string effect_row(const std::string& stats, const std::string& effect);
 std::string read_file(const std::string& path);  // whole file, as bytes
 void write_file(const std::string& path, const std::string& bytes);
 // The CRC-32 PNG chunks carry, written out here apart from the reader's own, for tests that

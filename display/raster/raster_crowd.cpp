@@ -218,9 +218,12 @@ void RasterCrowd::render(int frame, Framebuffer& fb, PassTimes* times) {
   Outputs outputs = scene_.effects.outputs;
   outputs.iterations = false;  // nothing is marched
   fb = target_.read(outputs);
-  if (outputs.lod) passes_->fill_lod(fb);
   if (times)
     times->push_back({"5-6 GL draw", ms_since(start), "ground, billboards, near geometry, read back"});
+  start = Clock::now();
+  if (outputs.lod) passes_->fill_lod(fb);
+  if (times && outputs.lod)
+    times->push_back({"lod output", ms_since(start), "each pixel's tier, from its id"});
 }
 
 std::string RasterCrowd::variant() const {

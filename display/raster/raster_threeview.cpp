@@ -142,6 +142,8 @@ void RasterThreeView::render(int, Framebuffer& fb, PassTimes* times) {
   const double draw_ms = ms_since(start);
   start = Clock::now();
   fb = target_.read(scene_.effects.outputs);
+  const double read_ms = ms_since(start);
+  start = Clock::now();
   if (lod_)
     fill_lod(fb, [&](std::int32_t id) { return tier_[std::size_t(id)]; });
   else
@@ -150,7 +152,9 @@ void RasterThreeView::render(int, Framebuffer& fb, PassTimes* times) {
     times->clear();
     if (lod_) times->push_back({"lod", lod_ms, "tiers on the device, their lists to GL"});
     times->push_back({"draw", draw_ms, ""});
-    times->push_back({"read", ms_since(start), ""});
+    times->push_back({"read", read_ms, ""});
+    if (scene_.effects.outputs.lod)
+      times->push_back({"lod output", ms_since(start), "each pixel's tier, from its id"});
   }
 }
 

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <ostream>
 
+#include "host/cli/effects_table.hpp"
 #include "host/core/clock.hpp"
 #include "host/core/median.hpp"
 #include "host/core/strprintf.hpp"
@@ -22,8 +23,8 @@ TimedFrames time_frames(Renderer& renderer, int first, int repeat, Framebuffer& 
   return timed;
 }
 
-void print_stats(std::ostream& out, const Renderer& renderer, const TimedFrames& timed, const GlContext* gl,
-                 const Framebuffer& picture) {
+void print_stats(std::ostream& out, const Scene& scene, const Renderer& renderer, const TimedFrames& timed,
+                 const GlContext* gl, const Framebuffer& picture) {
   out << "path        " << renderer.name() << "\n";
   out << "variant     " << renderer.variant() << "\n";
   if (gl) out << "gl          " << gl->backend() << ": " << gl->description() << "\n";
@@ -44,6 +45,7 @@ void print_stats(std::ostream& out, const Renderer& renderer, const TimedFrames&
   const double frame_ms = median(timed.frame_ms);
   out << strprintf("  %-*s %9.3f  (%.1f fps)\n", width, "frame", frame_ms,
                    frame_ms > 0 ? 1000 / frame_ms : 0.0);
+  print_effects(out, scene_effects(scene), passes);
 }
 
 }  // namespace triview

@@ -5,6 +5,7 @@
 
 #include "display/gl/gl_context.hpp"
 #include "host/render/renderer.hpp"
+#include "host/scene/scene.hpp"
 
 namespace triview {
 
@@ -19,8 +20,9 @@ struct TimedFrames {
 TimedFrames time_frames(Renderer& renderer, int first, int repeat, Framebuffer& scratch);
 
 // The renderer, its variant, the GL context (when one drew), what the renderer describes,
-// the march's iteration statistics (when `picture` has iterations), then each pass's median.
-void print_stats(std::ostream& out, const Renderer& renderer, const TimedFrames& timed, const GlContext* gl,
-                 const Framebuffer& picture);
+// the march's iteration statistics (when `picture` has iterations), each pass's median, then
+// the effects `scene` calls for (effects_table.hpp).
+void print_stats(std::ostream& out, const Scene& scene, const Renderer& renderer, const TimedFrames& timed,
+                 const GlContext* gl, const Framebuffer& picture);
 
 }  // namespace triview

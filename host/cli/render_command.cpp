@@ -110,7 +110,7 @@ int run_render(CliContext& context, const RenderCommand& command, std::ostream& 
   if (heat_map) heat_map->commit();
   out << "wrote " << command.output.string() << " (" << frame.width << "x" << frame.height << ") on the "
       << path_name(path) << " path" << (command.present ? " through the GL display layer" : "") << "\n";
-  if (timed) print_stats(out, *renderer, *timed, renderers.gl(), frame);
+  if (timed) print_stats(out, scene, *renderer, *timed, renderers.gl(), frame);
   return kExitOk;
 }
 

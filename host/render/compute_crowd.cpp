@@ -318,7 +318,10 @@ void ComputeCrowd::render(int frame, Framebuffer& fb, PassTimes* times) {
     start_pass = Clock::now();
     read_frame(queue, DeviceFrame{&color, &depth, &normal, nullptr, &instance}, fb);
     visibility_cleared_ = true;
+    const double read_ms = lap(start_pass);
+    start_pass = Clock::now();
     if (outputs.lod) passes.fill_lod(fb);
+    const double lod_ms = ms_since(start_pass);
     if (times) {
       std::string geometry_note = passes.crowd().tiers == 2 ? "" : "skipped";
       if (geometry_batches_ > 1)
@@ -327,7 +330,8 @@ void ComputeCrowd::render(int frame, Framebuffer& fb, PassTimes* times) {
       times->push_back({"5 billboards", billboards_ms, ""});
       times->push_back({"6 geometry", geometry_ms, geometry_note});
       times->push_back({"tiles", tiles_ms, ""});
-      times->push_back({"read", ms_since(start_pass), ""});
+      times->push_back({"read", read_ms, ""});
+      if (outputs.lod) times->push_back({"lod output", lod_ms, "each pixel's tier, from its id"});
     }
   } catch (const cl::Error& error) {
     throw RuntimeError("rendering the crowd of " + scene_.file.string() + ": " + describe(error));

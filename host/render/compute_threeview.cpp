@@ -128,6 +128,8 @@ void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
 
     start = Clock::now();
     read_frame(queue, DeviceFrame{&color, &depth, &normal, &iterations, &instance}, fb);
+    const double read_ms = ms_since(start);
+    start = Clock::now();
     if (outputs_.lod) {  // the tier each instance was drawn in this frame, by its id
       std::vector<std::uint8_t> tier;
       std::vector<std::uint16_t> view;
@@ -135,9 +137,10 @@ void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
       fill_lod(fb, [&](std::int32_t id) { return tier[std::size_t(id)]; });
     }
     if (times)
-      *times = {{"bin", bin_ms, "level of detail, tile bins"},
-                {"trace", trace_ms, ""},
-                {"read", ms_since(start), ""}};
+      *times = {
+          {"bin", bin_ms, "level of detail, tile bins"}, {"trace", trace_ms, ""}, {"read", read_ms, ""}};
+    if (times && outputs_.lod)
+      times->push_back({"lod output", ms_since(start), "each pixel's tier, from its id"});
   } catch (const cl::Error& error) {
     throw RuntimeError("tracing " + scene_.file.string() + ": " + triview::describe(error));
   }
