@@ -32,14 +32,14 @@ variants_of() {
   case "$1" in
     bake/bake.cl | crowd/crowd_update.cl | crowd/crowd_compact.cl | metrics/flip.cl) echo "|" ;;
     bake/edt.cl) echo "| EDT_COLUMN_BLOCK=1,32" ;; # column blocks per device (device_parameters)
-    crowd/crowd_lod.cl) echo "LOD_MAP=0,1 |" ;;
+    crowd/crowd_lod.cl) echo "LOD_MAP=0,1 | CROWD_SCALE=0,1" ;;
     crowd/crowd_billboards.cl | crowd/crowd_geometry.cl)
       echo "DEPTH_PASS=0,1,2 SHADING=0,1,2 | ANIMATED=0,1 TINT=0,1 OUT_DEPTH=0,1 OUT_NORMAL=0,1" \
-        "OUT_INSTANCE=0,1 CROWD_SMALL_BILLBOARD=32,0 CROWD_TEXEL_BITS=0,12"
+        "OUT_INSTANCE=0,1 CROWD_SMALL_BILLBOARD=32,0 CROWD_TEXEL_BITS=0,12 CROWD_SCALE=0,1"
       ;;
     crowd/crowd_bins.cl | crowd/crowd_tiles.cl | crowd/crowd_view_probe.cl)
       echo "DEPTH_PASS=0,1 SHADING=0,1,2 | ANIMATED=0,1 TINT=0,1 OUT_DEPTH=0,1 OUT_NORMAL=0,1" \
-        "OUT_INSTANCE=0,1 CROWD_SMALL_BILLBOARD=32,0 CROWD_TEXEL_BITS=0,12"
+        "OUT_INSTANCE=0,1 CROWD_SMALL_BILLBOARD=32,0 CROWD_TEXEL_BITS=0,12 CROWD_SCALE=0,1"
       ;;
     threeview/threeview_bins.cl | threeview/fetch_step_bench.cl) echo "|" ;;
     threeview/threeview_trace.cl)

@@ -106,6 +106,7 @@ TEST(CrowdCli, StatsEffectsTableFollowsTheScene) {
   ASSERT_EQ(plain.exit_code, 0) << plain.output;
   EXPECT_TRUE(contains(effect_row(plain.output, "shading"), "on   SHADING=1 (lambert)")) << plain.output;
   EXPECT_TRUE(effect_row(plain.output, "tint").starts_with("on   TINT=1")) << plain.output;
+  EXPECT_TRUE(effect_row(plain.output, "scale").starts_with("off  CROWD_SCALE=0")) << plain.output;
   EXPECT_TRUE(effect_row(plain.output, "output depth").starts_with("off  OUT_DEPTH=0")) << plain.output;
   EXPECT_TRUE(effect_row(plain.output, "output lod").starts_with("off")) << plain.output;
   EXPECT_TRUE(effect_row(plain.output, "output lod").ends_with(" -")) << plain.output;
@@ -115,13 +116,16 @@ TEST(CrowdCli, StatsEffectsTableFollowsTheScene) {
 
   const std::string other = dir + "/other";
   std::filesystem::create_directories(other);
-  std::string scene = read_file(write_crowd_scene(other, R"(, "color": false)"));
+  std::string scene = read_file(write_crowd_scene(other, R"(, "color": false, "scale": [0.75, 1.5])"));
   scene.insert(scene.find(R"("crowd")"), R"("effects": {"shading": "phong", "outputs": ["lod"]}, )");
   write_file(other + "/crowd.json", scene);
   const Process changed = run_triview("render " + other + "/crowd.json -o " + dir + "/b.exr --stats");
   ASSERT_EQ(changed.exit_code, 0) << changed.output;
   EXPECT_TRUE(contains(effect_row(changed.output, "shading"), "on   SHADING=2 (phong)")) << changed.output;
   EXPECT_TRUE(effect_row(changed.output, "tint").starts_with("off  TINT=0")) << changed.output;
+  EXPECT_TRUE(effect_row(changed.output, "scale").starts_with("on   CROWD_SCALE=1 (crowd.scale [0.75, 1.5])"))
+      << changed.output;
+  EXPECT_TRUE(contains(changed.output, "-DCROWD_SCALE=1")) << changed.output;
   EXPECT_TRUE(effect_row(changed.output, "output instance_id").starts_with("on   OUT_INSTANCE=1"))
       << "lod output comes with ids\n"
       << changed.output;
@@ -251,6 +255,11 @@ TEST(CrowdCli, BadBatchSpecsExitTwo) {
     EXPECT_TRUE(contains(p.output, message)) << args << "\n" << p.output;
   }
   EXPECT_EQ(files_in(dir), std::vector<std::string>{"crowd.json"});
+  write_file(dir + "/scale.json", R"({"crowd": {"scale": [1.5, 0.5]}})");
+  const Process scale = run_triview("render " + dir + "/scale.json -o " + dir + "/s.png");
+  EXPECT_EQ(scale.exit_code, 2) << scale.output;
+  EXPECT_TRUE(contains(scale.output, "scale.json: crowd.scale: must be [min, max]")) << scale.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/s.png"));
   write_file(dir + "/walk.json", R"({"crowd": {"behavior": "walk", "model": "builtin:torus"}})");
   const Process walk = run_triview("render " + dir + "/walk.json -o " + dir + "/w.png");
   EXPECT_EQ(walk.exit_code, 2) << walk.output;

@@ -7,6 +7,7 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/matrix_transform.hpp>
+#include <tuple>
 
 #include "host/render/compute_crowd.hpp"
 #include "host/scene/scene.hpp"
@@ -123,11 +124,15 @@ TEST(CrowdLodMap, LookingStraightDown) {
 // only where the impostor would be magnified too: taller on screen than m times its cell (or
 // at or behind the camera's plane, nearer than any such depth).
 TEST(CrowdDetail, ThresholdsAtAndAroundTheirValues) {
-  for (const auto& [visibility, magnification] : {std::pair{0.0f, 0.0f}, {0.2f, 0.0f}, {0.0f, 0.5f}}) {
+  // The last with characters of several sizes (crowd.scale): one s times the model's height
+  // stands s times as tall on screen.
+  for (const auto& [visibility, magnification, scaled] :
+       {std::tuple{0.0f, 0.0f, false}, {0.2f, 0.0f, false}, {0.0f, 0.5f, false}, {0.0f, 0.5f, true}}) {
     const Scene scene = crowd_scene(
         // 3003: not a multiple of the eight characters a detail work-item takes.
         std::string(R"("count": 3003, "lod": {"map_size": 4, "visibility": )") + std::to_string(visibility) +
-        ", \"magnification\": " + std::to_string(magnification) + "}, " + kSmallAtlas);
+        ", \"magnification\": " + std::to_string(magnification) + "}, " +
+        (scaled ? R"("scale": [0.4, 2.5], )" : "") + kSmallAtlas);
     ComputeCrowd renderer = make_renderer(scene);
     const float t = 0.95f;
     ASSERT_EQ(scene.crowd->threshold, t);
@@ -151,7 +156,7 @@ TEST(CrowdDetail, ThresholdsAtAndAroundTheirValues) {
     const std::vector<std::uint8_t> tiers = renderer.passes().tiers();
     const std::vector<CrowdCharacter> characters = renderer.passes().characters();
     const CrowdFrame f = renderer.frame_params();
-    std::uint32_t impostors = 0, geometry = 0, magnified_geometry = 0;
+    std::uint32_t impostors = 0, geometry = 0, magnified_geometry = 0, sized_apart = 0;
     for (std::size_t i = 0; i < characters.size(); ++i) {
       auto texel = [&](float v, int axis) {
         return std::clamp(int(std::floor((v - f.area_min[axis]) / (f.area_max[axis] - f.area_min[axis]) * 4)),
@@ -162,7 +167,10 @@ TEST(CrowdDetail, ThresholdsAtAndAroundTheirValues) {
       const glm::vec3 forward = glm::normalize(camera.target - camera.position);
       const float depth =
           glm::dot(glm::vec3(characters[i].x, f.center_y, characters[i].z) - camera.position, forward);
-      const float pixels = renderer.passes().assets().atlas.model_height * float(camera.height) / 2 /
+      const std::uint32_t h = crowd_variation(scene.crowd->seed, std::uint32_t(i), CROWD_VARY_SCALE);
+      const float s = scene.crowd->scale[0] +
+                      (scene.crowd->scale[1] - scene.crowd->scale[0]) * (float(h & 0xffffu) / 65536.0f);
+      const float pixels = s * renderer.passes().assets().atlas.model_height * float(camera.height) / 2 /
                            (std::tan(glm::radians(camera.fov_y_deg) / 2) * depth);
       const float limit = float(f.cell) * magnification;
       // On the edge (to rounding) either tier is right.
@@ -170,6 +178,7 @@ TEST(CrowdDetail, ThresholdsAtAndAroundTheirValues) {
       const bool magnified =
           magnification == 0 || depth <= 0 || pixels > limit || (edge && tiers[i] == CROWD_TIER_GEOMETRY);
       magnified_geometry += magnification > 0 && w > t && magnified;
+      sized_apart += w > t && magnified != (pixels / s > limit);  // the scale decided its tier
       const int expected = w > t && magnified ? CROWD_TIER_GEOMETRY
                            : w > visibility   ? CROWD_TIER_IMPOSTOR
                                               : CROWD_TIER_CULLED;
@@ -183,6 +192,9 @@ TEST(CrowdDetail, ThresholdsAtAndAroundTheirValues) {
     EXPECT_GT(geometry, 0u);
     if (magnification > 0) {
       EXPECT_GT(magnified_geometry, 0u);
+    }
+    if (scaled) {
+      EXPECT_GT(sized_apart, 0u);
     }
   }
 }

@@ -65,6 +65,11 @@ Agreement agreement(const Scene& scene, std::vector<int> frames = {0}) {
   return worst;
 }
 
+void print_agreement(const char* what, const Agreement& g) {
+  std::printf("%s: silhouette mismatch %.3f%%, same ids %.4f, colour PSNR %.1f dB\n", what,
+              g.comparison.silhouette_mismatch_percent, g.same_id_fraction, g.comparison.color_psnr);
+}
+
 void expect_agreement(const Agreement& g, bool want_geometry) {
   EXPECT_GT(g.counts.impostors, 0u);
   if (want_geometry) {
@@ -82,6 +87,37 @@ TEST(CrowdRaster, WalkerBothTiersAgreeWithComputeOverAnimationFrames) {
       "lod": {"threshold": 0.85}, )") +
                                   kSmallAtlas);
   expect_agreement(agreement(scene, {0, 5, 13}), true);
+}
+
+TEST(CrowdRaster, ScaledCharactersAgreeWithComputeOnBothTiers) {
+  // crowd.scale on both paths: the same size, view and tier for each character.
+  const Scene scene = crowd_scene(std::string(R"("count": 600, "area": {"min": [-12, -30], "max": [12, 12]},
+      "scale": [0.6, 1.5], "lod": {"threshold": 0.85}, )") +
+                                  kSmallAtlas);
+  const Agreement both = agreement(scene, {0, 5, 13});
+  print_agreement("scaled, both tiers", both);
+  expect_agreement(both, true);
+  const Scene walkers = crowd_scene(std::string(R"("count": 500, "behavior": "walk", "scale": [0.5, 2],
+      "area": {"min": [-12, -30], "max": [12, 12]}, "lod": {"tiers": 1}, )") +
+                                    kSmallAtlas);
+  const Agreement one = agreement(walkers, {0, 9});
+  print_agreement("scaled walkers, one tier", one);
+  expect_agreement(one, false);
+}
+
+TEST(CrowdRaster, ScaledNearGeometryOnlyAgrees) {
+  const Scene scene = crowd_scene(std::string(R"("count": 40, "area": {"min": [-4, -6], "max": [4, 4]},
+      "scale": [0.7, 1.4], "lod": {"threshold": 0.0, "magnification": 0}, )") +
+                                      kSmallAtlas,
+                                  R"({"position": [0, 3, 10], "target": [0, 0.8, 0], "width": 160,
+      "height": 120, "far": 60})");
+  const Agreement g = agreement(scene, {0, 3});
+  print_agreement("scaled, near geometry only", g);
+  EXPECT_GT(g.counts.geometry, 0u);
+  EXPECT_GT(g.comparison.both, 500u);
+  EXPECT_LE(g.comparison.silhouette_mismatch_percent, 1.0);
+  EXPECT_GT(g.same_id_fraction, 0.97);
+  EXPECT_GT(g.comparison.color_psnr, 30.0);
 }
 
 TEST(CrowdRaster, WalkersWalkingUntintedOneTier) {

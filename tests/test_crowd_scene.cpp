@@ -33,6 +33,10 @@ TEST(CrowdScene, FieldsAndDefaults) {
   EXPECT_EQ(d.crowd->threshold, 0.95f);
   EXPECT_EQ(d.crowd->atlas.slices, 16);
   EXPECT_EQ(d.crowd->atlas.stacks, 8);
+  EXPECT_FALSE(d.crowd->scaled());
+  const Scene scaled = parse_scene(R"({"crowd": {"scale": [0.8, 1.25]}})", "s.json");
+  EXPECT_EQ(scaled.crowd->scale, glm::vec2(0.8f, 1.25f));
+  EXPECT_TRUE(scaled.crowd->scaled());
 }
 
 TEST(CrowdScene, BadFieldsAreNamed) {
@@ -50,6 +54,12 @@ TEST(CrowdScene, BadFieldsAreNamed) {
       {R"({"crowd": {"animation": ""}})", "crowd.animation: must name an animation (or give its index)"},
       {R"({"crowd": {"lod": {"magnification": -1}}})",
        "crowd.lod.magnification: must be in [0, 1e+06], got -1"},
+      {R"({"crowd": {"scale": [2, 1]}})",
+       "crowd.scale: must be [min, max] with 0.01 <= min <= max <= 100, got [2, 1]"},
+      {R"({"crowd": {"scale": [0, 1]}})", "crowd.scale: must be [min, max] with 0.01 <= min"},
+      {R"({"crowd": {"scale": [-1, 1]}})", "crowd.scale: must be [min, max] with 0.01 <= min"},
+      {R"({"crowd": {"scale": [1, 1e39]}})", "crowd.scale[1]: must be within float range"},
+      {R"({"crowd": {"scale": 1.5}})", "crowd.scale: must be an array of 2 numbers"},
       {R"({"objects": []})", "objects: needs at least one object"},
   };
   for (const auto& [json, message] : cases) {

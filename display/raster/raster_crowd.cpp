@@ -36,6 +36,7 @@ GlslDefines crowd_defines(const Scene& scene, const CrowdPasses& passes) {
   d["TINT"] = scene.crowd->color ? "1" : "0";
   // Animated exactly when the compute path compiles ANIMATED=1.
   d["ANIMATED"] = passes.animated() ? "1" : "0";
+  d["CROWD_SCALE"] = scene.crowd->scaled() ? "1" : "0";
   return d;
 }
 
@@ -147,6 +148,8 @@ void RasterCrowd::set_uniforms() {
     gl::glProgramUniform1f(program, location("crowd_elevation_min"), f.elevation_min);
     gl::glProgramUniform1f(program, location("crowd_elevation_step"), f.elevation_step);
     gl::glProgramUniform3fv(program, location("crowd_ground_color"), 1, f.ground_color);
+    gl::glProgramUniform1f(program, location("crowd_scale_min"), f.scale_min);
+    gl::glProgramUniform1f(program, location("crowd_scale_range"), f.scale_range);
   }
 }
 

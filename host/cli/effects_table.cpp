@@ -36,6 +36,10 @@ std::vector<EffectRow> scene_effects(const Scene& scene) {
   if (scene.crowd) {
     const CrowdSpec& c = *scene.crowd;
     rows.push_back({"tint", c.color, define("TINT", c.color) + " (crowd.color)", ""});
+    rows.push_back({"scale", c.scaled(),
+                    define("CROWD_SCALE", c.scaled()) +
+                        (c.scaled() ? strprintf(" (crowd.scale [%g, %g])", c.scale[0], c.scale[1]) : ""),
+                    ""});
   }
   const Outputs& o = e.outputs;
   rows.push_back({"output depth", o.depth, define("OUT_DEPTH", o.depth), ""});

@@ -54,6 +54,7 @@ ComputeCrowd::ComputeCrowd(ClContext& cl, const Scene& scene, std::shared_ptr<Cr
       .define("OUT_DEPTH", out.depth ? 1 : 0)
       .define("OUT_NORMAL", out.normal ? 1 : 0)
       .define("OUT_INSTANCE", out.instance_id ? 1 : 0)
+      .define("CROWD_SCALE", crowd.scaled() ? 1 : 0)
       .define("CROWD_SMALL_BILLBOARD", std::max(0, options.small_billboard_pixels))
       .define("CROWD_TEXEL_BITS", key_texel_bits);
   for (int pass : atomics64_ ? std::vector<int>{0} : std::vector<int>{1, 2}) {

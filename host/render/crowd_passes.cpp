@@ -110,6 +110,12 @@ CrowdPasses::CrowdPasses(ClContext& cl, const Scene& scene, CrowdAssets assets)
     for (const glm::vec3& p : m.positions)
       radius_ = std::max(radius_, glm::length(p - glm::vec3(0, center_y_, 0)));
   radius_ = std::max(radius_, std::hypot(atlas.half_width, 0.5f * atlas.model_height));
+  // Scaled characters: the farthest a sphere of radius s r about (0, s center_y, 0) reaches
+  // from the unscaled centre, over the range (largest at its ends).
+  reach_ = radius_;
+  if (crowd_.scaled())
+    for (const float s : {crowd_.scale[0], crowd_.scale[1]})
+      reach_ = std::max(reach_, s * radius_ + std::abs(s - 1) * std::abs(center_y_));
   const Mesh& bind = assets_.poses.front();
   triangles_ = int(bind.triangle_count());
   vertices_ = int(bind.vertex_count());
@@ -124,7 +130,7 @@ CrowdPasses::CrowdPasses(ClContext& cl, const Scene& scene, CrowdAssets assets)
   if (!two_tiers) skipped_.push_back("LOD map and geometry: one tier (impostors only)");
 
   BuildOptions lod;
-  lod.define("LOD_MAP", two_tiers ? 1 : 0);
+  lod.define("LOD_MAP", two_tiers ? 1 : 0).define("CROWD_SCALE", crowd_.scaled() ? 1 : 0);
   update_ = cl.kernel("crowd/crowd_update.cl", "crowd_update");
   lod_ = cl.kernel("crowd/crowd_lod.cl", "crowd_lod_map", lod);
   detail_ = cl.kernel("crowd/crowd_lod.cl", "crowd_detail", lod);
@@ -183,15 +189,15 @@ CrowdFrame CrowdPasses::frame_params(const Camera& camera) const {
   set_plane(4, glm::cross(forward + ty * up, right), camera.position);  // top side
   set_plane(5, glm::cross(right, forward - ty * up), camera.position);  // bottom side
   for (int k = 0; k < 2; ++k) {
-    f.area_min[k] = crowd_.area_min[k] - radius_;
-    f.area_max[k] = crowd_.area_max[k] + radius_;
+    f.area_min[k] = crowd_.area_min[k] - reach_;
+    f.area_max[k] = crowd_.area_max[k] + reach_;
   }
   f.lod_size = crowd_.lod_size;
   f.threshold = crowd_.threshold;
   f.visibility = crowd_.visibility;
   f.count = tv_int(count_);
   f.center_y = center_y_;
-  f.radius = radius_;
+  f.radius = reach_;
   const BillboardAtlas& atlas = assets_.atlas;
   f.slices = atlas.parameters.slices;
   f.stacks = atlas.parameters.stacks;
@@ -216,6 +222,8 @@ CrowdFrame CrowdPasses::frame_params(const Camera& camera) const {
   f.tint = crowd_.color;
   f.seed = crowd_.seed;
   f.ground = crowd_.ground;
+  f.scale_min = crowd_.scale[0];
+  f.scale_range = crowd_.scale[1] - crowd_.scale[0];
   return f;
 }
 

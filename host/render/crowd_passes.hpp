@@ -88,6 +88,7 @@ class CrowdPasses {
   std::vector<std::string> skipped_;
   CrowdUpdateParams update_params_{};
   float center_y_ = 0, radius_ = 0;
+  float reach_ = 0;  // radius_, widened to hold every scaled character's sphere
   int triangles_ = 0, vertices_ = 0;
 
   cl::Kernel update_, lod_, detail_, counts_kernel_, scan_, expand_;

@@ -1,6 +1,7 @@
 #include "host/scene/crowd_scene.hpp"
 
 #include "bake/mesh/procedural.hpp"
+#include "host/core/strprintf.hpp"
 #include "host/scene/scene_field.hpp"
 
 namespace triview {
@@ -28,7 +29,7 @@ CrowdAtlasSettings read_atlas(const Field& f, const std::filesystem::path& base)
 
 CrowdSpec read_crowd(const Field& f, const std::filesystem::path& base) {
   f.expect_object({"count", "area", "seed", "color", "behavior", "model", "animate", "animation", "height",
-                   "speed", "fps", "lod", "ground", "atlas"});
+                   "scale", "speed", "fps", "lod", "ground", "atlas"});
   CrowdSpec c;
   if (f.has("count")) c.count = f["count"].integer_in(0, 0x7fffffff);
   if (f.has("area")) {
@@ -58,6 +59,13 @@ CrowdSpec read_crowd(const Field& f, const std::filesystem::path& base) {
     if (c.animation.empty()) a.fail("must name an animation (or give its index)");
   }
   if (f.has("height")) c.height = float(f["height"].number_in(0, 1e6, true));
+  if (f.has("scale")) {
+    const Field s = f["scale"];
+    c.scale = s.vec<2>();
+    if (!(c.scale[0] >= 0.01f && c.scale[0] <= c.scale[1] && c.scale[1] <= 100))
+      s.fail(strprintf("must be [min, max] with 0.01 <= min <= max <= 100, got [%g, %g]", c.scale[0],
+                       c.scale[1]));
+  }
   if (f.has("speed")) c.speed = float(f["speed"].number_in(0, 1e6));
   if (f.has("fps")) c.fps = float(f["fps"].number_in(0, 1e4, true));
   if (f.has("lod")) {

@@ -31,6 +31,7 @@ struct CrowdSpec {
   bool animate = true;                   // false: every character holds the first frame
   std::string animation;                 // the model's animation to play: a name or index; empty: the first
   float height = 1.8f;                   // the model is scaled to this height
+  glm::vec2 scale{1, 1};                 // each character's size over that: in [min, max]
   float speed = 1.4f;                    // walk: units per second
   float fps = 30;                        // frames per second of scene time
   int tiers = 2;                         // 1: impostors only; 2: impostors and near geometry
@@ -43,7 +44,8 @@ struct CrowdSpec {
   CrowdAtlasSettings atlas;
 
   bool moves() const { return behavior != CrowdBehavior::stand; }
-  bool updates() const { return moves() || animate; }  // else no update pass runs
+  bool updates() const { return moves() || animate; }    // else no update pass runs
+  bool scaled() const { return scale != glm::vec2(1); }  // else CROWD_SCALE=0
 };
 
 // Reads `crowd` (f is that field); paths resolve against `base`.

@@ -19,6 +19,16 @@ inline int8 crowd_select_views(__constant CrowdFrame* f, float8 x, float8 y, flo
   return crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, (uint8)(0u), x, y, z);
 }
 
+/* Eight characters' sizes relative to the model (crowd.scale), in lanes; 1 where the build
+ * leaves scale out. */
+inline float8 crowd_scales_of(__constant CrowdFrame* f, uint8 id) {
+#if CROWD_SCALE
+  return crowd_scale_lanes(f->seed, id, f->scale_min, f->scale_range);
+#else
+  return (float8)(1.0f);
+#endif
+}
+
 inline int crowd_frame_of(__constant CrowdFrame* f, tv_uint pose) {
 #if ANIMATED
   return crowd_frame_index(CROWD_PHASE(pose), f->frames);
@@ -94,6 +104,19 @@ inline CrowdSpans crowd_billboard_spans(__constant CrowdFrame* f, float8 x, floa
   s.v_scale = 1.0f / (v1 - v0);
   s.origin = origin;
   return s;
+}
+
+/* The crossings of quads scaled by s about their base: the quad s times as wide (the offset
+ * along qx over s gives the unscaled u) and its rows s times as high. */
+inline void crowd_scale_spans(CrowdSpans* s, float8 scale) {
+#pragma OPENCL FP_CONTRACT OFF
+  const float8 inv = 1.0f / scale;
+  s->along0 *= inv;
+  s->along_x *= inv;
+  s->along_y *= inv;
+  s->u0 *= inv;
+  s->v1 *= scale;
+  s->v_scale *= inv;
 }
 
 /* The atlas texel each lane's pixel (x, y) sees of its lane's billboard, or -1 outside the

@@ -16,13 +16,17 @@
 inline uint view_word(int cell, int stack) { return (uint)cell | (uint)stack << 24; }
 #define VIEW_CELL(view) ((view)&0xffffffu)
 
-/* The plane crossings of quads at (x, z) with normals (nx, 0, nz) showing the view `view`
- * (view_word), in lanes. */
-inline CrowdSpans cell_spans(__constant CrowdFrame* f, __global const float2* stack_v, uint view, float8 x,
-                             float8 z, float8 nx, float8 nz) {
+/* The plane crossings of character id's quads at (x, z) with normals (nx, 0, nz) showing the
+ * view `view` (view_word), in lanes. */
+inline CrowdSpans cell_spans(__constant CrowdFrame* f, __global const float2* stack_v, uint id, uint view,
+                             float8 x, float8 z, float8 nx, float8 nz) {
   const float2 v = stack_v[view >> 24]; /* the stack's rows */
-  return crowd_billboard_spans(f, x, z, nx, nz, (float8)(v.x), (float8)(v.y),
-                               (int8)(crowd_cell_origin(f, (int)VIEW_CELL(view))));
+  CrowdSpans s = crowd_billboard_spans(f, x, z, nx, nz, (float8)(v.x), (float8)(v.y),
+                                       (int8)(crowd_cell_origin(f, (int)VIEW_CELL(view))));
+#if CROWD_SCALE
+  crowd_scale_spans(&s, crowd_scales_of(f, (uint8)(id)));
+#endif
+  return s;
 }
 
 /* A screen rectangle (x0, x1, y0, y1) from its two words, x0 | x1 << 16 and y0 | y1 << 16. */
@@ -43,7 +47,7 @@ inline CrowdSpans billboard_spans_of(__constant CrowdFrame* f, __global const Cr
   float8 nx, nz;
   crowd_billboard_normals(f, x, z, (uint8)(ch.pose), &nx, &nz);
   *pose = ch.pose;
-  return cell_spans(f, stack_v, views[3 * id], x, z, nx, nz);
+  return cell_spans(f, stack_v, id, views[3 * id], x, z, nx, nz);
 }
 
 #endif

@@ -125,9 +125,17 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
   float xs[8], zs[8];
   uint poses[8];
   vstore8(id, 0, ids), vstore8(x, 0, xs), vstore8(z, 0, zs), vstore8(pose, 0, poses);
+  /* A character s times the model's size: its centre s times as high, its quad and the part of
+   * it each cell covers s times as large. */
+#if CROWD_SCALE
+  const float8 scale = crowd_scales_of(f, as_uint8(id));
+  const float8 center_y = f->center_y * scale;
+#else
+  const float8 center_y = (float8)(f->center_y);
+#endif
   int slice_stack[8];
   vstore8(crowd_view_toward(f->slices, f->stacks, f->elevation_min, f->elevation_step, pose,
-                            f->position[0] - x, (float8)(f->position[1] - f->center_y), f->position[2] - z),
+                            f->position[0] - x, f->position[1] - center_y, f->position[2] - z),
           0, slice_stack);
   int cell[8];
   uint view[8];
@@ -139,7 +147,13 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
   __global const uint* const box_words = (__global const uint*)cell_boxes;
   const int8 first_box_word = 4 * vload8(0, cell);
   float box[4][8];
-  for (int k = 0; k < 4; ++k) vstore8(as_float8(gather_uint8(box_words, first_box_word + k)), 0, box[k]);
+  for (int k = 0; k < 4; ++k) {
+#if CROWD_SCALE
+    vstore8(scale * as_float8(gather_uint8(box_words, first_box_word + k)), 0, box[k]);
+#else
+    vstore8(as_float8(gather_uint8(box_words, first_box_word + k)), 0, box[k]);
+#endif
+  }
   float8 nx, nz;
   crowd_billboard_normals(f, x, z, pose, &nx, &nz);
   const CrowdRects r = billboard_rects(f, x, z, nx, nz, vload8(0, box[0]), vload8(0, box[1]),
@@ -175,7 +189,7 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     }
     for (int ty = rect.z / CROWD_TILE; ty <= rect.w / CROWD_TILE; ++ty) /* a race of equal stores */
       for (int tx = rect.x / CROWD_TILE; tx <= rect.y / CROWD_TILE; ++tx) tile_marks[ty * tiles_x + tx] = 1u;
-    const CrowdSpans span = cell_spans(f, stack_v, view[i], (float8)(xs[i]), (float8)(zs[i]),
+    const CrowdSpans span = cell_spans(f, stack_v, (uint)ids[i], view[i], (float8)(xs[i]), (float8)(zs[i]),
                                        (float8)(nxs[i]), (float8)(nzs[i])); /* this billboard in every lane */
     const float8 lane_rows = (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
     for (int px = rect.x; px <= rect.y; ++px)

@@ -40,5 +40,6 @@ CROWD_HASH_FN tv_uint crowd_variation(tv_uint seed, tv_uint id, tv_uint what) {
 #define CROWD_VARY_SPEED 2u
 #define CROWD_VARY_COLOR 3u
 #define CROWD_VARY_PLACE 4u
+#define CROWD_VARY_SCALE 5u
 
 #endif

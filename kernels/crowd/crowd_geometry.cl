@@ -26,13 +26,21 @@ __kernel void crowd_geometry_vertices(__constant CrowdFrame* f, __global const C
   const int item = get_global_id(0);
   if (item >= batch * runs) return;
   const int local_g = item / runs, v0 = (item % runs) * CROWD_VERTEX_RUN;
-  const CrowdCharacter ch = characters[list[f->list_capacity - 1 - (first + local_g)]];
+  const int id = list[f->list_capacity - 1 - (first + local_g)];
+  const CrowdCharacter ch = characters[id];
   const float2 cs = crowd_heading_cs(ch.pose);
   const float3 at = (float3)(ch.x, 0.0f, ch.z);
+#if CROWD_SCALE /* about the character's base */
+  const float scale = crowd_scales_of(f, (uint8)((uint)id)).s0;
+#endif
   __global const float4* posed = positions + crowd_frame_of(f, ch.pose) * f->vertices;
   const int v1 = min(v0 + CROWD_VERTEX_RUN, f->vertices);
   for (int v = v0; v < v1; ++v) {
+#if CROWD_SCALE
+    const float3 c = crowd_view_space(f, at + scale * crowd_to_world(cs, posed[v].xyz));
+#else
     const float3 c = crowd_view_space(f, at + crowd_to_world(cs, posed[v].xyz));
+#endif
     screen[local_g * f->vertices + v] = crowd_screen_vertex(f, c);
   }
 }

@@ -8,9 +8,16 @@
  * an impostor above `visibility`, else culled (step functions).
  *
  * LOD_MAP 0 (a one-tier crowd) skips the map: each character's bounding sphere is tested
- * against the frustum directly, visible characters are impostors. */
+ * against the frustum directly, visible characters are impostors.
+ *
+ * CROWD_SCALE 1 (crowd_options.h): characters of several sizes. The host widens `radius` to
+ * the farthest any scaled sphere reaches from the unscaled centre, so both tests stay
+ * conservative; a character s times the model's size is geometry out to s times the depth. */
 #pragma OPENCL FP_CONTRACT OFF /* texel lookup as the host computes it */
+#include "crowd/crowd_options.h"
+#include "common/tv_prelude_cl.h"
 #include "crowd/crowd_shared.h"
+#include "crowd/crowd_view.h"
 
 #ifndef LOD_MAP
 #define LOD_MAP 1
@@ -79,8 +86,15 @@ __kernel void crowd_detail(__constant CrowdFrame* f, __global const CrowdCharact
    * crowd paper proposes beyond its threshold): else the impostor looks the same for less. */
   const float8 depth = (x - f->position[0]) * f->forward[0] + (y - f->position[1]) * f->forward[1] +
                        (z - f->position[2]) * f->forward[2];
+#if CROWD_SCALE
+  const uint8 ids = (uint8)((uint)i0) + convert_uint8(min((int8)(0, 1, 2, 3, 4, 5, 6, 7), n - 1));
+  const float8 geometry_depth =
+      f->geometry_depth * crowd_scale_lanes(f->seed, ids, f->scale_min, f->scale_range);
+#else
+  const float geometry_depth = f->geometry_depth;
+#endif
   const int8 t = select(select((int8)(CROWD_TIER_CULLED), (int8)(CROWD_TIER_IMPOSTOR), w > f->visibility),
-                        (int8)(CROWD_TIER_GEOMETRY), w > f->threshold & depth < f->geometry_depth);
+                        (int8)(CROWD_TIER_GEOMETRY), w > f->threshold & depth < geometry_depth);
 #else
   const int8 t = select((int8)(CROWD_TIER_CULLED), (int8)(CROWD_TIER_IMPOSTOR),
                         spheres_in_frustum(f, x, y, z, f->radius));

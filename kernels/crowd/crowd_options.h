@@ -4,8 +4,10 @@
  * crowd_geometry.cl, crowd_tiles.cl, crowd_view_probe.cl) and their defaults, where a build
  * sets none (host/render/crowd_renderer.cpp sets every one): DEPTH_PASS 0/1/2 (see
  * crowd_visibility.h), ANIMATED 0/1, TINT 0/1, SHADING 0/1/2, OUT_DEPTH, OUT_NORMAL,
- * OUT_INSTANCE 0/1. CROWD_TEXEL_BITS is crowd_visibility.h's, CROWD_SMALL_BILLBOARD
- * crowd_shared.h's. Included first, by those passes and by the headers that read them. */
+ * OUT_INSTANCE 0/1, CROWD_SCALE 0/1 (per-character scale, crowd.scale, which crowd_lod.cl
+ * reads too; 0: every character at the model's size, no scale worked out). CROWD_TEXEL_BITS
+ * is crowd_visibility.h's, CROWD_SMALL_BILLBOARD crowd_shared.h's. Included first, by those
+ * passes and by the headers that read them. */
 
 #ifndef DEPTH_PASS
 #define DEPTH_PASS 0
@@ -27,6 +29,9 @@
 #endif
 #ifndef OUT_INSTANCE
 #define OUT_INSTANCE 0
+#endif
+#ifndef CROWD_SCALE
+#define CROWD_SCALE 0
 #endif
 
 #endif

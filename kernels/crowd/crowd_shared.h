@@ -115,6 +115,9 @@ typedef struct {
   tv_uint seed;
   tv_int ground;
   tv_float ground_color[3];
+  /* Per-character scale (CROWD_SCALE 1): lo + range u about the character's base. */
+  tv_float scale_min;
+  tv_float scale_range;
   TV_FRAME_LIGHTING_FIELDS
 } CrowdFrame;
 

@@ -149,6 +149,13 @@ TV_INLINE CrowdTintLanes crowd_tint_lanes(tv_uint seed, TV_LU id) {
   return tint;
 }
 
+/* The per-character size (crowd.scale), in lanes: lo + range u, u in [0, 1) in steps of
+ * 2^-16 from the character's id and the crowd's seed, so the same on both paths and the host. */
+TV_INLINE TV_LF crowd_scale_lanes(tv_uint seed, TV_LU id, float lo, float range) {
+  const TV_LF u = TV_LFLOAT(crowd_variation_lanes(seed, id, CROWD_VARY_SCALE) & 0xffffu) * (1.0f / 65536.0f);
+  return lo + range * u;
+}
+
 TV_INLINE vec3 crowd_tint(tv_uint seed, tv_uint id) {
   const CrowdTintLanes tint = crowd_tint_lanes(seed, TV_LUSPLAT(id));
   return TV_VEC3(TV_LANE0(tint.r), TV_LANE0(tint.g), TV_LANE0(tint.b));

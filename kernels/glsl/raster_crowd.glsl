@@ -18,6 +18,8 @@ uniform float crowd_center_y;
 uniform float crowd_half_width;
 uniform float crowd_elevation_min;
 uniform float crowd_elevation_step;
+uniform float crowd_scale_min; /* CROWD_SCALE: per-character scale lo + range u */
+uniform float crowd_scale_range;
 uniform vec3 crowd_ground_color;
 
 /* CrowdCharacter: x, z, pose (12 bytes). */
@@ -26,6 +28,16 @@ layout(std430, binding = 4) readonly buffer CrowdList { int list_data[]; };
 
 vec2 character_xz(int id) { return vec2(character_data[3 * id], character_data[3 * id + 1]); }
 uint character_pose(int id) { return floatBitsToUint(character_data[3 * id + 2]); }
+
+/* The character's size relative to the model, as the compute path works it out. */
+float character_scale(int id)
+{
+#if CROWD_SCALE
+    return crowd_scale_lanes(uint(crowd_seed), uint(id), crowd_scale_min, crowd_scale_range);
+#else
+    return 1.0f;
+#endif
+}
 
 int character_frame(uint pose)
 {

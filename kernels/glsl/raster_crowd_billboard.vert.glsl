@@ -19,7 +19,8 @@ void main()
     vec2 xz = character_xz(character);
     uint pose = character_pose(character);
     vec3 base = vec3(xz.x, 0.0f, xz.y);
-    vec3 to_camera = camera_position - vec3(xz.x, crowd_center_y, xz.y);
+    float scale = character_scale(character); /* about the base: centre, quad and rows */
+    vec3 to_camera = camera_position - vec3(xz.x, crowd_center_y * scale, xz.y);
     vec2 level = to_camera.xz;
     float horizontal = length(level);
     int slice_stack = crowd_view_toward(crowd_slices, crowd_stacks, crowd_elevation_min, crowd_elevation_step, pose,
@@ -36,8 +37,8 @@ void main()
     vec2 rows = stack_v[view.y];
     cell_origin = ivec2(view.x * crowd_cell, (character_frame(pose) * crowd_stacks + view.y) * crowd_cell);
     int corner = gl_VertexID;
-    world_position = base + ((corner & 1) != 0 ? crowd_half_width : -crowd_half_width) * qx +
-                     vec3(0.0f, (corner & 2) != 0 ? rows.y : rows.x, 0.0f);
+    world_position = base + scale * (((corner & 1) != 0 ? crowd_half_width : -crowd_half_width) * qx +
+                                     vec3(0.0f, (corner & 2) != 0 ? rows.y : rows.x, 0.0f));
     quad_uv = vec2((corner & 1) != 0 ? 1.0f : 0.0f, (corner & 2) != 0 ? 0.0f : 1.0f);
     /* GL clips a quad the near plane cuts; the compute path leaves out the same pixels. */
     gl_Position = view_projection * vec4(world_position, 1.0f);

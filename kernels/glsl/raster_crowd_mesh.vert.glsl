@@ -24,7 +24,7 @@ void main()
     uint pose = character_pose(character);
     vec2 cs = crowd_heading_cs(pose);
     int v = character_frame(pose) * crowd_vertices + gl_VertexID;
-    world_position = vec3(xz.x, 0.0f, xz.y) + crowd_to_world(cs, posed_position[v].xyz);
+    world_position = vec3(xz.x, 0.0f, xz.y) + character_scale(character) * crowd_to_world(cs, posed_position[v].xyz);
     world_normal = crowd_to_world(cs, posed_normal[v].xyz);
     uv = vertex_uv;
     albedo = vertex_albedo;
