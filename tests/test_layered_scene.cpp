@@ -230,6 +230,10 @@ TEST(MixedCli, SameBytesAtAnyThreadCountAndAcrossShardsWithStatsForBothParts) {
   for (const char* part : {"compute 3-view + compute crowd", "12 instances", "96 characters", "objects/trace",
                            "crowd/1 update", "depth merge"})
     EXPECT_TRUE(contains(stats.output, part)) << part << " in\n" << stats.output;
+  // The effects of both: the objects' texture and the crowd's tint and scale.
+  EXPECT_TRUE(effect_row(stats.output, "texture").starts_with("on   TEXTURE=1")) << stats.output;
+  EXPECT_TRUE(effect_row(stats.output, "tint").starts_with("on   TINT=1")) << stats.output;
+  EXPECT_TRUE(effect_row(stats.output, "scale").starts_with("off  CROWD_SCALE=0")) << stats.output;
 }
 
 }  // namespace
