@@ -412,6 +412,8 @@ TEST(ThreeViewBins, AnObjectWithoutAMeshHasNoBillboardTier) {
   ASSERT_EQ(p.exit_code, 0) << p.output;
   EXPECT_TRUE(contains(p.output, "1 3-view, 1 billboard")) << p.output;
   EXPECT_TRUE(contains(p.output, "'file_only' has no mesh, so no billboard tier")) << p.output;
+  EXPECT_TRUE(contains(p.output, "splat below 0, billboard below 1000 px")) << "the effects table\n"
+                                                                            << p.output;
 }
 
 TEST(ThreeViewBins, TheLodOutputSaysWhichTierDrewEachPixel) {

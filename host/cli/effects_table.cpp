@@ -31,8 +31,18 @@ std::vector<EffectRow> scene_effects(const Scene& scene) {
   std::vector<EffectRow> rows;
   rows.push_back({"shading", e.shading != Shading::none,
                   "SHADING=" + std::to_string(int(e.shading)) + " (" + kShading[int(e.shading)] + ")", ""});
-  if (!scene.objects.empty())
+  if (!scene.objects.empty()) {
     rows.push_back({"texture", e.texture, define("TEXTURE", e.texture) + " (objects' albedo maps)", ""});
+    // The objects' tiers below the 3-view: picked by the selection pass every path runs.
+    const LevelOfDetail& lod = scene.lod;
+    const bool tiers = lod.splat_below > 0 || lod.billboard_below > 0;
+    rows.push_back(
+        {"object tiers", tiers,
+         tiers ? strprintf("splat below %g, billboard below %g %s", lod.splat_below, lod.billboard_below,
+                           lod.metric == LodMetric::weight ? "(LOD weight)" : "px")
+               : "every instance 3-view",
+         ""});
+  }
   if (scene.crowd) {
     const CrowdSpec& c = *scene.crowd;
     rows.push_back({"tint", c.color, define("TINT", c.color) + " (crowd.color)", ""});
