@@ -4,10 +4,12 @@
  * scalars and arrays of them, so the layout is the same on both sides. */
 #ifdef __OPENCL_C_VERSION__
 typedef int tv_int;
+typedef uint tv_uint;
 typedef float tv_float;
 #else
 #include <cstdint>
 typedef std::int32_t tv_int;
+typedef std::uint32_t tv_uint;
 typedef float tv_float;
 #endif
 

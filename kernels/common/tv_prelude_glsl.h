@@ -3,6 +3,8 @@
 /* The GLSL side of the small language the shared trace headers are written in (the OpenCL C
  * side is tv_prelude_cl.h): the same names, mapped to GLSL 4.50 types and constructors. */
 #define TV_INLINE
+#define TV_SHARED_FN
+#define tv_uint uint
 #define TV_VEC2(a, b) vec2((a), (b))
 #define TV_VEC3(a, b, c) vec3((a), (b), (c))
 #define TV_VEC4(a, b, c, d) vec4((a), (b), (c), (d))

@@ -2,7 +2,7 @@
 #define TRIVIEW_CROWD_OPTIONS_H
 /* The build options of the crowd's raster passes (crowd_billboards.cl, crowd_bins.cl,
  * crowd_geometry.cl, crowd_tiles.cl, crowd_view_probe.cl) and their defaults, where a build
- * sets none (host/render/crowd_renderer.cpp sets every one): DEPTH_PASS 0/1/2 (see
+ * sets none (host/render/compute_crowd.cpp sets every one): DEPTH_PASS 0/1/2 (see
  * crowd_visibility.h), ANIMATED 0/1, TINT 0/1, SHADING 0/1/2, OUT_DEPTH, OUT_NORMAL,
  * OUT_INSTANCE 0/1, CROWD_SCALE 0/1 (per-character scale, crowd.scale, which crowd_lod.cl
  * reads too; 0: every character at the model's size, no scale worked out). CROWD_TEXEL_BITS

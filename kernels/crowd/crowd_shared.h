@@ -1,14 +1,8 @@
 #ifndef TRIVIEW_CROWD_SHARED_H
 #define TRIVIEW_CROWD_SHARED_H
-/* Shared by the crowd passes (kernels/crowd/crowd_*.cl) and host/render/crowd_renderer.cpp: valid OpenCL C
+/* Shared by the crowd passes (kernels/crowd/crowd_*.cl) and host/render/crowd_passes.cpp: valid OpenCL C
  * 1.2 and C++. Only 4-byte scalars and arrays of them, so the layout is the same on both sides. */
-#include "threeview/trace_shared.h" /* tv_int, tv_float, TRIVIEW_MAX_LIGHTS */
-
-#ifdef __OPENCL_C_VERSION__
-typedef uint tv_uint;
-#else
-typedef std::uint32_t tv_uint;
-#endif
+#include "threeview/trace_shared.h" /* tv_int, tv_uint, tv_float, TRIVIEW_MAX_LIGHTS */
 
 #define CROWD_BEHAVIOR_STATIC 0
 #define CROWD_BEHAVIOR_SPIN 1

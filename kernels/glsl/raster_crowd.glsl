@@ -1,7 +1,6 @@
 /* The crowd on the raster path: the pass buffers of the compute path (the characters and the
  * compacted impostor / geometry list, CrowdCharacter and int as the OpenCL passes wrote them)
  * and the crowd's constants, with the view, frame and tint written once in crowd_view.h. */
-#define tv_uint uint
 #define CROWD_HASH_FN
 #include "crowd/crowd_character.h"
 #include "crowd/crowd_view.h"
