@@ -162,7 +162,7 @@ void RasterGeometry::render(int, Framebuffer& fb, PassTimes* times) {
   const double draw_ms = ms_since(start);
   start = Clock::now();
   fb = target_.read(scene_.effects.outputs);
-  fill_lod(fb, [](std::int32_t) { return TRIVIEW_TIER_GEOMETRY; });
+  fill_lod(fb, [](std::int32_t, int, int) { return TRIVIEW_TIER_GEOMETRY; });
   if (times) *times = {{"draw", draw_ms, ""}, {"read", ms_since(start), ""}};
 }
 

@@ -90,17 +90,25 @@ void RasterThreeView::list_tiers() {
   billboard_entries_.clear();
   for (std::size_t i = 0; i < tier_.size(); ++i) {
     const std::int32_t id = std::int32_t(i);
-    if (tier_[i] == TRIVIEW_TIER_THREEVIEW) threeview_.push_back(id);
-    if (tier_[i] == TRIVIEW_TIER_SPLAT) splats_.push_back(id);
-    if (tier_[i] == TRIVIEW_TIER_BILLBOARD) billboard_entries_.emplace_back(id, view_[i]);
+    // A crossfading instance is in both of its tiers' lists; the fragments keep each pixel
+    // in one (raster_crossfade.glsl).
+    const int tier = TRIVIEW_TIER_OF(tier_[i]), crossfade = TRIVIEW_TIER_CROSSFADE;
+    if (tier == TRIVIEW_TIER_THREEVIEW || tier == crossfade) threeview_.push_back(id);
+    if (tier == TRIVIEW_TIER_SPLAT) splats_.push_back(id);
+    if (tier == TRIVIEW_TIER_BILLBOARD || tier == crossfade) billboard_entries_.emplace_back(id, view_[i]);
   }
   auto list = [](const auto& items) { return make_buffer(items.data(), items.size() * sizeof(items[0])); };
   threeview_list_ = list(threeview_);
   splat_list_ = list(splats_);
   billboard_list_ = list(billboard_entries_);
+  if (scene_.effects.crossfade > 0) {  // the tier bytes, read four to a uint
+    std::vector<std::uint8_t> words(tier_);
+    words.resize((words.size() + 4) / 4 * 4, 0);
+    tier_bytes_ = list(words);
+  }
 }
 
-void RasterThreeView::render(int, Framebuffer& fb, PassTimes* times) {
+void RasterThreeView::render(int frame_index, Framebuffer& fb, PassTimes* times) {
   auto start = Clock::now();
   if (lod_) list_tiers();
   const double lod_ms = ms_since(start);
@@ -113,6 +121,11 @@ void RasterThreeView::render(int, Framebuffer& fb, PassTimes* times) {
   gl::glEnable(GL_CULL_FACE);
   gl::glCullFace(GL_FRONT);
   gl::glEnable(GL_DEPTH_CLAMP);
+  if (scene_.effects.crossfade > 0) {
+    gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, tier_bytes_.get());
+    for (GLuint program : {program_.get(), billboard_program_.get()})
+      gl::glProgramUniform1i(program, gl::glGetUniformLocation(program, "frame_index"), frame_index);
+  }
   gl::glUseProgram(program_.get());
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 0, texels_.get());
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 1, attributes_.get());
@@ -145,9 +158,11 @@ void RasterThreeView::render(int, Framebuffer& fb, PassTimes* times) {
   const double read_ms = ms_since(start);
   start = Clock::now();
   if (lod_)
-    fill_lod(fb, [&](std::int32_t id) { return tier_[std::size_t(id)]; });
+    fill_lod(fb, [&](std::int32_t id, int x, int y) {
+      return ObjectLod::pixel_tier(tier_[std::size_t(id)], id, x, y, frame_index);
+    });
   else
-    fill_lod(fb, [](std::int32_t) { return TRIVIEW_TIER_THREEVIEW; });
+    fill_lod(fb, [](std::int32_t, int, int) { return TRIVIEW_TIER_THREEVIEW; });
   if (times) {
     times->clear();
     if (lod_) times->push_back({"lod", lod_ms, "tiers on the device, their lists to GL"});
@@ -160,14 +175,7 @@ void RasterThreeView::render(int, Framebuffer& fb, PassTimes* times) {
 
 std::vector<std::string> RasterThreeView::summary() const {
   if (!lod_) return {};
-  const auto& c = lod_->tier_counts();
-  std::vector<std::string> lines = {"objects     " + std::to_string(instance_count_) +
-                                    " instances: " + std::to_string(c[TRIVIEW_TIER_THREEVIEW]) + " 3-view, " +
-                                    std::to_string(c[TRIVIEW_TIER_BILLBOARD]) + " billboard, " +
-                                    std::to_string(c[TRIVIEW_TIER_SPLAT]) + " splat, " +
-                                    std::to_string(c[TRIVIEW_TIER_CULLED]) + " culled"};
-  for (const std::string& line : lod_->summary()) lines.push_back(line);
-  return lines;
+  return lod_->summary();
 }
 
 void RasterThreeView::set_camera(const Camera& camera) {

@@ -54,6 +54,7 @@ class RasterThreeView final : public Renderer {
   GlBuffer texels_, attributes_, instances_, placements_, impostors_;
   GlBuffer billboards_, billboard_cells_, billboard_texels_;
   GlBuffer threeview_list_, billboard_list_, splat_list_;  // per tier its instances
+  GlBuffer tier_bytes_;                                    // with a crossfade: tier_, on GL
   GlVertexArray empty_;
   FrameTarget target_;
   int instance_count_ = 0;

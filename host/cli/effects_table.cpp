@@ -42,6 +42,14 @@ std::vector<EffectRow> scene_effects(const Scene& scene) {
                            lod.metric == LodMetric::weight ? "(LOD weight)" : "px")
                : "every instance 3-view",
          ""});
+    const bool fade = e.crossfade > 0;
+    rows.push_back(
+        {"crossfade", fade,
+         define("CROSSFADE", fade) + (fade ? strprintf(" (3-view to billboard over %g to %g)",
+                                                       lod.billboard_below * (1 - 0.5 * e.crossfade),
+                                                       lod.billboard_below * (1 + 0.5 * e.crossfade))
+                                           : ""),
+         ""});
   }
   if (scene.crowd) {
     const CrowdSpec& c = *scene.crowd;

@@ -26,14 +26,16 @@ struct Framebuffer {
 // output as named channels (Z, gl_depth, N.X N.Y N.Z, iterations, instance_id, lod).
 void write_framebuffer(const std::filesystem::path& path, const Framebuffer& frame);
 
-// Fills fb.lod (when fb.outputs.lod) from the instance ids: `tier_of(id)` for a hit, 0 for a miss.
+// Fills fb.lod (when fb.outputs.lod) from the instance ids: `tier_of(id, x, y)` for a hit at
+// pixel (x, y), 0 for a miss.
 template <class TierOf>
 void fill_lod(Framebuffer& fb, TierOf tier_of) {
   if (!fb.outputs.lod) return fb.lod.clear();
   fb.lod.assign(std::size_t(fb.width) * fb.height, 0);
   if (fb.instance_id.size() != fb.lod.size()) return;  // no ids, no tiers to tell
-  for (std::size_t i = 0; i < fb.lod.size(); ++i)
-    if (fb.instance_id[i] >= 0) fb.lod[i] = std::uint8_t(tier_of(fb.instance_id[i]));
+  for (int y = 0, i = 0; y < fb.height; ++y)
+    for (int x = 0; x < fb.width; ++x, ++i)
+      if (fb.instance_id[i] >= 0) fb.lod[i] = std::uint8_t(tier_of(fb.instance_id[i], x, y));
 }
 
 // The paper's figure 12: hits white to red as iterations grow, misses blue to black.

@@ -24,7 +24,8 @@ ComputeThreeView::ComputeThreeView(ClContext& cl, const Scene& scene, const Trac
       .define("OUT_DEPTH", outputs_.depth ? 1 : 0)
       .define("OUT_NORMAL", outputs_.normal ? 1 : 0)
       .define("OUT_ITERATIONS", outputs_.iterations ? 1 : 0)
-      .define("OUT_INSTANCE", outputs_.instance_id ? 1 : 0);
+      .define("OUT_INSTANCE", outputs_.instance_id ? 1 : 0)
+      .define("CROSSFADE", scene_.effects.crossfade > 0 ? 1 : 0);
   for (const auto& [name, value] : extra_defines) options.define(name, value);
   variant_ = options.str();
   trace_ = cl.kernel("threeview/threeview_trace.cl", "threeview_trace", options);
@@ -73,7 +74,7 @@ void ComputeThreeView::bin(const TraceLod& lod) {
   entries_ = entries;
 }
 
-void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
+void ComputeThreeView::render(int frame_index, Framebuffer& fb, PassTimes* times) {
   const Camera& camera = scene_.camera;
   const int width = camera.width, height = camera.height;
   const std::size_t pixels = std::size_t(width) * height;
@@ -108,6 +109,7 @@ void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
     frame.binary_steps = scene_.render.binary_steps;
     frame.tile_size = lod.tile_size;
     frame.tiles_x = lod.tiles_x;
+    frame.frame_index = frame_index;
     auto output = [&](bool wanted, std::size_t bytes_per_pixel) {
       return cl::Buffer(context, CL_MEM_WRITE_ONLY, wanted ? pixels * bytes_per_pixel : 16);
     };
@@ -115,7 +117,7 @@ void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
                normal = output(outputs_.normal, 16), iterations = output(outputs_.iterations, 4),
                instance = output(outputs_.instance_id, 4);
     set_args(trace_, frame, lod_.impostors, lod_.instances, lod_.placements, tile_offsets_, entry_items_,
-             entry_depths_, entry_rects_, lod_.views, lod_.billboards, lod_.billboard_cells,
+             entry_depths_, entry_rects_, lod_.tiers, lod_.views, lod_.billboards, lod_.billboard_cells,
              billboard_texels_, texels_, attributes_, color, depth, normal, iterations, instance);
     start = Clock::now();
     const std::size_t group_x = std::size_t(cl_.parameters().trace_group_x),
@@ -134,7 +136,9 @@ void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
       std::vector<std::uint8_t> tier;
       std::vector<std::uint16_t> view;
       lod_.read_tiers(tier, view);
-      fill_lod(fb, [&](std::int32_t id) { return tier[std::size_t(id)]; });
+      fill_lod(fb, [&](std::int32_t id, int x, int y) {
+        return ObjectLod::pixel_tier(tier[std::size_t(id)], id, x, y, frame_index);
+      });
     }
     if (times)
       *times = {
@@ -147,15 +151,10 @@ void ComputeThreeView::render(int, Framebuffer& fb, PassTimes* times) {
 }
 
 std::vector<std::string> ComputeThreeView::summary() const {
-  const auto& c = lod_.tier_counts();
-  std::vector<std::string> lines = {
-      "objects     " + std::to_string(lod_.instance_count()) +
-          " instances: " + std::to_string(c[TRIVIEW_TIER_THREEVIEW]) + " 3-view, " +
-          std::to_string(c[TRIVIEW_TIER_BILLBOARD]) + " billboard, " + std::to_string(c[TRIVIEW_TIER_SPLAT]) +
-          " splat, " + std::to_string(c[TRIVIEW_TIER_CULLED]) + " culled",
-      "bins        " + std::to_string(entries_) + " entries in " + std::to_string(tile_count_) +
-          " tiles of " + std::to_string(tile()) + "x" + std::to_string(tile())};
-  for (const std::string& line : lod_.summary()) lines.push_back(line);
+  std::vector<std::string> lines = lod_.summary();
+  lines.insert(lines.begin() + 1, "bins        " + std::to_string(entries_) + " entries in " +
+                                      std::to_string(tile_count_) + " tiles of " + std::to_string(tile()) +
+                                      "x" + std::to_string(tile()));
   return lines;
 }
 

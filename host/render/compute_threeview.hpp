@@ -37,8 +37,8 @@ class ComputeThreeView final : public Renderer {
   // For tests: every instance's tier, screen rectangle and nearest depth for the current
   // camera, and the tiles' bins (tile() pixels square, row by row), as the device makes them.
   struct Tiers {
-    std::vector<std::uint8_t> tier;
-    std::vector<glm::ivec4> rect;  // x0, y0, x1, y1; x0 > x1 when nothing is drawn
+    std::vector<std::uint8_t> tier;  // TRIVIEW_TIER_BYTE
+    std::vector<glm::ivec4> rect;    // x0, y0, x1, y1; x0 > x1 when nothing is drawn
     std::vector<float> depth;
   };
   Tiers tiers();

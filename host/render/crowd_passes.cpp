@@ -316,7 +316,7 @@ std::vector<CrowdCharacter> CrowdPasses::characters() {
 
 void CrowdPasses::fill_lod(Framebuffer& fb) {
   const std::vector<std::uint8_t> tier = tiers();
-  triview::fill_lod(fb, [&](std::int32_t id) {
+  triview::fill_lod(fb, [&](std::int32_t id, int, int) {
     return tier[std::size_t(id)] == CROWD_TIER_GEOMETRY ? TRIVIEW_TIER_GEOMETRY : TRIVIEW_TIER_BILLBOARD;
   });
 }

@@ -1,5 +1,6 @@
 #include "host/render/object_lod.hpp"
 
+#include "common/crossfade.h"
 #include "host/cl/cl_error.hpp"
 #include "host/cl/device_buffers.hpp"
 #include "host/core/errors.hpp"
@@ -8,7 +9,7 @@
 namespace triview {
 
 ObjectLod::ObjectLod(ClContext& cl, const Scene& scene, const TraceAssets& assets)
-    : cl_(cl), lod_(scene.lod) {
+    : cl_(cl), lod_(scene.lod), fade_band_(scene.effects.crossfade) {
   if (assets.impostors.size() != scene.objects.size())
     throw RuntimeError("one impostor per scene object expected");
   const SceneInstances packed = scene_instances(scene);
@@ -49,7 +50,16 @@ TraceLod ObjectLod::params(const Camera& camera, int tile) const {
   lod.splats = lod_.splats ? 1 : 0;
   lod.billboard_below = lod_.billboard_below;
   lod.weight_metric = lod_.metric == LodMetric::weight ? 1 : 0;
+  lod.fade_band = fade_band_;
   return lod;
+}
+
+int ObjectLod::pixel_tier(std::uint8_t tier_byte, std::int32_t id, int x, int y, int frame) {
+  const int tier = TRIVIEW_TIER_OF(tier_byte);
+  if (tier != TRIVIEW_TIER_CROSSFADE) return tier;
+  return tv_fade_far(tv_uint(x), tv_uint(y), tv_uint(id), tv_uint(frame), TRIVIEW_FADE_SHARE(tier_byte))
+             ? TRIVIEW_TIER_BILLBOARD
+             : TRIVIEW_TIER_THREEVIEW;
 }
 
 void ObjectLod::select(const TraceLod& lod, cl::Buffer& tile_counts) {
@@ -80,11 +90,18 @@ void ObjectLod::read_tiers(std::vector<std::uint8_t>& tier, std::vector<std::uin
 std::vector<std::string> ObjectLod::summary() const {
   // The instance (where it stands, which placement) and what each frame keeps of it:
   // rectangle, depth, tier, and the atlas cell where some object has a billboard tier.
-  std::vector<std::string> lines = {"memory      " + std::to_string(bytes_per_instance()) +
-                                    " B per instance (" + std::to_string(sizeof(TraceInstance)) +
-                                    " its position and placement), " + std::to_string(placement_count_) +
-                                    (placement_count_ == 1 ? " placement" : " placements") + " of " +
-                                    std::to_string(sizeof(TracePlacement)) + " B"};
+  const auto& c = tier_counts_host_;
+  std::string tiers = "objects     " + std::to_string(instance_count_) +
+                      " instances: " + std::to_string(c[TRIVIEW_TIER_THREEVIEW]) + " 3-view, " +
+                      std::to_string(c[TRIVIEW_TIER_BILLBOARD]) + " billboard, ";
+  if (fade_band_ > 0) tiers += std::to_string(c[TRIVIEW_TIER_CROSSFADE]) + " crossfading, ";
+  tiers +=
+      std::to_string(c[TRIVIEW_TIER_SPLAT]) + " splat, " + std::to_string(c[TRIVIEW_TIER_CULLED]) + " culled";
+  std::vector<std::string> lines = {
+      tiers, "memory      " + std::to_string(bytes_per_instance()) + " B per instance (" +
+                 std::to_string(sizeof(TraceInstance)) + " its position and placement), " +
+                 std::to_string(placement_count_) + (placement_count_ == 1 ? " placement" : " placements") +
+                 " of " + std::to_string(sizeof(TracePlacement)) + " B"};
   for (const std::string& name : without_billboard_)
     lines.push_back("object      '" + name +
                     "' has no mesh, so no billboard tier: 3-view down to the splats");

@@ -28,8 +28,12 @@ class ObjectLod {
   void read_tier_counts(bool blocking);
   const std::array<std::uint32_t, TRIVIEW_TIERS>& tier_counts() const { return tier_counts_host_; }
 
-  // This frame's tier and atlas cell of every instance, read back (the raster path's lists).
+  // This frame's tier byte (TRIVIEW_TIER_BYTE) and atlas cell of every instance, read back
+  // (the raster path's lists).
   void read_tiers(std::vector<std::uint8_t>& tier, std::vector<std::uint16_t>& view);
+  // The tier that draws pixel (x, y) of instance `id` in frame `frame`, of its tier byte: a
+  // crossfading instance's 3-view or billboard there (kernels/common/crossfade.h).
+  static int pixel_tier(std::uint8_t tier_byte, std::int32_t id, int x, int y, int frame);
 
   std::size_t instance_count() const { return instance_count_; }
   bool has_billboards() const { return has_billboards_; }
@@ -38,8 +42,8 @@ class ObjectLod {
   std::size_t bytes_per_instance() const {
     return sizeof(TraceInstance) + kFrameBytes + (has_billboards_ ? 2 : 0);
   }
-  // "memory ..." and, for each object with no billboard tier while the scene asks for one,
-  // a line saying so.
+  // The last frame's count of each tier, "memory ..." and, for each object with no billboard
+  // tier while the scene asks for one, a line saying so.
   std::vector<std::string> summary() const;
 
   // Device buffers: per instance, and the tables they index.
@@ -49,6 +53,7 @@ class ObjectLod {
  private:
   ClContext& cl_;
   LevelOfDetail lod_;
+  float fade_band_ = 0;  // effects.crossfade
   cl::Kernel bounds_;
   cl::Buffer tier_counts_;
   std::size_t instance_count_ = 0, placement_count_ = 0;

@@ -55,8 +55,9 @@ std::vector<DirectionalLight> read_lights(const Field& f) {
 }
 
 Effects read_effects(const Field& f) {
-  f.expect_object({"shading", "texture", "outputs", "ambient"});
+  f.expect_object({"shading", "texture", "outputs", "ambient", "crossfade"});
   Effects e;
+  if (f.has("crossfade")) e.crossfade = float(f["crossfade"].number_in(0, 1));
   if (f.has("shading")) e.shading = Shading(f["shading"].choice({"none", "lambert", "phong"}));
   if (f.has("texture")) e.texture = f["texture"].boolean();
   if (f.has("ambient")) e.ambient = f["ambient"].vec<3>();
@@ -260,6 +261,10 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& path) {
   }
   if (root.has("render")) scene.render = read_render(root["render"], base);
   if (root.has("lod")) scene.lod = read_lod(root["lod"]);
+  if (scene.effects.crossfade > 0 && scene.lod.billboard_below <= 0)
+    root["effects"]["crossfade"].fail(
+        "fades an object between its 3-view and its billboard about lod.billboard_below, which "
+        "this scene does not set");
   return scene;
 }
 

@@ -43,6 +43,10 @@ struct Effects {
   bool texture = true;  // albedo from the attribute maps; off: a uniform light grey
   Outputs outputs;
   glm::vec3 ambient{0.15f};
+  // The dithered crossfade between an object's 3-view and billboard tiers: the band's width
+  // about lod.billboard_below, as a fraction of it (0.2: from 0.9 to 1.1 times the bound).
+  // 0: none, the tier changes at the bound.
+  float crossfade = 0;
 };
 
 struct Transform {

@@ -5,6 +5,7 @@
 #include "glsl/raster_frame.glsl"
 #include "threeview/billboard_quad.h"
 #include "glsl/raster_pixel.glsl"
+#include "glsl/raster_crossfade.glsl"
 
 layout(std430, binding = 7) readonly buffer BillboardTexels { vec4 billboard_texels[]; };
 
@@ -16,6 +17,9 @@ flat in ivec3 quad_texels;
 
 void main()
 {
+#if CROSSFADE
+    if (!crossfade_keeps(instance, TRIVIEW_TIER_BILLBOARD)) discard;
+#endif
     vec3 dir = pixel_ray();
     TvQuadEdges q;
     q.corner = quad_corner;

@@ -15,12 +15,15 @@ layout(std430, binding = 1) readonly buffer Attributes { vec4 attributes[]; };
            (j) * ((view) == 0 ? tv_widths.x : (view) == 1 ? tv_widths.y : tv_widths.z) + (i)]
 #include "threeview/threeview_step.h"
 #include "glsl/raster_pixel.glsl"
+#include "glsl/raster_crossfade.glsl"
 
 flat in int instance;
 
-
 void main()
 {
+#if CROSSFADE
+    if (!crossfade_keeps(instance, TRIVIEW_TIER_THREEVIEW)) discard;
+#endif
     vec3 dir = pixel_ray();
     vec3 o = instance_to_object(instance, camera_position);
     vec3 d_scaled = instance_to_object_vector(instance, dir);

@@ -8,6 +8,8 @@
 #include "threeview/affine.h"
 #include "threeview/billboard_hit.h"
 #include "threeview/trace_shared.h"
+/* after trace_shared.h, which declares tv_uint */
+#include "common/crossfade.h"
 
 /* Instance i's rectangle (x0, y0, x1, y1; x0 > x1 when it draws nothing), the camera depth no
  * point of it is nearer than, and its tier. Counts the tiles' entries and each tier. */
@@ -31,7 +33,7 @@ __kernel void threeview_instance_bounds(const TraceLod lod, __global const Trace
   const float3 center = instance_to_world(&placement, &instance, 0.5f * (box_lo + box_hi));
   /* The box's corners in world space: the bounding sphere's diameter in pixels at its centre's
    * depth picks the tier, and what is drawn of a 3-view or splat instance lies within them. */
-  float3 corners[8];
+  float3 corners[12];
   float radius = 0.0f;
   for (int k = 0; k < 8; ++k) {
     corners[k] = instance_to_world(
@@ -46,17 +48,34 @@ __kernel void threeview_instance_bounds(const TraceLod lod, __global const Trace
                         : zc > 0.0f       ? 2.0f * radius * lod.focal / zc
                                           : INFINITY;
   uchar tier = TRIVIEW_TIER_THREEVIEW;
-  if (measure < lod.splat_below)
+  int share = 0; /* of TV_FADE_LEVELS, the billboard's, while crossfading */
+  if (measure < lod.splat_below) {
     tier = TRIVIEW_TIER_SPLAT;
-  else if (measure < lod.billboard_below && imp.billboard >= 0)
-    tier = TRIVIEW_TIER_BILLBOARD;
-  /* A billboard is drawn within the opaque part of its quad facing the eye. */
+  } else if (imp.billboard >= 0) {
+    /* Below the band the billboard, above it the 3-view, within it the billboard's share
+     * falling from all to none across it; no band: the bound itself. */
+    const float lo = lod.billboard_below * (1.0f - 0.5f * lod.fade_band),
+                hi = lod.billboard_below * (1.0f + 0.5f * lod.fade_band);
+    if (measure < lo) {
+      tier = TRIVIEW_TIER_BILLBOARD;
+    } else if (measure < hi) {
+      share = (int)rint(TV_FADE_LEVELS * (hi - measure) / (hi - lo));
+      tier = share <= 0                     ? TRIVIEW_TIER_THREEVIEW
+             : share >= (int)TV_FADE_LEVELS ? TRIVIEW_TIER_BILLBOARD
+                                            : TRIVIEW_TIER_CROSSFADE;
+    }
+  }
+  /* A billboard is drawn within the opaque part of its quad facing the eye; a crossfading
+   * instance within its box and that part. */
   int corner_count = 8;
-  if (tier == TRIVIEW_TIER_BILLBOARD) {
+  if (tier == TRIVIEW_TIER_BILLBOARD || tier == TRIVIEW_TIER_CROSSFADE) {
     __global const TraceBillboard* b = &billboards[imp.billboard];
     const int cell = tv_billboard_cell(b, &placement, &instance, eye);
     views[i] = (ushort)cell;
-    tv_billboard_quad(b, billboard_cells, &placement, &instance, cell, corners, &corner_count);
+    const int first = tier == TRIVIEW_TIER_CROSSFADE ? 8 : 0; /* after the box's, or alone */
+    int quad_corners;
+    tv_billboard_quad(b, billboard_cells, &placement, &instance, cell, corners + first, &quad_corners);
+    corner_count = first + quad_corners;
   }
   float nearest = INFINITY;
   float2 ndc_lo = (float2)(INFINITY), ndc_hi = (float2)(-INFINITY);
@@ -103,7 +122,7 @@ __kernel void threeview_instance_bounds(const TraceLod lod, __global const Trace
   }
   rects[i] = convert_short4(rect); /* frames are at most 16384 pixels a side */
   depths[i] = fmax(0.0f, nearest);
-  tiers[i] = tier;
+  tiers[i] = TRIVIEW_TIER_BYTE(tier, tier == TRIVIEW_TIER_CROSSFADE ? share : 0);
   atomic_inc(&tier_counts[tier]);
   if (tier == TRIVIEW_TIER_CULLED) return;
   for (int ty0 = rect.y / lod.tile_size; ty0 <= rect.w / lod.tile_size; ++ty0)
@@ -133,11 +152,11 @@ __kernel void threeview_bin_fill(const TraceLod lod, __global const short4* rect
                                  __global short4* entry_rects) {
   const int i = get_global_id(0);
   if (i >= lod.count) return;
-  const uchar tier = tiers[i];
+  const int tier = TRIVIEW_TIER_OF(tiers[i]);
   if (tier == TRIVIEW_TIER_CULLED) return;
   const int4 rect = convert_int4(rects[i]);
   const float depth = depths[i];
-  const int item = TRIVIEW_ITEM(i, (int)tier);
+  const int item = TRIVIEW_ITEM(i, tier);
   for (int ty0 = rect.y / lod.tile_size; ty0 <= rect.w / lod.tile_size; ++ty0)
     for (int tx0 = rect.x / lod.tile_size; tx0 <= rect.z / lod.tile_size; ++tx0) {
       const int tile = ty0 * lod.tiles_x + tx0;

@@ -7,7 +7,9 @@
  * Build options select what a scene asks for, so nothing else is compiled in:
  *   TECHNIQUE 0 3-view, 1 the True Impostors baseline (true_impostor_step.h instead);
  *   SHADING 0 none, 1 lambert, 2 phong;  TEXTURE 0/1;
- *   OUT_DEPTH, OUT_NORMAL, OUT_ITERATIONS, OUT_INSTANCE 0/1 (colour is always written).
+ *   OUT_DEPTH, OUT_NORMAL, OUT_ITERATIONS, OUT_INSTANCE 0/1 (colour is always written);
+ *   CROSSFADE 1: instances in the band about the billboard bound are 3-view or billboard
+ *     pixel by pixel (common/crossfade.h).
  * For `bench trace`'s count of the work, never in a render:
  *   TRACE_COUNT_BYTES 1: the iterations output holds the bytes the pixel read instead (texels,
  *     attributes, bin entries, instances, impostors);
@@ -37,6 +39,9 @@
 #endif
 #ifndef OUT_INSTANCE
 #define OUT_INSTANCE 0
+#endif
+#ifndef CROSSFADE
+#define CROSSFADE 0
 #endif
 #ifndef TRACE_COUNT_BYTES
 #define TRACE_COUNT_BYTES 0
@@ -70,6 +75,7 @@
 #if TECHNIQUE == TRIVIEW_TECHNIQUE_TRUE_IMPOSTOR
 #include "threeview/true_impostor_step.h"
 #endif
+#include "common/crossfade.h"
 #include "common/shading.h"
 #include "threeview/affine.h"
 #include "threeview/billboard_hit.h"
@@ -78,8 +84,8 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
                               __global const TraceInstance* instances,
                               __global const TracePlacement* placements, __global const int* tile_offsets,
                               __global const int* tile_items, __global const float* tile_depths,
-                              __global const short4* tile_rects, __global const ushort* views,
-                              __global const TraceBillboard* billboards,
+                              __global const short4* tile_rects, __global const uchar* tiers,
+                              __global const ushort* views, __global const TraceBillboard* billboards,
                               __global const float4* billboard_cells, __global const float4* billboard_texels,
                               __global const float4* texels, __global const float4* attributes,
                               __global float4* out_color, __global float2* out_depth,
@@ -120,7 +126,14 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
     if (x < r.x || y < r.y || x > r.z || y > r.w) continue;
     const int item = tile_items[k], index = TRIVIEW_ITEM_INDEX(item);
     TRACE_COUNT(4);
-    if (TRIVIEW_ITEM_TIER(item) == TRIVIEW_TIER_SPLAT) {
+    int tier = TRIVIEW_ITEM_TIER(item);
+#if CROSSFADE
+    if (tier == TRIVIEW_TIER_CROSSFADE)
+      tier = tv_fade_far(x, y, index, frame.frame_index, TRIVIEW_FADE_SHARE(tiers[index]))
+                 ? TRIVIEW_TIER_BILLBOARD
+                 : TRIVIEW_TIER_THREEVIEW;
+#endif
+    if (tier == TRIVIEW_TIER_SPLAT) {
       /* This pixel shows the object's mean albedo at its centre. */
       const TraceInstance instance = instances[index];
       const TracePlacement placement = placements[instance.placement];
@@ -137,7 +150,7 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
       }
       continue;
     }
-    if (TRIVIEW_ITEM_TIER(item) == TRIVIEW_TIER_BILLBOARD) {
+    if (tier == TRIVIEW_TIER_BILLBOARD) {
       const TraceInstance instance = instances[index];
       const TracePlacement placement = placements[instance.placement];
       float3 corners[4];

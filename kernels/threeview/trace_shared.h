@@ -50,6 +50,7 @@ typedef struct {
   tv_int mode;
   tv_int linear_steps; /* True Impostors: evenly spaced samples, then binary ones */
   tv_int binary_steps;
+  tv_int frame_index; /* the crossfade's pattern changes with it */
 } TraceFrame;
 
 /* Texels per side of a block column: the union of a block's intervals bounds long steps
@@ -122,7 +123,15 @@ typedef struct {
 #define TRIVIEW_TIER_THREEVIEW 2 /* the 3-view march */
 #define TRIVIEW_TIER_BILLBOARD 3 /* the view atlas's cell facing the camera */
 #define TRIVIEW_TIER_GEOMETRY 4  /* the mesh itself (a crowd's near tier, the geometry path) */
-#define TRIVIEW_TIERS 5
+/* In the band about the billboard bound (effects.crossfade): 3-view or billboard, pixel by
+ * pixel, by common/crossfade.h. Never a pixel's tier, only an instance's. */
+#define TRIVIEW_TIER_CROSSFADE 5
+#define TRIVIEW_TIERS 6
+/* An instance's tier byte: its tier and, while it crossfades, the billboard's share of its
+ * pixels (1 to TV_FADE_LEVELS - 1, in the five bits above). */
+#define TRIVIEW_TIER_BYTE(tier, share) ((tier) | ((share) << 3))
+#define TRIVIEW_TIER_OF(byte) ((byte)&7)
+#define TRIVIEW_FADE_SHARE(byte) ((byte) >> 3)
 
 /* What level-of-detail selection and binning read per frame. */
 typedef struct {
@@ -136,6 +145,8 @@ typedef struct {
   tv_int splats;            /* 1: splats are drawn; 0: an instance below splat_below is culled */
   tv_float billboard_below; /* below this, an object with a billboard atlas is its billboard */
   tv_int weight_metric;     /* 1: the bounds are LOD weights (far - z) / far, not pixels */
+  tv_float fade_band;       /* effects.crossfade: the band's width about billboard_below, as a
+                               fraction of it; 0: no crossfade */
 } TraceLod;
 
 /* A bin entry's item: the instance's index and, above it, the tier it is drawn in. */
