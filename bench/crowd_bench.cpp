@@ -102,7 +102,7 @@ int run_crowd_bench(ClContext& cl, const CrowdBenchOptions& options, std::ostrea
     if (gl) raster.emplace(passes, scene);
     // The counts of the middle of the path, the same passes on both paths.
     const CrowdCounts counts = passes->select(crowd_bench_camera(scene, options.frames / 2, options.frames));
-    const double bytes_per_character = CrowdPasses::bytes_per_character();
+    const double bytes_per_character = passes->bytes_per_character();
     Framebuffer frame;  // one for the whole path, as a viewer or a batch would keep it
     // Each path renders camera position k (0 the warm-up, 1 to `frames` timed) at scene frame
     // `number`, and returns its milliseconds.

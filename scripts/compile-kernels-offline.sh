@@ -32,20 +32,20 @@ variants_of() {
   case "$1" in
     bake/bake.cl | crowd/crowd_update.cl | crowd/crowd_compact.cl | metrics/flip.cl) echo "|" ;;
     bake/edt.cl) echo "| EDT_COLUMN_BLOCK=1,32" ;; # column blocks per device (device_parameters)
-    crowd/crowd_lod.cl) echo "LOD_MAP=0,1 | CROWD_SCALE=0,1" ;;
+    crowd/crowd_lod.cl) echo "LOD_MAP=0,1 | CROWD_SCALE=0,1 CROSSFADE=0,1" ;;
     crowd/crowd_billboards.cl | crowd/crowd_geometry.cl)
       echo "DEPTH_PASS=0,1,2 SHADING=0,1,2 | ANIMATED=0,1 TINT=0,1 OUT_DEPTH=0,1 OUT_NORMAL=0,1" \
-        "OUT_INSTANCE=0,1 CROWD_SMALL_BILLBOARD=32,0 CROWD_TEXEL_BITS=0,12 CROWD_SCALE=0,1"
+        "OUT_INSTANCE=0,1 CROWD_SMALL_BILLBOARD=32,0 CROWD_TEXEL_BITS=0,12 CROWD_SCALE=0,1 CROSSFADE=0,1"
       ;;
     crowd/crowd_bins.cl | crowd/crowd_tiles.cl | crowd/crowd_view_probe.cl)
       echo "DEPTH_PASS=0,1 SHADING=0,1,2 | ANIMATED=0,1 TINT=0,1 OUT_DEPTH=0,1 OUT_NORMAL=0,1" \
-        "OUT_INSTANCE=0,1 CROWD_SMALL_BILLBOARD=32,0 CROWD_TEXEL_BITS=0,12 CROWD_SCALE=0,1"
+        "OUT_INSTANCE=0,1 CROWD_SMALL_BILLBOARD=32,0 CROWD_TEXEL_BITS=0,12 CROWD_SCALE=0,1 CROSSFADE=0,1"
       ;;
     threeview/threeview_bins.cl | threeview/fetch_step_bench.cl) echo "|" ;;
     threeview/threeview_trace.cl)
       # TRACE_STOP and TRACE_COUNT_BYTES: the variants `bench trace` counts the work with.
       echo "TECHNIQUE=0,1 SHADING=0,1,2 | TEXTURE=0,1 OUT_DEPTH=0,1 OUT_NORMAL=0,1 OUT_ITERATIONS=0,1" \
-        "OUT_INSTANCE=0,1 TRACE_STOP=5,0,1,2,3,4 TRACE_COUNT_BYTES=0,1"
+        "OUT_INSTANCE=0,1 CROSSFADE=0,1 TRACE_STOP=5,0,1,2,3,4 TRACE_COUNT_BYTES=0,1"
       ;;
     *) return 1 ;;
   esac

@@ -55,7 +55,7 @@ triview_test_group(triview_tests_bake bake SOURCES test_bake.cpp test_bake_cli.c
 triview_test_group(triview_tests_trace trace SOURCES test_trace.cpp test_true_impostor.cpp test_threeview_bins.cpp)
 triview_test_group(triview_tests_crowd crowd SOURCES
   crowd_support.cpp test_billboard_atlas.cpp test_crowd_walk.cpp test_compute_crowd.cpp test_crowd_cli.cpp
-  test_crowd_device_assets.cpp test_crowd_passes.cpp test_crowd_raster.cpp test_crowd_scale.cpp test_crowd_scene.cpp
+  test_crowd_device_assets.cpp test_crowd_passes.cpp test_crowd_raster.cpp test_crowd_crossfade.cpp test_crowd_scale.cpp test_crowd_scene.cpp
   test_skinned_model.cpp)
 triview_test_group(triview_tests_layers layers SOURCES test_layered_scene.cpp test_crossfade.cpp)
 triview_test_group(triview_tests_gl gl SOURCES test_gl.cpp test_gl_cli.cpp test_view.cpp)

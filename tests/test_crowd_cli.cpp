@@ -81,7 +81,7 @@ TEST(CrowdCli, StatsShowPassesSkipsAndBytes) {
       run_triview("render " + write_crowd_scene(dir, "") + " -o " + dir + "/a.png --stats --repeat 2");
   ASSERT_EQ(full.exit_code, 0) << full.output;
   for (const char* part : {"1 update", "2 LOD map", "3 detail", "4 expansion", "5 billboards", "6 geometry",
-                           "tiles", "29.03 B per character", "tile bins"})
+                           "tiles", "29.05 B per character", "tile bins"})
     EXPECT_TRUE(contains(full.output, part)) << part << "\n" << full.output;
   EXPECT_FALSE(contains(full.output, "(skipped)")) << full.output;
   EXPECT_TRUE(contains(full.output, "-DOUT_INSTANCE=0")) << "the crowd's statistics need no id buffer\n"

@@ -37,6 +37,7 @@ GlslDefines crowd_defines(const Scene& scene, const CrowdPasses& passes) {
   // Animated exactly when the compute path compiles ANIMATED=1.
   d["ANIMATED"] = passes.animated() ? "1" : "0";
   d["CROWD_SCALE"] = scene.crowd->scaled() ? "1" : "0";
+  d["CROSSFADE"] = crowd_fade_band(scene) > 0 ? "1" : "0";
   return d;
 }
 
@@ -173,6 +174,12 @@ void RasterCrowd::render(int frame, Framebuffer& fb, PassTimes* times) {
   const std::vector<std::int32_t> list = passes_->list();
   characters_ = make_buffer(characters.data(), characters.size() * sizeof(CrowdCharacter));
   list_ = make_buffer(list.data(), list.size() * sizeof(std::int32_t));
+  const bool fade = crowd_fade_band(scene_) > 0;
+  if (fade) {  // the tier bytes, read four to a uint (raster_crossfade.glsl)
+    std::vector<std::uint8_t> words = passes_->tiers();
+    words.resize((words.size() + 4) / 4 * 4, 0);
+    tier_bytes_ = make_buffer(words.data(), words.size());
+  }
   if (times) times->push_back({"share", ms_since(start), "characters and list read back, given to GL"});
 
   start = Clock::now();
@@ -185,6 +192,11 @@ void RasterCrowd::render(int frame, Framebuffer& fb, PassTimes* times) {
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 5, stack_v_.get());
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 6, positions_.get());
   gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 7, normals_.get());
+  if (fade) {
+    gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, tier_bytes_.get());
+    for (GLuint program : {billboards_.get(), mesh_.get()})
+      gl::glProgramUniform1i(program, gl::glGetUniformLocation(program, "frame_index"), frame);
+  }
   gl::glBindVertexArray(empty_.get());
   gl::glUseProgram(ground_.get());
   gl::glDrawArrays(GL_TRIANGLES, 0, 3);

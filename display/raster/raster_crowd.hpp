@@ -46,7 +46,7 @@ class RasterCrowd final : public Renderer {
   GlTexture atlas_color_, atlas_normal_;
   std::vector<GlTexture> textures_;
   GlBuffer stack_v_, positions_, normals_, vertices_, indices_;
-  GlBuffer characters_, list_;  // this frame's pass buffers
+  GlBuffer characters_, list_, tier_bytes_;  // this frame's pass buffers (tier bytes: crossfade)
   std::vector<Batch> batches_;
   GlVertexArray empty_, mesh_vao_;
   FrameTarget target_;

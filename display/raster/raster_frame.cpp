@@ -45,9 +45,10 @@ GlslDefines raster_defines(const Scene& scene) {
       {"TRIVIEW_NO_INSTANCE", std::to_string(TRIVIEW_NO_INSTANCE)},
       {"SHADING", std::to_string(int(scene.effects.shading))},
       {"TEXTURE", scene.effects.texture ? "1" : "0"},
-      {"CROSSFADE", scene.effects.crossfade > 0 ? "1" : "0"},
+      {"CROSSFADE", objects_fade_band(scene) > 0 ? "1" : "0"},  // the crowd's: crowd_fade_band
       {"TRIVIEW_TIER_THREEVIEW", std::to_string(TRIVIEW_TIER_THREEVIEW)},
       {"TRIVIEW_TIER_BILLBOARD", std::to_string(TRIVIEW_TIER_BILLBOARD)},
+      {"TRIVIEW_TIER_GEOMETRY", std::to_string(TRIVIEW_TIER_GEOMETRY)},
       {"TRIVIEW_TIER_CROSSFADE", std::to_string(TRIVIEW_TIER_CROSSFADE)},
   };
 }
@@ -55,7 +56,7 @@ GlslDefines raster_defines(const Scene& scene) {
 std::string raster_variant(const Scene& scene) {
   return "-DSHADING=" + std::to_string(int(scene.effects.shading)) +
          " -DTEXTURE=" + (scene.effects.texture ? "1" : "0") +
-         (scene.effects.crossfade > 0 ? " -DCROSSFADE=1" : "");
+         (objects_fade_band(scene) > 0 ? " -DCROSSFADE=1" : "");
 }
 
 void set_frame_uniforms(GLuint program, const Scene& scene) {

@@ -101,7 +101,7 @@ void RasterThreeView::list_tiers() {
   threeview_list_ = list(threeview_);
   splat_list_ = list(splats_);
   billboard_list_ = list(billboard_entries_);
-  if (scene_.effects.crossfade > 0) {  // the tier bytes, read four to a uint
+  if (objects_fade_band(scene_) > 0) {  // the tier bytes, read four to a uint
     std::vector<std::uint8_t> words(tier_);
     words.resize((words.size() + 4) / 4 * 4, 0);
     tier_bytes_ = list(words);
@@ -121,7 +121,7 @@ void RasterThreeView::render(int frame_index, Framebuffer& fb, PassTimes* times)
   gl::glEnable(GL_CULL_FACE);
   gl::glCullFace(GL_FRONT);
   gl::glEnable(GL_DEPTH_CLAMP);
-  if (scene_.effects.crossfade > 0) {
+  if (objects_fade_band(scene_) > 0) {
     gl::glBindBufferBase(GL_SHADER_STORAGE_BUFFER, 9, tier_bytes_.get());
     for (GLuint program : {program_.get(), billboard_program_.get()})
       gl::glProgramUniform1i(program, gl::glGetUniformLocation(program, "frame_index"), frame_index);

@@ -42,13 +42,13 @@ std::vector<EffectRow> scene_effects(const Scene& scene) {
                            lod.metric == LodMetric::weight ? "(LOD weight)" : "px")
                : "every instance 3-view",
          ""});
-    const bool fade = e.crossfade > 0;
+    const float band = objects_fade_band(scene);
     rows.push_back(
-        {"crossfade", fade,
-         define("CROSSFADE", fade) + (fade ? strprintf(" (3-view to billboard over %g to %g)",
-                                                       lod.billboard_below * (1 - 0.5 * e.crossfade),
-                                                       lod.billboard_below * (1 + 0.5 * e.crossfade))
-                                           : ""),
+        {"crossfade", band > 0,
+         define("CROSSFADE", band > 0) + (band > 0 ? strprintf(" (3-view to billboard over %g to %g)",
+                                                               lod.billboard_below * (1 - 0.5 * band),
+                                                               lod.billboard_below * (1 + 0.5 * band))
+                                                   : ""),
          ""});
   }
   if (scene.crowd) {
@@ -58,6 +58,14 @@ std::vector<EffectRow> scene_effects(const Scene& scene) {
                     define("CROWD_SCALE", c.scaled()) +
                         (c.scaled() ? strprintf(" (crowd.scale [%g, %g])", c.scale[0], c.scale[1]) : ""),
                     ""});
+    const float band = crowd_fade_band(scene);
+    rows.push_back(
+        {"crowd crossfade", band > 0,
+         define("CROSSFADE", band > 0) +
+             (band > 0 ? strprintf(" (geometry to billboard over %g to %g times the geometry bound)",
+                                   1 - 0.5 * band, 1 + 0.5 * band)
+                       : ""),
+         ""});
   }
   const Outputs& o = e.outputs;
   rows.push_back({"output depth", o.depth, define("OUT_DEPTH", o.depth), ""});

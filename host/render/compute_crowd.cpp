@@ -55,6 +55,7 @@ ComputeCrowd::ComputeCrowd(ClContext& cl, const Scene& scene, std::shared_ptr<Cr
       .define("OUT_NORMAL", out.normal ? 1 : 0)
       .define("OUT_INSTANCE", out.instance_id ? 1 : 0)
       .define("CROWD_SCALE", crowd.scaled() ? 1 : 0)
+      .define("CROSSFADE", crowd_fade_band(scene_) > 0 ? 1 : 0)
       .define("CROWD_SMALL_BILLBOARD", std::max(0, options.small_billboard_pixels))
       .define("CROWD_TEXEL_BITS", key_texel_bits);
   for (int pass : atomics64_ ? std::vector<int>{0} : std::vector<int>{1, 2}) {
@@ -112,7 +113,7 @@ std::vector<std::string> ComputeCrowd::summary() const {
   std::snprintf(memory, sizeof memory,
                 "memory      %.2f B per character over all per-character buffers (target 32); this frame's "
                 "tile bins: %u entries of %u billboards, %.2f B per character",
-                CrowdPasses::bytes_per_character(), bin_entries_, binned_count_, bin_bytes_per_character());
+                passes_->bytes_per_character(), bin_entries_, binned_count_, bin_bytes_per_character());
   std::vector<std::string> lines = {passes_->counts_line(), memory};
   for (const std::string& s : skipped()) lines.push_back("skipped     " + s);
   return lines;
@@ -229,7 +230,8 @@ void ComputeCrowd::render(int frame, Framebuffer& fb, PassTimes* times) {
     auto walk_triangles = [&](cl::Kernel& kernel, std::uint32_t first, std::uint32_t batch, bool shade) {
       set_args(kernel, frame_buffer, passes.characters_buffer(), passes.list_buffer(), normals_, colors_,
                uvs_, texture_table_, texels_, triangles_buffer_, screen_vertices_, tv_int(first),
-               tv_int(batch), visibility, tile_marks_, tv_int(shade), color, depth, normal, instance);
+               tv_int(batch), visibility, tile_marks_, tv_int(shade), passes.tier_buffer(), color, depth,
+               normal, instance);
       if (batch && triangles_)
         queue.enqueueNDRangeKernel(
             kernel, cl::NullRange,
@@ -254,8 +256,9 @@ void ComputeCrowd::render(int frame, Framebuffer& fb, PassTimes* times) {
     // Every depth pass before any id pass (the fallback's two passes).
     for (std::size_t pass = 0; pass < billboards_.size(); ++pass) {
       auto start_pass = Clock::now();
-      set_args(billboards_[pass], frame_buffer, passes.characters_buffer(), passes.list_buffer(), stack_v_,
-               opaque_, cell_boxes_, views, tile_counts_, visibility, tile_marks_);
+      set_args(billboards_[pass], frame_buffer, passes.characters_buffer(), passes.list_buffer(),
+               passes.tier_buffer(), stack_v_, opaque_, cell_boxes_, views, tile_counts_, visibility,
+               tile_marks_);
       // Eight impostors per work-item.
       run_1d(queue, billboards_[pass], (std::size_t(counts.impostors) + 7) / 8, group);
       billboards_ms += lap(start_pass);
@@ -286,8 +289,9 @@ void ComputeCrowd::render(int frame, Framebuffer& fb, PassTimes* times) {
       binned_ = device_buffer(context, std::size_t(binned_capacity_) * sizeof(CrowdBinned));
     }
     if (entries) {
-      set_args(bin_fill_, frame_buffer, passes.characters_buffer(), passes.list_buffer(), views, stack_v_,
-               tile_offsets_, tile_counts_, binned_, bins_, bin_rects_);
+      set_args(bin_fill_, frame_buffer, passes.characters_buffer(), passes.list_buffer(),
+               passes.tier_buffer(), views, stack_v_, tile_offsets_, tile_counts_, binned_, bins_,
+               bin_rects_);
       run_1d(queue, bin_fill_, counts.impostors, group);
     }
     billboards_ms += lap(start_pass);

@@ -10,14 +10,18 @@
 #include "host/core/errors.hpp"
 #include "host/core/units.hpp"
 #include "host/scene/frame_fields.hpp"
+// After crowd_passes.hpp, which declares tv_uint.
+#include "common/crossfade.h"
 
 namespace triview {
 namespace {
 
-// Bytes per character of the per-character buffers: two states, the tier, the shared list,
-// and the block counts of the prefix sum.
+// Bytes per character of the per-character buffers: two states, the tier, the shared list
+// (twice over where characters crossfade: in both lists), and the block counts of the prefix
+// sum.
 constexpr double kStateBytes = sizeof(CrowdCharacter);
-constexpr double kBytesPerCharacter = 2 * kStateBytes + 1 + 4 + 8.0 / CROWD_BLOCK;
+constexpr double kBytesPerCharacter = 2 * kStateBytes + 1 + 4 + 12.0 / CROWD_BLOCK;
+constexpr double kFadingListBytes = 4;  // the second list entry a crossfading crowd has room for
 
 float tx_of(const CrowdFrame& f) { return f.tan_half_fov_y * f.aspect; }
 
@@ -88,14 +92,16 @@ CrowdPasses::CrowdPasses(ClContext& cl, const Scene& scene, CrowdAssets assets)
       scene_(scene),
       crowd_(*scene.crowd),
       assets_(std::move(assets)),
-      count_(std::size_t(crowd_.count)) {
+      count_(std::size_t(crowd_.count)),
+      list_capacity_(std::max<std::size_t>(count_, 1) * (crowd_fade_band(scene) > 0 ? 2 : 1)),
+      fade_band_(crowd_fade_band(scene)) {
   const DeviceInfo& info = cl.info();
   // Refuse a crowd the device cannot hold before allocating any of it.
-  const double needed = kBytesPerCharacter * double(count_);
+  const double needed = bytes_per_character() * double(count_);
   if (needed > double(info.global_memory) / 2 || kStateBytes * double(count_) > double(info.max_allocation))
     throw InputError(scene_.file.string() + ": crowd.count: " + std::to_string(count_) + " characters need " +
                      mebibytes(std::uint64_t(needed)) + " (" +
-                     std::to_string(kBytesPerCharacter).substr(0, 5) + " B each); device '" + info.name +
+                     std::to_string(bytes_per_character()).substr(0, 5) + " B each); device '" + info.name +
                      "' has " + mebibytes(info.global_memory) + " (" + mebibytes(info.max_allocation) +
                      " per buffer), of which a crowd may use half");
 
@@ -130,7 +136,9 @@ CrowdPasses::CrowdPasses(ClContext& cl, const Scene& scene, CrowdAssets assets)
   if (!two_tiers) skipped_.push_back("LOD map and geometry: one tier (impostors only)");
 
   BuildOptions lod;
-  lod.define("LOD_MAP", two_tiers ? 1 : 0).define("CROWD_SCALE", crowd_.scaled() ? 1 : 0);
+  lod.define("LOD_MAP", two_tiers ? 1 : 0)
+      .define("CROWD_SCALE", crowd_.scaled() ? 1 : 0)
+      .define("CROSSFADE", fade_band_ > 0 ? 1 : 0);
   update_ = cl.kernel("crowd/crowd_update.cl", "crowd_update");
   lod_ = cl.kernel("crowd/crowd_lod.cl", "crowd_lod_map", lod);
   detail_ = cl.kernel("crowd/crowd_lod.cl", "crowd_detail", lod);
@@ -145,23 +153,27 @@ CrowdPasses::CrowdPasses(ClContext& cl, const Scene& scene, CrowdAssets assets)
     state_[0] = upload(context, initial, CL_MEM_READ_WRITE);
     state_[1] = device_buffer(context, initial.size() * sizeof(CrowdCharacter));
     tier_ = device_buffer(context, count_);
-    list_ = device_buffer(context, count_ * 4);
+    list_ = device_buffer(context, list_capacity_ * 4);
     const std::size_t blocks = (count_ + CROWD_BLOCK - 1) / CROWD_BLOCK;
-    block_counts_ = device_buffer(context, blocks * 8);
-    totals_ = device_buffer(context, 8);
+    block_counts_ = device_buffer(context, std::max<std::size_t>(blocks, 1) * 12);
+    totals_ = device_buffer(context, 12);
     lod_map_ = device_buffer(context, std::size_t(crowd_.lod_size) * crowd_.lod_size * 4);
   } catch (const cl::Error& error) {
     throw RuntimeError("uploading the crowd: " + describe(error));
   }
 }
 
-double CrowdPasses::bytes_per_character() { return kBytesPerCharacter; }
+double CrowdPasses::bytes_per_character() const {
+  return kBytesPerCharacter + (fade_band_ > 0 ? kFadingListBytes : 0);
+}
 
 std::string CrowdPasses::counts_line() const {
   const CrowdCounts c = last_counts_;
-  return "crowd       " + std::to_string(crowd_.count) + " characters, " + std::to_string(c.impostors) +
-         " impostors, " + std::to_string(c.geometry) + " geometry (" + std::to_string(triangles_) +
-         " triangles each), " + std::to_string(crowd_.count - c.impostors - c.geometry) + " culled";
+  std::string line = "crowd       " + std::to_string(crowd_.count) + " characters, " +
+                     std::to_string(c.impostors) + " impostors, " + std::to_string(c.geometry) +
+                     " geometry (" + std::to_string(triangles_) + " triangles each), ";
+  if (fade_band_ > 0) line += std::to_string(c.fading) + " of them crossfading (in both), ";
+  return line + std::to_string(std::int64_t(crowd_.count) - c.impostors - c.geometry + c.fading) + " culled";
 }
 
 CrowdFrame CrowdPasses::frame_params(const Camera& camera) const {
@@ -218,7 +230,9 @@ CrowdFrame CrowdPasses::frame_params(const Camera& camera) const {
   f.triangles = triangles_;
   // Counter-clockwise seen from outside (GL's front faces) is negative area with y down.
   f.cull = assets_.closed;
-  f.list_capacity = tv_int(std::max<std::size_t>(count_, 1));
+  f.list_capacity = tv_int(list_capacity_);
+  f.fade_band = fade_band_;
+  f.frame_index = frame_;
   f.tint = crowd_.color;
   f.seed = crowd_.seed;
   f.ground = crowd_.ground;
@@ -294,13 +308,14 @@ CrowdCounts CrowdPasses::select(const Camera& camera, const std::vector<float>* 
     run_1d(queue, counts_kernel_, std::size_t(blocks), block_group);
     set_args(scan_, tv_int(blocks), block_counts_, totals_);
     queue.enqueueNDRangeKernel(scan_, cl::NullRange, cl::NDRange(1), cl::NDRange(1));
-    set_args(expand_, tv_int(count_), tv_int(count_), tier_, block_counts_, list_);
+    set_args(expand_, tv_int(count_), tv_int(list_capacity_), tier_, block_counts_, list_);
     run_1d(queue, expand_, std::size_t(blocks), block_group);
-    std::uint32_t totals[2];
-    queue.enqueueReadBuffer(totals_, CL_TRUE, 0, 8, totals);
+    std::uint32_t totals[3];
+    queue.enqueueReadBuffer(totals_, CL_TRUE, 0, 12, totals);
     if (times) times->push_back({"4 expansion", ms_since(start), ""});
     counts.impostors = totals[0];
     counts.geometry = totals[1];
+    counts.fading = totals[2];
   } catch (const cl::Error& error) {
     throw RuntimeError("crowd detail selection: " + describe(error));
   }
@@ -316,8 +331,13 @@ std::vector<CrowdCharacter> CrowdPasses::characters() {
 
 void CrowdPasses::fill_lod(Framebuffer& fb) {
   const std::vector<std::uint8_t> tier = tiers();
-  triview::fill_lod(fb, [&](std::int32_t id, int, int) {
-    return tier[std::size_t(id)] == CROWD_TIER_GEOMETRY ? TRIVIEW_TIER_GEOMETRY : TRIVIEW_TIER_BILLBOARD;
+  triview::fill_lod(fb, [&](std::int32_t id, int x, int y) {
+    const std::uint8_t byte = tier[std::size_t(id)];
+    const bool geometry =
+        TRIVIEW_TIER_OF(byte) == CROWD_TIER_CROSSFADE
+            ? !tv_fade_far(tv_uint(x), tv_uint(y), tv_uint(id), tv_uint(frame_), TRIVIEW_FADE_SHARE(byte))
+            : TRIVIEW_TIER_OF(byte) == CROWD_TIER_GEOMETRY;
+    return geometry ? TRIVIEW_TIER_GEOMETRY : TRIVIEW_TIER_BILLBOARD;
   });
 }
 
@@ -334,8 +354,8 @@ std::vector<std::uint8_t> CrowdPasses::tiers() {
 }
 
 std::vector<std::int32_t> CrowdPasses::list() {
-  std::vector<std::int32_t> out(count_);
-  if (count_) cl_.queue().enqueueReadBuffer(list_, CL_TRUE, 0, count_ * 4, out.data());
+  std::vector<std::int32_t> out(list_capacity_);
+  cl_.queue().enqueueReadBuffer(list_, CL_TRUE, 0, list_capacity_ * 4, out.data());
   return out;
 }
 

@@ -22,7 +22,8 @@ namespace triview {
 std::size_t crowd_group(const ClContext& cl);
 
 struct CrowdCounts {
-  std::uint32_t impostors = 0, geometry = 0;
+  // In each list; a crossfading character is in both (effects.crossfade).
+  std::uint32_t impostors = 0, geometry = 0, fading = 0;
 };
 
 class CrowdPasses {
@@ -51,6 +52,9 @@ class CrowdPasses {
   // The state buffer this frame's update did not write: free until the next update.
   cl::Buffer& spare_buffer() { return state_[1 - current_]; }
   const cl::Buffer& list_buffer() const { return list_; }
+  const cl::Buffer& tier_buffer() const { return tier_; }
+  // Entries of the shared list: the crowd, twice over where characters may crossfade.
+  std::size_t list_capacity() const { return list_capacity_; }
 
   // Read-backs, for the raster path and tests.
   std::vector<CrowdCharacter> characters();
@@ -58,7 +62,8 @@ class CrowdPasses {
   std::vector<std::uint8_t> tiers();
   std::vector<std::int32_t> list();  // the shared impostor / geometry list, capacity entries
 
-  // fb.lod from fb's ids and the last selection's tiers: billboard or geometry.
+  // fb.lod from fb's ids and the last selection's tiers: billboard or geometry (a
+  // crossfading character's as the pattern picks each pixel).
   void fill_lod(Framebuffer& fb);
 
   // The characters of frame 0, placed from the crowd's seed.
@@ -66,7 +71,7 @@ class CrowdPasses {
   static CrowdUpdateParams update_params(const CrowdSpec& crowd, const BillboardAtlas& atlas);
 
   // Bytes of every per-character buffer, over the character count.
-  static double bytes_per_character();
+  double bytes_per_character() const;
   // What these passes skip for this crowd, one line each ("update: static crowd").
   const std::vector<std::string>& skipped() const { return skipped_; }
   // The LOD passes' build options.
@@ -82,7 +87,8 @@ class CrowdPasses {
   Scene scene_;
   CrowdSpec crowd_;
   CrowdAssets assets_;
-  std::size_t count_ = 0;
+  std::size_t count_ = 0, list_capacity_ = 0;
+  float fade_band_ = 0;  // effects.crossfade, where the crowd has near geometry
   bool animated_ = false;
   std::string variant_;
   std::vector<std::string> skipped_;

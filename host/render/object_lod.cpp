@@ -9,7 +9,7 @@
 namespace triview {
 
 ObjectLod::ObjectLod(ClContext& cl, const Scene& scene, const TraceAssets& assets)
-    : cl_(cl), lod_(scene.lod), fade_band_(scene.effects.crossfade) {
+    : cl_(cl), lod_(scene.lod), fade_band_(objects_fade_band(scene)) {
   if (assets.impostors.size() != scene.objects.size())
     throw RuntimeError("one impostor per scene object expected");
   const SceneInstances packed = scene_instances(scene);

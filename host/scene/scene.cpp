@@ -261,10 +261,10 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& path) {
   }
   if (root.has("render")) scene.render = read_render(root["render"], base);
   if (root.has("lod")) scene.lod = read_lod(root["lod"]);
-  if (scene.effects.crossfade > 0 && scene.lod.billboard_below <= 0)
+  if (scene.effects.crossfade > 0 && objects_fade_band(scene) == 0 && crowd_fade_band(scene) == 0)
     root["effects"]["crossfade"].fail(
-        "fades an object between its 3-view and its billboard about lod.billboard_below, which "
-        "this scene does not set");
+        "fades an object between its 3-view and its billboard about lod.billboard_below, or a "
+        "character between its geometry and its billboard (crowd.lod.tiers 2); this scene has neither");
   return scene;
 }
 

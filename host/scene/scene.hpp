@@ -43,8 +43,9 @@ struct Effects {
   bool texture = true;  // albedo from the attribute maps; off: a uniform light grey
   Outputs outputs;
   glm::vec3 ambient{0.15f};
-  // The dithered crossfade between an object's 3-view and billboard tiers: the band's width
-  // about lod.billboard_below, as a fraction of it (0.2: from 0.9 to 1.1 times the bound).
+  // The dithered crossfade between an object's 3-view and billboard tiers and between a
+  // character's geometry and billboard: the band's width about the bound (lod.billboard_below,
+  // the crowd's geometry bound), as a fraction of it (0.2: from 0.9 to 1.1 times the bound).
   // 0: none, the tier changes at the bound.
   float crossfade = 0;
 };
@@ -106,6 +107,15 @@ struct Scene {
   RenderSettings render;
   LevelOfDetail lod;
 };
+
+// effects.crossfade where it applies, else 0: objects with a billboard tier, a crowd with near
+// geometry.
+inline float objects_fade_band(const Scene& scene) {
+  return !scene.objects.empty() && scene.lod.billboard_below > 0 ? scene.effects.crossfade : 0;
+}
+inline float crowd_fade_band(const Scene& scene) {
+  return scene.crowd && scene.crowd->tiers == 2 ? scene.effects.crossfade : 0;
+}
 
 // Reads and validates a scene; InputError names the file and the field, e.g.
 // "scene.json: camera.fov_y: must be in (0, 180), got 190".

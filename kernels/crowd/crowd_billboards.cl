@@ -10,6 +10,7 @@
 #include "crowd/crowd_coverage.h"
 #include "crowd/crowd_tiling.h"
 #include "crowd/crowd_billboard_views.h"
+#include "crowd/crowd_fade.h"
 
 /* A billboard's points base + a qx + h up in camera space (right, up, forward) as linear forms
  * in (a, h): a corner then costs three multiply-adds and one division. */
@@ -105,11 +106,13 @@ inline CrowdRects billboard_rects(__constant CrowdFrame* f, float8 x, float8 z, 
  * first tile t (for its record, see crowd_bin_fill). Per impostor `views` keeps what the
  * tiles need: its view (view_word: atlas cell and stack) and its rectangle (x0 | x1 << 16,
  * y0 | y1 << 16, inclusive; empty where x0 > x1). The fallback's id pass (DEPTH_PASS 2)
- * walks the small billboards again and counts nothing. */
+ * walks the small billboards again and counts nothing. A crossfading character's billboard
+ * draws only its pixels of the pattern (crowd_fade.h). */
 __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
-                               __global const int* list, __global const float2* stack_v,
-                               __global const uint* opaque, __global const float4* cell_boxes,
-                               __global uint* views, __global uint* tile_counts, __global uint* visibility,
+                               __global const int* list, __global const uchar* tiers,
+                               __global const float2* stack_v, __global const uint* opaque,
+                               __global const float4* cell_boxes, __global uint* views,
+                               __global uint* tile_counts, __global uint* visibility,
                                __global uint* tile_marks) {
   const int k0 = 8 * get_global_id(0);
   if (k0 >= f->impostor_count) return;
@@ -192,13 +195,21 @@ __kernel void crowd_billboards(__constant CrowdFrame* f, __global const CrowdCha
     const CrowdSpans span = cell_spans(f, stack_v, (uint)ids[i], view[i], (float8)(xs[i]), (float8)(zs[i]),
                                        (float8)(nxs[i]), (float8)(nzs[i])); /* this billboard in every lane */
     const float8 lane_rows = (float8)(0.0f, 1.0f, 2.0f, 3.0f, 4.0f, 5.0f, 6.0f, 7.0f);
+#if CROSSFADE
+    const uint fade_share = crowd_fade_share(tiers[ids[i]]);
+#endif
     for (int px = rect.x; px <= rect.y; ++px)
       for (int y0 = rect.z; y0 <= rect.w; y0 += 8) {
         float8 z8;
         const int8 texel8 = crowd_billboard_texels(f, &span, (float8)((float)px), (float)y0 + lane_rows, &z8);
+        int8 drawn = z8 >= f->near_plane & z8 <= f->far_plane;
+#if CROSSFADE
+        if (fade_share)
+          drawn &= crowd_fade_impostor_lanes(f, (uint)ids[i], fade_share, px, (float)y0 + lane_rows);
+#endif
         int texels[8];
         float depths[8];
-        vstore8(select((int8)(-1), texel8, z8 >= f->near_plane & z8 <= f->far_plane), 0, texels);
+        vstore8(select((int8)(-1), texel8, drawn), 0, texels);
         vstore8(z8, 0, depths);
         const int lanes = min(8, rect.w - y0 + 1);
         for (int j = 0; j < lanes; ++j) {

@@ -6,6 +6,7 @@
 #include "crowd/crowd_shared.h"
 #include "crowd/crowd_tiling.h"
 #include "crowd/crowd_billboard_views.h"
+#include "crowd/crowd_fade.h"
 
 /* Each tile's first entry in the bins and first record of the billboards whose first tile it
  * is (exclusive scans of the two counts: offsets[t] and offsets[tiles + 2 + t], the totals in
@@ -32,10 +33,10 @@ __kernel void crowd_bin_offsets(const int tiles, __global uint* tile_counts, __g
  * order of the records and within a bin is the order the atomics ran in; nothing depends on
  * it (see crowd_tiles). */
 __kernel void crowd_bin_fill(__constant CrowdFrame* f, __global const CrowdCharacter* characters,
-                             __global const int* list, __global const uint* views,
-                             __global const float2* stack_v, __global const uint* offsets,
-                             __global uint* placed, __global CrowdBinned* binned, __global int* bins,
-                             __global uint2* bin_rects) {
+                             __global const int* list, __global const uchar* tiers,
+                             __global const uint* views, __global const float2* stack_v,
+                             __global const uint* offsets, __global uint* placed,
+                             __global CrowdBinned* binned, __global int* bins, __global uint2* bin_rects) {
   const int k = get_global_id(0);
   if (k >= f->impostor_count) return;
   const int id = list[k];
@@ -54,7 +55,12 @@ __kernel void crowd_bin_fill(__constant CrowdFrame* f, __global const CrowdChara
     }
   uint pose;
   const CrowdSpans s = billboard_spans_of(f, characters, views, stack_v, (uint)id, &pose);
-  binned[place] =
-      (CrowdBinned){(uint)id,     pose,   s.den0.s0, s.den_x.s0, s.den_y.s0,   s.along0.s0, s.along_x.s0,
-                    s.along_y.s0, s.k.s0, s.u0.s0,   s.v1.s0,    s.v_scale.s0, s.origin.s0, {0, 0, 0}};
+#if CROSSFADE
+  const uint fade_share = crowd_fade_share(tiers[id]);
+#else
+  const uint fade_share = 0u;
+#endif
+  binned[place] = (CrowdBinned){(uint)id,    pose,         s.den0.s0,    s.den_x.s0, s.den_y.s0,
+                                s.along0.s0, s.along_x.s0, s.along_y.s0, s.k.s0,     s.u0.s0,
+                                s.v1.s0,     s.v_scale.s0, s.origin.s0,  fade_share, {0, 0}};
 }

@@ -13,6 +13,7 @@
 #include "crowd/crowd_ground.h"
 #include "crowd/crowd_triangle.h"
 #include "crowd/crowd_geometry_shading.h"
+#include "crowd/crowd_fade.h"
 
 /* Near geometry, the paper's per-frame display lists instanced, as a vertex pass and a
  * triangle pass over a batch of the geometry list (entries first .. first + batch - 1):
@@ -48,10 +49,13 @@ __kernel void crowd_geometry_vertices(__constant CrowdFrame* f, __global const C
 /* Pixel centres inside one screen triangle s0 s1 s2 (x, y, z; edge functions), depth from
  * 1/z interpolated in screen space, into the visibility buffer as `id`; in shade mode the
  * pixels it won are shaded (the weights from the screen triangle, or for a piece of a
- * triangle cut by the near plane from the whole triangle's camera-space vertices v). */
+ * triangle cut by the near plane from the whole triangle's camera-space vertices v). Of a
+ * crossfading character (`fade_share` its impostor's, else 0), only the pixels the pattern
+ * leaves its geometry. */
 inline void raster_triangle(__constant CrowdFrame* f, float3 s0, float3 s1, float3 s2, uint id, int g, int4 t,
-                            int cut, float3 v0, float3 v1, float3 v2, __global uint* visibility,
-                            __global uint* tile_marks, int shade, CROWD_MESH_DECL, CROWD_OUTPUTS) {
+                            int cut, float3 v0, float3 v1, float3 v2, uint character, uint fade_share,
+                            __global uint* visibility, __global uint* tile_marks, int shade, CROWD_MESH_DECL,
+                            CROWD_OUTPUTS) {
   const float area = (s1.x - s0.x) * (s2.y - s0.y) - (s2.x - s0.x) * (s1.y - s0.y);
   /* Edge-on, or a back face of a closed mesh (a front face is always nearer). */
   if (area == 0.0f || (float)f->cull * area > 0.0f) return;
@@ -69,6 +73,9 @@ inline void raster_triangle(__constant CrowdFrame* f, float3 s0, float3 s1, floa
       const float w0 = e.a0 * px + e.b0 * py + e.c0, w1 = e.a1 * px + e.b1 * py + e.c1;
       const float w2 = 1.0f - w0 - w1;
       if (w0 < 0.0f || w1 < 0.0f || w2 < 0.0f) continue;
+#if CROSSFADE
+      if (fade_share && tv_fade_far((uint)x, (uint)y, character, (uint)f->frame_index, fade_share)) continue;
+#endif
       const float z = 1.0f / (w0 * e.iz.x + w1 * e.iz.y + w2 * e.iz.z);
       if (z < f->near_plane || z > f->far_plane) continue;
       const int pixel = y * f->width + x;
@@ -93,7 +100,7 @@ inline void raster_triangle(__constant CrowdFrame* f, float3 s0, float3 s1, floa
 __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global const int4* triangles,
                              __global const float4* screen, const int first, const int batch,
                              __global uint* visibility, __global uint* tile_marks, const int shade,
-                             CROWD_OUTPUTS) {
+                             __global const uchar* tiers, CROWD_OUTPUTS) {
   /* Most triangles are back faces or cover no pixel centre, found out here in lanes; the
    * rest are rasterized one at a time. Two axes: no division. */
   const int tri0 = 8 * get_global_id(0), local_g = get_global_id(1);
@@ -128,6 +135,12 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
   vstore8(
       select((int8)(0), (int8)(1), on_screen & drawn) | select((int8)(0), (int8)(2), ~on_screen & ~behind), 0,
       go);
+#if CROSSFADE
+  const uint character = (uint)list[f->list_capacity - 1 - (first + local_g)];
+  const uint fade_share = crowd_fade_share(tiers[character]);
+#else
+  const uint character = 0u, fade_share = 0u;
+#endif
   for (int i = 0; i < n; ++i) {
     if (!go[i]) continue;
     const int tri = tri0 + i, g = first + local_g;
@@ -136,7 +149,8 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
     const float4 s0 = screen[vbase + t.x], s1 = screen[vbase + t.y], s2 = screen[vbase + t.z];
     if (go[i] == 1) {
       raster_triangle(f, s0.xyz, s1.xyz, s2.xyz, id, g, t, 0, (float3)(0.0f), (float3)(0.0f), (float3)(0.0f),
-                      visibility, tile_marks, shade, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+                      character, fade_share, visibility, tile_marks, shade, CROWD_MESH_ARGS,
+                      CROWD_OUTPUT_ARGS);
       continue;
     }
     /* Three or four corners in front of the near plane: a fan of one or two pieces. */
@@ -146,7 +160,7 @@ __kernel void crowd_geometry(__constant CrowdFrame* f, CROWD_MESH_DECL, __global
     float3 p[4];
     for (int k = 0; k < corners; ++k) p[k] = crowd_project_view(f, corner[k]);
     for (int k = 1; k + 1 < corners; ++k)
-      raster_triangle(f, p[0], p[k], p[k + 1], id, g, t, 1, v[0], v[1], v[2], visibility, tile_marks, shade,
-                      CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
+      raster_triangle(f, p[0], p[k], p[k + 1], id, g, t, 1, v[0], v[1], v[2], character, fade_share,
+                      visibility, tile_marks, shade, CROWD_MESH_ARGS, CROWD_OUTPUT_ARGS);
   }
 }

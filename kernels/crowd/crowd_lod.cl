@@ -12,12 +12,16 @@
  *
  * CROWD_SCALE 1 (crowd_options.h): characters of several sizes. The host widens `radius` to
  * the farthest any scaled sphere reaches from the unscaled centre, so both tests stay
- * conservative; a character s times the model's size is geometry out to s times the depth. */
+ * conservative; a character s times the model's size is geometry out to s times the depth.
+ *
+ * CROSSFADE 1 (crowd_options.h; with the map only): a character in the band about the
+ * geometry bound is crossfading, drawn as geometry or impostor pixel by pixel (crowd_fade.h). */
 #pragma OPENCL FP_CONTRACT OFF /* texel lookup as the host computes it */
 #include "crowd/crowd_options.h"
 #include "common/tv_prelude_cl.h"
 #include "crowd/crowd_shared.h"
 #include "crowd/crowd_view.h"
+#include "common/crossfade.h"
 
 #ifndef LOD_MAP
 #define LOD_MAP 1
@@ -93,8 +97,20 @@ __kernel void crowd_detail(__constant CrowdFrame* f, __global const CrowdCharact
 #else
   const float geometry_depth = f->geometry_depth;
 #endif
-  const int8 t = select(select((int8)(CROWD_TIER_CULLED), (int8)(CROWD_TIER_IMPOSTOR), w > f->visibility),
-                        (int8)(CROWD_TIER_GEOMETRY), w > f->threshold & depth < geometry_depth);
+  int8 t = select(select((int8)(CROWD_TIER_CULLED), (int8)(CROWD_TIER_IMPOSTOR), w > f->visibility),
+                  (int8)(CROWD_TIER_GEOMETRY), w > f->threshold & depth < geometry_depth);
+#if CROSSFADE
+  /* Both bounds as one ratio r, below 1 exactly where the character is geometry (an
+   * undefined term, w = threshold = 1, drops out of fmax). In the band about r = 1 the
+   * impostor's share of its pixels rises from none to all; a share of none or all keeps the
+   * tier above. */
+  const float8 r = fmax(depth / geometry_depth, (1.0f - w) / (1.0f - f->threshold));
+  const float lo = 1.0f - 0.5f * f->fade_band, hi = 1.0f + 0.5f * f->fade_band;
+  const int8 share = convert_int8(rint(TV_FADE_LEVELS * (r - lo) / (hi - lo)));
+  const int8 fading =
+      (r >= lo) & (r < hi) & (w > f->visibility) & (share > 0) & (share < (int)TV_FADE_LEVELS);
+  t = select(t, CROWD_TIER_CROSSFADE | (share << 3), fading); /* TRIVIEW_TIER_BYTE */
+#endif
 #else
   const int8 t = select((int8)(CROWD_TIER_CULLED), (int8)(CROWD_TIER_IMPOSTOR),
                         spheres_in_frustum(f, x, y, z, f->radius));

@@ -5,7 +5,9 @@
  * sets none (host/render/compute_crowd.cpp sets every one): DEPTH_PASS 0/1/2 (see
  * crowd_visibility.h), ANIMATED 0/1, TINT 0/1, SHADING 0/1/2, OUT_DEPTH, OUT_NORMAL,
  * OUT_INSTANCE 0/1, CROWD_SCALE 0/1 (per-character scale, crowd.scale, which crowd_lod.cl
- * reads too; 0: every character at the model's size, no scale worked out). CROWD_TEXEL_BITS
+ * reads too; 0: every character at the model's size, no scale worked out), CROSSFADE 0/1
+ * (effects.crossfade: characters in the band about the geometry bound drawn as geometry or
+ * impostor pixel by pixel; crowd_lod.cl reads it too). CROWD_TEXEL_BITS
  * is crowd_visibility.h's, CROWD_SMALL_BILLBOARD crowd_shared.h's. Included first, by those
  * passes and by the headers that read them. */
 
@@ -32,6 +34,9 @@
 #endif
 #ifndef CROWD_SCALE
 #define CROWD_SCALE 0
+#endif
+#ifndef CROSSFADE
+#define CROSSFADE 0
 #endif
 
 #endif

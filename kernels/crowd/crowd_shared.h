@@ -12,6 +12,10 @@
 #define CROWD_TIER_CULLED 0
 #define CROWD_TIER_IMPOSTOR 1
 #define CROWD_TIER_GEOMETRY 2
+/* In the band about the geometry bound (effects.crossfade): geometry or impostor pixel by
+ * pixel, by common/crossfade.h. The byte is then TRIVIEW_TIER_BYTE(tier, the impostor's
+ * share), as the objects'; the character is in both lists. */
+#define CROWD_TIER_CROSSFADE TRIVIEW_TIER_CROSSFADE
 
 /* Characters per block of the prefix sum (one expansion work-item each). */
 #define CROWD_BLOCK 256
@@ -52,7 +56,8 @@ typedef struct {
   tv_float along0, along_x, along_y;
   tv_float k, u0, v1, v_scale;
   tv_int origin;
-  tv_int unused[3];
+  tv_uint fade_share; /* while crossfading, its share of TV_FADE_LEVELS (1 to 31); else 0 */
+  tv_int unused[2];
 } CrowdBinned;
 
 /* The update pass's inputs, fixed for a crowd. */
@@ -112,6 +117,10 @@ typedef struct {
   /* Per-character scale (CROWD_SCALE 1): lo + range u about the character's base. */
   tv_float scale_min;
   tv_float scale_range;
+  /* The crossfade (CROSSFADE 1): the band's width about the geometry bound, as a fraction of
+   * it, and the frame its pattern is drawn for. */
+  tv_float fade_band;
+  tv_int frame_index;
   TV_FRAME_LIGHTING_FIELDS
 } CrowdFrame;
 

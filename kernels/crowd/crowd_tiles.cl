@@ -11,6 +11,7 @@
 #include "crowd/crowd_visibility.h"
 #include "crowd/crowd_tiling.h"
 #include "crowd/crowd_billboard_views.h"
+#include "crowd/crowd_fade.h"
 #include "crowd/crowd_ground.h"
 #include "crowd/crowd_shading.h"
 #include "crowd/crowd_outputs.h"
@@ -96,7 +97,10 @@ inline int walk_binned(__constant CrowdFrame* f, const CrowdBinned* record, int4
   for (int px = max(rect.x, bx); px <= min(rect.y, bx + 7); ++px) {
     float8 z8;
     const int8 texel8 = crowd_billboard_texels(f, &s, (float8)((float)px), rows, &z8);
-    const int8 inside = in_rows & (texel8 >= 0) & (z8 >= f->near_plane) & (z8 <= f->far_plane);
+    int8 inside = in_rows & (texel8 >= 0) & (z8 >= f->near_plane) & (z8 <= f->far_plane);
+#if CROSSFADE
+    if (record->fade_share) inside &= crowd_fade_impostor_lanes(f, record->id, record->fade_share, px, rows);
+#endif
     if (!lanes_any(inside)) continue;
     const int c = px - bx;
     const float8 z_best = best_z[c];

@@ -1,6 +1,7 @@
-/* The dithered crossfade on the raster path (scene effects.crossfade): a crossfading instance
- * is in both of its tiers' draw lists, and each fragment is kept only where
- * common/crossfade.h gives its pixel this tier, as the compute path picks it. */
+/* The dithered crossfade on the raster path (scene effects.crossfade): a crossfading object
+ * instance or character is in both of its tiers' draw lists, and each fragment is kept only
+ * where common/crossfade.h gives its pixel this tier, as the compute path picks it. The far
+ * tier is the billboard; the near one the 3-view or the geometry. */
 #if CROSSFADE
 #include "common/crossfade.h"
 layout(std430, binding = 9) readonly buffer Tiers { uint tier_words[]; }; /* TRIVIEW_TIER_BYTE, 4 a word */

@@ -4,6 +4,7 @@
 #include "glsl/raster_frame.glsl"
 #include "glsl/raster_pixel.glsl"
 #include "glsl/raster_crowd.glsl"
+#include "glsl/raster_crossfade.glsl"
 
 layout(binding = 0) uniform usampler2D atlas_color;
 layout(binding = 1) uniform usampler2D atlas_normal;
@@ -16,6 +17,9 @@ flat in vec2 heading_cs;
 
 void main()
 {
+#if CROSSFADE
+    if (!crossfade_keeps(character, TRIVIEW_TIER_BILLBOARD)) discard;
+#endif
     ivec2 texel = clamp(ivec2(quad_uv * float(crowd_cell)), ivec2(0), ivec2(crowd_cell - 1));
     uvec4 c = texelFetch(atlas_color, cell_origin + texel, 0);
     if (c.a < 128u) discard;

@@ -4,6 +4,7 @@
 #include "glsl/raster_frame.glsl"
 #include "glsl/raster_pixel.glsl"
 #include "glsl/raster_crowd.glsl"
+#include "glsl/raster_crossfade.glsl"
 
 layout(binding = 0) uniform sampler2D albedo_texture; /* nearest, repeating */
 uniform int textured;
@@ -16,6 +17,9 @@ flat in int character;
 
 void main()
 {
+#if CROSSFADE
+    if (!crossfade_keeps(character, TRIVIEW_TIER_GEOMETRY)) discard;
+#endif
     vec3 surface = albedo;
     if (textured != 0) surface *= texture(albedo_texture, uv).rgb;
 #if TINT
