@@ -248,12 +248,7 @@ TEST(CrowdCrossfadeCli, SameBytesAtAnyThreadCountAndTheEffectsTableSaysItIsOn) {
               "atlas": {"slices": 8, "stacks": 4, "frames": 4, "cell": 16}}
   })");
   const std::string scene = dir + "/crowd.json";
-  for (const char* threads : {"1", "2"}) {
-    const Process p = run_triview("render " + scene + " -o " + dir + "/t" + threads + ".exr",
-                                  std::string("POCL_MAX_PTHREAD_COUNT=") + threads);
-    ASSERT_EQ(p.exit_code, 0) << p.output;
-  }
-  EXPECT_EQ(read_file(dir + "/t1.exr"), read_file(dir + "/t2.exr"));
+  expect_same_render_at_one_and_two_threads(scene, dir);
   const Process stats = run_triview("render " + scene + " --stats -o " + dir + "/s.png");
   ASSERT_EQ(stats.exit_code, 0) << stats.output;
   EXPECT_TRUE(effect_row(stats.output, "crowd crossfade")

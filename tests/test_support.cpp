@@ -1,6 +1,7 @@
 // The helpers of test_support.hpp, shared by every test executable.
 #include "tests/test_support.hpp"
 
+#include <gtest/gtest.h>
 #include <sys/wait.h>
 #include <unistd.h>
 
@@ -58,6 +59,15 @@ Process run_command(const std::string& command) {
 
 Process run_triview(const std::string& arguments, const std::string& environment) {
   return run_command(environment + " " + TRIVIEW_EXE + " " + arguments);
+}
+
+void expect_same_render_at_one_and_two_threads(const std::string& scene, const std::string& dir) {
+  for (const char* threads : {"1", "2"}) {
+    const Process p = run_triview("render " + scene + " -o " + dir + "/threads-" + threads + ".exr",
+                                  std::string("POCL_MAX_PTHREAD_COUNT=") + threads);
+    ASSERT_EQ(p.exit_code, 0) << p.output;
+  }
+  EXPECT_EQ(read_file(dir + "/threads-1.exr"), read_file(dir + "/threads-2.exr"));
 }
 
 bool contains(const std::string& text, const std::string& part) {

@@ -31,6 +31,10 @@ Process run_command(const std::string& command);
 // assignments such as "TRIVIEW_DEVICE=gpu".
 Process run_triview(const std::string& arguments, const std::string& environment = "");
 
+// `triview render SCENE -o DIR/threads-N.exr` at one and at two OpenCL threads; a failed
+// render fails the test, different bytes too.
+void expect_same_render_at_one_and_two_threads(const std::string& scene, const std::string& dir);
+
 bool contains(const std::string& text, const std::string& part);
 // The row of `--stats`' effects table for `effect` ("  tint on   TINT=1 ..."), its words
 // after the name; empty when the output has none.
