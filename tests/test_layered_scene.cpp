@@ -198,6 +198,34 @@ TEST(RasterTiers, ObjectsInTiersAndACrowdAgreeBetweenThePaths) {
     EXPECT_GT(tiers[t], 30) << "tier " << t;
 }
 
+TEST(RasterTiers, BothPartsCrossfadingAgreeBetweenThePaths) {
+  // Each part binds its own tier bytes for its shaders' crossfade: a mix-up would show here.
+  Scene scene = parse_scene(
+      strprintf(kTieredScene, R"(, "crowd": {"count": 2000, "area": {"min": [-40, -200], "max": [40, 10]},
+                                              "behavior": "walk", "seed": 5, "lod": {"magnification": 0}})"),
+      "tiered-crowd.json");
+  scene.effects.crossfade = 0.5f;
+  SceneRenderers renderers(context(), scene);
+  const std::unique_ptr<Renderer> compute_path = renderers.make(RenderPath::compute);
+  const std::unique_ptr<Renderer> raster_path = renderers.make(RenderPath::raster);
+  const Framebuffer compute = compute_path->render(2), raster = raster_path->render(2);
+  expect_finite(compute);
+  expect_finite(raster);
+  std::string summary;
+  for (const std::string& line : compute_path->summary()) summary += line + "\n";
+  EXPECT_TRUE(contains(summary, "crossfading,") && !contains(summary, " 0 crossfading")) << summary;
+  EXPECT_TRUE(contains(summary, " of them crossfading") && !contains(summary, " 0 of them")) << summary;
+  const FrameComparison c = compare_frames(compute, raster);
+  EXPECT_LE(c.silhouette_mismatch_percent, 1.0);
+  EXPECT_GE(c.color_psnr, 35.0);
+  int same_tier = 0, both = 0;
+  for (std::size_t p = 0; p < raster.lod.size(); ++p)
+    if (compute.instance_id[p] >= 0 && compute.instance_id[p] == raster.instance_id[p])
+      ++both, same_tier += compute.lod[p] == raster.lod[p];
+  EXPECT_GT(both, 5000);
+  EXPECT_EQ(same_tier, both) << "a pixel shows the one tier the pattern picks on both paths";
+}
+
 std::vector<std::string> names_in(const std::string& dir) {
   std::vector<std::string> names;
   for (const auto& entry : std::filesystem::directory_iterator(dir)) names.push_back(entry.path().filename());
