@@ -104,6 +104,10 @@ CrowdPasses::CrowdPasses(ClContext& cl, const Scene& scene, CrowdAssets assets)
                      std::to_string(bytes_per_character()).substr(0, 5) + " B each); device '" + info.name +
                      "' has " + mebibytes(info.global_memory) + " (" + mebibytes(info.max_allocation) +
                      " per buffer), of which a crowd may use half");
+  if (list_capacity_ > std::size_t(INT32_MAX))  // the kernels index the list with int
+    throw InputError(scene_.file.string() + ": crowd.count: " + std::to_string(count_) +
+                     " characters that may crossfade (effects.crossfade) need a list of twice as many "
+                     "entries, more than 2^31 - 1");
 
   const BillboardAtlas& atlas = assets_.atlas;
   update_params_ = update_params(crowd_, atlas);
