@@ -159,6 +159,21 @@ std::array<int, TRIVIEW_TIERS> pixels_by_tier(const Framebuffer& fb) {
   return n;
 }
 
+// The pixels where both frames show the same instance, and of those the ones where they also
+// show it in the same tier.
+int pixels_of_the_same_instance(const Framebuffer& a, const Framebuffer& b) {
+  int n = 0;
+  for (std::size_t p = 0; p < a.instance_id.size(); ++p)
+    n += a.instance_id[p] >= 0 && a.instance_id[p] == b.instance_id[p];
+  return n;
+}
+int pixels_of_the_same_tier(const Framebuffer& a, const Framebuffer& b) {
+  int n = 0;
+  for (std::size_t p = 0; p < a.instance_id.size(); ++p)
+    n += a.instance_id[p] >= 0 && a.instance_id[p] == b.instance_id[p] && a.lod[p] == b.lod[p];
+  return n;
+}
+
 TEST(RasterTiers, TheRasterPathDrawsTheComputePathsTiers) {
   const Scene scene = parse_scene(strprintf(kTieredScene, ""), "tiered.json");
   SceneRenderers renderers(context(), scene);
@@ -173,11 +188,8 @@ TEST(RasterTiers, TheRasterPathDrawsTheComputePathsTiers) {
   const FrameComparison c = compare_frames(compute, raster);
   EXPECT_LE(c.silhouette_mismatch_percent, 1.0);
   EXPECT_GE(c.color_psnr, 35.0);
-  int same_tier = 0, both = 0;
-  for (std::size_t p = 0; p < raster.lod.size(); ++p)
-    if (compute.instance_id[p] >= 0 && compute.instance_id[p] == raster.instance_id[p])
-      ++both, same_tier += compute.lod[p] == raster.lod[p];
-  EXPECT_EQ(same_tier, both) << "a pixel of one instance shows its one tier on both paths";
+  EXPECT_EQ(pixels_of_the_same_tier(compute, raster), pixels_of_the_same_instance(compute, raster))
+      << "a pixel of one instance shows its one tier on both paths";
 }
 
 TEST(RasterTiers, ObjectsInTiersAndACrowdAgreeBetweenThePaths) {
@@ -218,12 +230,10 @@ TEST(RasterTiers, BothPartsCrossfadingAgreeBetweenThePaths) {
   const FrameComparison c = compare_frames(compute, raster);
   EXPECT_LE(c.silhouette_mismatch_percent, 1.0);
   EXPECT_GE(c.color_psnr, 35.0);
-  int same_tier = 0, both = 0;
-  for (std::size_t p = 0; p < raster.lod.size(); ++p)
-    if (compute.instance_id[p] >= 0 && compute.instance_id[p] == raster.instance_id[p])
-      ++both, same_tier += compute.lod[p] == raster.lod[p];
+  const int both = pixels_of_the_same_instance(compute, raster);
   EXPECT_GT(both, 5000);
-  EXPECT_EQ(same_tier, both) << "a pixel shows the one tier the pattern picks on both paths";
+  EXPECT_EQ(pixels_of_the_same_tier(compute, raster), both)
+      << "a pixel shows the one tier the pattern picks on both paths";
 }
 
 std::vector<std::string> names_in(const std::string& dir) {
