@@ -198,6 +198,11 @@ void write_impostor_files(const fs::path& dir) {
   b = plain;
   patch_u32(b, attribute_size_at(b, "chunkCount") + 4, 0x7fffffffu);
   put(dir / "exr_chunks_huge.exr", b);
+  b = plain;
+  // The first part's data window a million pixels wide (x1, after the size, x0 and y0): one
+  // scanline chunk then decompresses to tens of megabytes.
+  patch_u32(b, attribute_size_at(b, "dataWindow") + 4 + 8, 1048579);
+  put(dir / "exr_window_wide.exr", b);
   put(dir / "exr_truncated.exr", plain.substr(0, plain.size() * 2 / 3));
   put(dir / "exr_magic_only.exr", plain.substr(0, 8));
   put(dir / "exr_header_cut.exr", plain.substr(0, 300));

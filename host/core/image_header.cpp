@@ -129,6 +129,7 @@ void check_openexr(Cursor& c) {
   for (int part = 0;; ++part) {
     std::int64_t x0 = 0, y0 = 0, x1 = -1, y1 = -1, chunk_count = -1, tile_w = 0, tile_h = 0;
     int compression = 0;
+    std::uint64_t pixel_bytes = 0;  // over the part's channels
     bool window = false, part_tiled = tiled;
     for (;;) {
       const std::string name = c.name("an attribute name");
@@ -174,6 +175,7 @@ void check_openexr(Cursor& c) {
                              y_sampling = std::int32_t(c.u32le("a channel"));
           if (pixel_type > 2)
             c.fail("channel '" + channel + "' has pixel type " + std::to_string(pixel_type));
+          pixel_bytes += pixel_type == 1 ? 2 : 4;
           if (x_sampling < 1 || y_sampling < 1) c.fail("channel '" + channel + "' has a sampling below 1");
         }
         if (c.at() != end)
@@ -213,6 +215,19 @@ void check_openexr(Cursor& c) {
                       std::uint64_t(lines_per_chunk(compression));
     }
     chunks += part_chunks;
+    // OpenEXR sets up buffers for one chunk, decompressed, as it opens the part: a data window
+    // a million pixels wide is gigabytes before a pixel is read.
+    if (window && x1 >= x0 && y1 >= y0) {
+      const std::uint64_t width = std::uint64_t(x1 - x0 + 1), height = std::uint64_t(y1 - y0 + 1);
+      const std::uint64_t chunk_pixels =
+          part_tiled && tile_w > 0 && tile_h > 0
+              ? std::uint64_t(tile_w) * std::uint64_t(tile_h)
+              : width * std::min<std::uint64_t>(height, std::uint64_t(lines_per_chunk(compression)));
+      if (chunk_pixels > memory_budget() / 2 / std::max<std::uint64_t>(pixel_bytes, 1))
+        c.fail("part " + std::to_string(part) + "'s chunks of " + std::to_string(chunk_pixels) +
+               " pixels would take more than the memory budget of " + std::to_string(memory_budget() >> 20) +
+               " MiB to decompress");
+    }
     if (!multipart) break;
     // Parts follow one another until an empty header (a lone null byte) ends the list.
     if (c.peek("the list of parts") == 0) {
