@@ -216,17 +216,19 @@ void check_openexr(Cursor& c) {
     }
     chunks += part_chunks;
     // OpenEXR sets up buffers for one chunk, decompressed, as it opens the part: a data window
-    // a million pixels wide is gigabytes before a pixel is read.
+    // a million pixels wide is gigabytes before a pixel is read. Below 64 MiB that costs
+    // little, and the readers' own checks against the budget name what is too large.
     if (window && x1 >= x0 && y1 >= y0) {
       const std::uint64_t width = std::uint64_t(x1 - x0 + 1), height = std::uint64_t(y1 - y0 + 1);
       const std::uint64_t chunk_pixels =
           part_tiled && tile_w > 0 && tile_h > 0
               ? std::uint64_t(tile_w) * std::uint64_t(tile_h)
               : width * std::min<std::uint64_t>(height, std::uint64_t(lines_per_chunk(compression)));
-      if (chunk_pixels > memory_budget() / 2 / std::max<std::uint64_t>(pixel_bytes, 1))
+      const std::uint64_t limit = std::max<std::uint64_t>(memory_budget(), std::uint64_t(64) << 20);
+      if (chunk_pixels > limit / 2 / std::max<std::uint64_t>(pixel_bytes, 1))
         c.fail("part " + std::to_string(part) + "'s chunks of " + std::to_string(chunk_pixels) +
-               " pixels would take more than the memory budget of " + std::to_string(memory_budget() >> 20) +
-               " MiB to decompress");
+               " pixels would take more than " + std::to_string(limit >> 20) +
+               " MiB to decompress (the memory budget, at least 64 MiB)");
     }
     if (!multipart) break;
     // Parts follow one another until an empty header (a lone null byte) ends the list.
