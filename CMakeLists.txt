@@ -89,9 +89,11 @@ triview_layer(triview_cl FOLDERS host/cl
 set(TRIVIEW_CL_DEFINITIONS CL_HPP_ENABLE_EXCEPTIONS CL_HPP_TARGET_OPENCL_VERSION=120 CL_HPP_MINIMUM_OPENCL_VERSION=120)
 target_compile_definitions(triview_cl PUBLIC ${TRIVIEW_CL_DEFINITIONS})
 
+# tinygltf before Assimp: Assimp brings libdraco, which exports a tinygltf of its own, and the
+# first library on the link line to define a symbol is the one every caller gets.
 triview_layer(triview_mesh FOLDERS bake/mesh
   SOURCES bake/mesh/asset_folder.cpp bake/mesh/gltf_read.cpp bake/mesh/mesh.cpp bake/mesh/mesh_closure.cpp
-          bake/mesh/mesh_loader.cpp bake/mesh/mesh_normals.cpp bake/mesh/ply_check.cpp bake/mesh/procedural.cpp bake/mesh/skinned_model.cpp
+          bake/mesh/mesh_loader.cpp bake/mesh/mesh_normals.cpp bake/mesh/ply_reader.cpp bake/mesh/procedural.cpp bake/mesh/skinned_model.cpp
           bake/mesh/walker.cpp
   DEPENDS triview_core PRIVATE_LIBRARIES TinyGLTF::TinyGLTF assimp::assimp ${STB_LIBRARY})
 target_include_directories(triview_mesh PRIVATE ${STB_INCLUDE_DIR})

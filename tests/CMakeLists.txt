@@ -49,7 +49,10 @@ triview_test_group(triview_tests_unit unit SOURCES
   test_batch.cpp test_device_parameters.cpp test_kernel_source.cpp test_program_cache.cpp test_scene.cpp)
 triview_test_group(triview_tests_cli cli SOURCES test_cli.cpp test_memory_limit.cpp)
 triview_test_group(triview_tests_inputs inputs SOURCES test_input_file.cpp test_mesh_hostile.cpp
-  catalog_files.cpp test_catalog.cpp)
+  test_ply_reader.cpp catalog_files.cpp test_catalog.cpp)
+# Assimp is the PLY reader's reference. tinygltf goes first: Assimp pulls in libdraco, which
+# exports its own, different tinygltf, and the first library to define a symbol wins.
+target_link_libraries(triview_tests_inputs PRIVATE TinyGLTF::TinyGLTF assimp::assimp)
 triview_test_group(triview_tests_edt edt SOURCES test_edt.cpp test_edt_threads.cpp)
 triview_test_group(triview_tests_bake bake SOURCES test_bake.cpp test_bake_cli.cpp)
 triview_test_group(triview_tests_trace trace SOURCES test_trace.cpp test_true_impostor.cpp test_threeview_bins.cpp)

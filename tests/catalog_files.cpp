@@ -490,6 +490,11 @@ void write_ply_files(const fs::path& dir) {
   put(dir / "binary_nan.ply", ply_header("binary_little_endian", "3", 1) +
                                   bytes_of(std::numeric_limits<float>::quiet_NaN()) + body.substr(4) +
                                   face(0, 1, 2));
+  // A NUL inside a property name (found by fuzzing: the header read two ways).
+  put(dir / "header_nul.ply",
+      "ply\nformat ascii 1.0\nelement vertex 3\nproperty float x\nproperty float y\n"
+      "property float z\nproperty uchar \t" +
+          std::string(1, '\0') + "red\nend_header\n");
   put(dir / "big_endian_truncated.ply", ply_header("binary_big_endian", "3", 1) + body.substr(0, 30));
   put(dir / "binary_extra.ply",
       ply_header("binary_little_endian", "3", 1) + body + face(0, 1, 2) + "trailing");

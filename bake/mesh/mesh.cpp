@@ -5,6 +5,7 @@
 
 #include "bake/mesh/mesh_normals.hpp"
 #include "host/core/errors.hpp"
+#include "host/core/memory_budget.hpp"
 
 namespace triview {
 
@@ -53,6 +54,19 @@ Bounds bounds_of(const Mesh& mesh) {
       bounds.max = glm::max(bounds.max, mesh.positions[tri[k]]);
     }
   return bounds;
+}
+
+void check_mesh_budget(const Mesh& mesh, std::uint64_t more_vertices, std::uint64_t more_triangles,
+                       const std::string& file) {
+  // Bytes a vertex and a triangle take in a Mesh.
+  constexpr std::uint64_t kVertexBytes = sizeof(glm::vec3) * 2 + sizeof(glm::vec2) + sizeof(glm::vec4);
+  constexpr std::uint64_t kTriangleBytes = sizeof(glm::uvec3) + sizeof(int);
+  check_budget(std::uint64_t(mesh.positions.size()) + more_vertices, kVertexBytes,
+               file + ": the mesh's vertices");
+  check_budget(std::uint64_t(mesh.triangles.size()) + more_triangles, kTriangleBytes,
+               file + ": the mesh's triangles");
+  if (mesh.positions.size() + more_vertices > UINT32_MAX)
+    throw InputError(file + ": more than 2^32 vertices");
 }
 
 void finish_and_validate(Mesh& mesh, std::vector<std::uint32_t>* copied_from) {

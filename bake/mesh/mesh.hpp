@@ -51,6 +51,13 @@ struct Bounds {
 
 Bounds bounds_of(const Mesh& mesh);
 
+// Refuses a mesh about to grow past the memory budget, before it grows: InputError naming
+// `file` when `mesh` with `more_vertices` and `more_triangles` added would not fit it, or
+// would pass 2^32 vertices. A small file can name many (glTF nodes share meshes, PLY faces
+// are polygons), so loaders ask before they allocate.
+void check_mesh_budget(const Mesh& mesh, std::uint64_t more_vertices, std::uint64_t more_triangles,
+                       const std::string& file);
+
 // Fills in what a source may omit: uvs, colours, materials, and area-weighted vertex normals
 // when there are none. Then checks the mesh: at least one triangle, indices in range, finite
 // positions no larger than kMaxCoordinate. Throws InputError naming `mesh.source`. Computed

@@ -15,7 +15,7 @@
 
 #include "bake/mesh/asset_folder.hpp"
 #include "bake/mesh/gltf_read.hpp"
-#include "bake/mesh/ply_check.hpp"
+#include "bake/mesh/ply_reader.hpp"
 #include "host/core/errors.hpp"
 #include "host/core/file_extension.hpp"
 #include "host/core/image_header.hpp"
@@ -26,22 +26,6 @@ namespace triview {
 namespace {
 
 // ---- glTF ------------------------------------------------------------------------------
-
-// Bytes a vertex and a triangle take in a Mesh: what the budget counts as a mesh grows.
-constexpr std::uint64_t kVertexBytes = sizeof(glm::vec3) * 2 + sizeof(glm::vec2) + sizeof(glm::vec4);
-constexpr std::uint64_t kTriangleBytes = sizeof(glm::uvec3) + sizeof(int);
-
-// Refuses a mesh about to grow past the memory budget: nodes may share one mesh, so a small
-// file can name the same triangles many times over.
-void check_mesh_budget(const Mesh& mesh, std::size_t more_vertices, std::size_t more_triangles,
-                       const std::string& file) {
-  check_budget(std::uint64_t(mesh.positions.size()) + more_vertices, kVertexBytes,
-               file + ": the mesh's vertices");
-  check_budget(std::uint64_t(mesh.triangles.size()) + more_triangles, kTriangleBytes,
-               file + ": the mesh's triangles");
-  if (mesh.positions.size() + more_vertices > UINT32_MAX)
-    throw InputError(file + ": more than 2^32 vertices");
-}
 
 void append_gltf_node(const tinygltf::Model& model, int node_index, const glm::mat4& parent, Mesh& mesh,
                       const std::string& file, int depth) {
@@ -122,7 +106,7 @@ Mesh load_gltf(const std::filesystem::path& path, bool binary) {
   return mesh;
 }
 
-// ---- OBJ and PLY through Assimp ----------------------------------------------------------
+// ---- OBJ through Assimp -----------------------------------------------------------------
 
 Texture load_texture_file(const std::filesystem::path& path, const std::string& model_file) {
   ImageFormat format = ImageFormat::other;
@@ -183,9 +167,8 @@ class CheckedIOSystem : public Assimp::DefaultIOSystem {
   std::filesystem::path folder_;
 };
 
-Mesh load_with_assimp(const std::filesystem::path& path, bool ply) {
+Mesh load_obj(const std::filesystem::path& path) {
   const std::string file = path.string();
-  if (ply) check_ply(read_input_file(path), file);
   Assimp::Importer importer;
   const std::filesystem::path folder = path.has_parent_path() ? path.parent_path() : ".";
   auto* io = new CheckedIOSystem(folder);
@@ -254,6 +237,12 @@ Mesh load_with_assimp(const std::filesystem::path& path, bool ply) {
   return mesh;
 }
 
+Mesh load_ply(const std::filesystem::path& path) {
+  Mesh mesh = read_ply(read_input_file(path), path.string());
+  mesh.source = path.filename().string();
+  return mesh;
+}
+
 }  // namespace
 
 Mesh load_mesh(const std::filesystem::path& path) {
@@ -265,7 +254,8 @@ Mesh load_mesh(const std::filesystem::path& path) {
   // Errors name the path as given, not the file-name label the mesh keeps for metadata.
   try {
     Mesh mesh = extension == ".gltf" || extension == ".glb" ? load_gltf(path, extension == ".glb")
-                                                            : load_with_assimp(path, extension == ".ply");
+                : extension == ".obj"                       ? load_obj(path)
+                                                            : load_ply(path);
     finish_and_validate(mesh);
     return mesh;
   } catch (const InputError& e) {

@@ -1,6 +1,8 @@
-#include "bake/mesh/ply_check.hpp"
+#include "bake/mesh/ply_reader.hpp"
 
 #include <algorithm>
+#include <charconv>
+#include <cmath>
 #include <cstdint>
 #include <cstring>
 #include <optional>
@@ -14,6 +16,45 @@ namespace {
 
 enum class Format { ascii, little, big };
 
+// What a vertex property gives the mesh, by its name.
+enum Role { kNone = -1, kX, kY, kZ, kNx, kNy, kNz, kRed, kGreen, kBlue, kAlpha, kU, kV, kRoles };
+
+Role role_of(std::string_view name) {
+  struct Name {
+    const char* name;
+    Role role;
+  };
+  static constexpr Name kNames[] = {{"x", kX},
+                                    {"y", kY},
+                                    {"z", kZ},
+                                    {"nx", kNx},
+                                    {"ny", kNy},
+                                    {"nz", kNz},
+                                    {"red", kRed},
+                                    {"green", kGreen},
+                                    {"blue", kBlue},
+                                    {"alpha", kAlpha},
+                                    {"r", kRed},
+                                    {"g", kGreen},
+                                    {"b", kBlue},
+                                    {"a", kAlpha},
+                                    {"diffuse_red", kRed},
+                                    {"diffuse_green", kGreen},
+                                    {"diffuse_blue", kBlue},
+                                    {"diffuse_alpha", kAlpha},
+                                    {"s", kU},
+                                    {"t", kV},
+                                    {"u", kU},
+                                    {"v", kV},
+                                    {"texture_u", kU},
+                                    {"texture_v", kV},
+                                    {"texture_s", kU},
+                                    {"texture_t", kV}};
+  for (const Name& n : kNames)
+    if (name == n.name) return n.role;
+  return kNone;
+}
+
 struct Property {
   bool list = false;
   int count_size = 0;  // bytes of a list's count
@@ -21,6 +62,7 @@ struct Property {
   int size = 0;  // bytes of a value (or of each list item)
   bool is_signed = false, is_float = false;
   std::string name;
+  Role role = kNone;  // for a scalar of the vertex element
 };
 
 struct Element {
@@ -68,37 +110,66 @@ bool parse_count(std::string_view text, std::uint64_t& value) {
   return count.has_value();
 }
 
-// Walks the body as the header lays it out. ASCII: one element a line, its values exactly.
-// Faces: every vertex_indices list holds at least 3 vertices, each one the file declares
-// (Assimp's post-processing asserts on shorter faces and reads past the vertices on others).
+// Walks the body as the header lays it out, decoding every value. ASCII: one element a line,
+// its values exactly. Faces: every vertex_indices list holds at least 3 vertices, each one the
+// file declares. With a mesh to fill, vertices and triangles go into it; without, the walk
+// checks the file and counts its triangles, so that the mesh can be sized against the budget
+// before anything is allocated.
 class Body {
  public:
   Body(std::string_view bytes, Format format, const std::string& file, std::uint64_t vertices)
       : bytes_(bytes), format_(format), file_(file), vertices_(vertices) {}
 
-  void walk(const std::vector<Element>& elements) {
+  // Walks the whole body; returns the triangles its faces make.
+  std::uint64_t walk(const std::vector<Element>& elements, Mesh* mesh) {
+    at_ = 0;
+    std::uint64_t triangles = 0;
     for (const Element& element : elements) {
-      const bool faces = element.name == "face";
+      const bool vertices = element.name == "vertex", faces = element.name == "face";
+      bool has[kRoles] = {};
+      for (const Property& p : element.properties)
+        if (vertices && p.role != kNone) has[p.role] = true;
+      const bool normals = has[kNx] && has[kNy] && has[kNz], colors = has[kRed] && has[kGreen] && has[kBlue],
+                 uvs = has[kU] && has[kV];
       for (std::uint64_t i = 0; i < element.count; ++i) {
         if (format_ == Format::ascii) next_line(element, i);
+        double vertex[kRoles] = {0, 0, 0, 0, 0, 0, 1, 1, 1, 1, 0, 0};
         for (const Property& p : element.properties) {
           if (!p.list) {
-            value(p, element, i);
+            const double x = value(p, element, i);
+            if (!vertices || p.role == kNone) continue;
+            if (p.role >= kRed && !std::isfinite(x))
+              fail("vertex " + std::to_string(i) + " has a " + p.name + " that is not finite");
+            vertex[p.role] = p.role >= kRed && p.role <= kAlpha && !p.is_float ? x / unit(p) : x;
             continue;
           }
           const bool indices = faces && (p.name == "vertex_indices" || p.name == "vertex_index");
           const std::uint64_t items = list_count(p, element, i);
           if (indices && items < 3)
             fail("face " + std::to_string(i) + " has " + std::to_string(items) + " vertices; a face needs 3");
+          corners_.clear();
           for (std::uint64_t k = 0; k < items; ++k) {
-            const std::int64_t v = value(p, element, i);
-            if (indices && (v < 0 || std::uint64_t(v) >= vertices_))
-              fail("face " + std::to_string(i) + " uses vertex " + std::to_string(v) + " but there are " +
+            const double x = value(p, element, i);
+            if (!indices) continue;
+            if (!(x >= 0 && x < double(vertices_) && x == std::floor(x)))
+              fail("face " + std::to_string(i) + " uses vertex " + number(x) + " but there are " +
                    std::to_string(vertices_));
+            if (mesh) corners_.push_back(std::uint32_t(x));
           }
+          if (indices) triangles += items - 2;
+          if (mesh && indices)  // a fan about the first corner
+            for (std::size_t k = 1; k + 1 < corners_.size(); ++k)
+              mesh->triangles.emplace_back(corners_[0], corners_[k], corners_[k + 1]);
         }
         if (format_ == Format::ascii && !word().empty())
           fail(element.name + " " + std::to_string(i) + " has more values than its properties");
+        if (mesh && vertices) {
+          const double* q = vertex;
+          mesh->positions.emplace_back(q[kX], q[kY], q[kZ]);
+          if (normals) mesh->normals.emplace_back(q[kNx], q[kNy], q[kNz]);
+          if (colors) mesh->colors.emplace_back(q[kRed], q[kGreen], q[kBlue], q[kAlpha]);
+          if (uvs) mesh->uvs.emplace_back(q[kU], 1.0 - q[kV]);
+        }
       }
     }
     // Bytes after the last element: the header undercounts them, or the file is not what it says.
@@ -107,6 +178,7 @@ class Body {
     if (format_ == Format::ascii &&
         bytes_.substr(std::min(at_, bytes_.size())).find_first_not_of(" \t\r\n") != std::string_view::npos)
       fail("text follows the last element the header declares");
+    return triangles;
   }
 
  private:
@@ -115,6 +187,13 @@ class Body {
     fail("the header declares " + std::to_string(element.count) + " " + element.name +
          " elements but the file ends inside element " + std::to_string(i));
   }
+  static std::string number(double x) {
+    char text[32];
+    const auto end = std::to_chars(text, text + sizeof text, x).ptr;
+    return std::string(text, end);
+  }
+  // The largest value of an integer property's type: what a colour of that type is scaled by.
+  static double unit(const Property& p) { return std::ldexp(1.0, 8 * p.size - (p.is_signed ? 1 : 0)) - 1.0; }
 
   // ASCII: the next non-empty line becomes the element's words.
   void next_line(const Element& element, std::uint64_t i) {
@@ -137,20 +216,36 @@ class Body {
     return w;
   }
 
-  // One value (a list item when the property is a list); its integer value where it is one.
-  std::int64_t value(const Property& p, const Element& element, std::uint64_t i) {
+  // One value (a list item when the property is a list).
+  double value(const Property& p, const Element& element, std::uint64_t i) {
     if (format_ == Format::ascii) {
       const std::string_view w = word();
       if (w.empty()) fail(element.name + " " + std::to_string(i) + " has fewer values than its properties");
-      const bool negative = w.front() == '-';
-      const std::optional<std::uint64_t> magnitude = triview::parse_count(negative ? w.substr(1) : w);
-      if (!magnitude || *magnitude > (std::uint64_t(1) << 62)) return p.is_float ? 0 : -1;
-      return negative ? -std::int64_t(*magnitude) : std::int64_t(*magnitude);
+      double x = 0;
+      const std::string_view digits = w.front() == '+' ? w.substr(1) : w;
+      const auto [end, error] = std::from_chars(digits.data(), digits.data() + digits.size(), x);
+      if (error == std::errc::result_out_of_range)
+        fail(element.name + " " + std::to_string(i) + " has " + p.name + " '" + std::string(w) +
+             "', beyond the range of a double");
+      if (error != std::errc() || end != digits.data() + digits.size())
+        fail(element.name + " " + std::to_string(i) + " has " + p.name + " '" + std::string(w) +
+             "', not a number");
+      return x;
     }
     const std::uint64_t raw = integer(p.size, element, i);
-    if (p.is_float || p.size == 8) return -1;
+    if (p.is_float && p.size == 4) {
+      const auto bits = std::uint32_t(raw);
+      float x;
+      std::memcpy(&x, &bits, sizeof x);
+      return x;
+    }
+    if (p.is_float) {
+      double x;
+      std::memcpy(&x, &raw, sizeof x);
+      return x;
+    }
     const std::uint64_t sign = std::uint64_t(1) << (8 * p.size - 1);
-    return p.is_signed && (raw & sign) ? std::int64_t(raw) - std::int64_t(sign << 1) : std::int64_t(raw);
+    return p.is_signed && (raw & sign) ? double(std::int64_t(raw) - std::int64_t(sign << 1)) : double(raw);
   }
 
   std::uint64_t integer(int size, const Element& element, std::uint64_t i) {
@@ -193,11 +288,12 @@ class Body {
   std::uint64_t vertices_;
   std::size_t at_ = 0;
   std::string_view line_;
+  std::vector<std::uint32_t> corners_;  // the current face's vertices
 };
 
 }  // namespace
 
-void check_ply(std::string_view bytes, const std::string& file) {
+Mesh read_ply(std::string_view bytes, const std::string& file) {
   auto fail = [&](const std::string& what) -> void { throw InputError(file + ": " + what); };
   std::size_t at = 0;
   auto next_line = [&](std::string_view& line) {
@@ -224,6 +320,10 @@ void check_ply(std::string_view bytes, const std::string& file) {
   Format format = Format::ascii;
   std::vector<Element> elements;
   while (next_line(line)) {
+    // Names are printed in messages: a header is text.
+    for (const char c : line)
+      if (std::uint8_t(c) < 0x20 && c != '\t' && c != '\r')
+        fail("the header holds a control character (byte " + std::to_string(std::uint8_t(c)) + ")");
     const std::vector<std::string_view> w = words(line);
     if (w.empty() || w[0] == "comment" || w[0] == "obj_info") continue;
     if (w[0] == "end_header") {
@@ -246,6 +346,9 @@ void check_ply(std::string_view bytes, const std::string& file) {
       if (w.size() != 3 || !parse_count(w[2], element.count))
         fail("an element line must be 'element NAME COUNT', got '" + std::string(line) + "'");
       element.name = std::string(w[1]);
+      if (std::any_of(elements.begin(), elements.end(),
+                      [&](const Element& e) { return e.name == element.name; }))
+        fail("element " + element.name + " is declared twice");
       elements.push_back(std::move(element));
     } else if (w[0] == "property") {
       if (elements.empty()) fail("a property comes before any element");
@@ -264,6 +367,7 @@ void check_ply(std::string_view bytes, const std::string& file) {
         if (p.size == 0)
           fail("property '" + std::string(w[2]) + "' has an unknown type '" + std::string(w[1]) + "'");
         p.name = std::string(w[2]);
+        p.role = role_of(p.name);
       } else {
         fail("a property line must be 'property TYPE NAME' or 'property list COUNT TYPE NAME'");
       }
@@ -288,7 +392,15 @@ void check_ply(std::string_view bytes, const std::string& file) {
                          [&](const Property& p) { return p.name == axis && !p.list; }))
           fail(std::string("element vertex has no property ") + axis);
     }
-  Body(bytes.substr(at), format, file, vertices).walk(elements);
+  // Counted first, so that the mesh is sized against the budget before it is filled.
+  Body body(bytes.substr(at), format, file, vertices);
+  const std::uint64_t triangles = body.walk(elements, nullptr);
+  Mesh mesh;
+  check_mesh_budget(mesh, vertices, triangles, file);
+  mesh.positions.reserve(vertices);
+  mesh.triangles.reserve(triangles);
+  body.walk(elements, &mesh);
+  return mesh;
 }
 
 }  // namespace triview
