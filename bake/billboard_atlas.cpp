@@ -6,7 +6,6 @@
 #include <algorithm>
 #include <cmath>
 #include <glm/gtc/constants.hpp>
-#include <thread>
 
 #include "host/core/atomic_file.hpp"
 #include "host/core/errors.hpp"
@@ -14,6 +13,7 @@
 #include "host/core/image_header.hpp"
 #include "host/core/input_file.hpp"
 #include "host/core/memory_budget.hpp"
+#include "host/core/parallel_for.hpp"
 #include "host/core/srgb.hpp"
 
 namespace triview {
@@ -156,14 +156,8 @@ BillboardAtlas bake_billboard_atlas(const std::vector<Mesh>& poses, const AtlasP
         atlas.normal[texel] = glm::length(normal) > 0 ? glm::normalize(normal) : glm::vec3(0, 0, 0);
       }
   };
-  // Cells are independent: spread them over the cores, each written by exactly one thread.
-  const unsigned workers = std::max(1u, std::min(8u, std::thread::hardware_concurrency()));
-  std::vector<std::thread> threads;
-  for (unsigned w = 0; w < workers; ++w)
-    threads.emplace_back([&, w] {
-      for (int c = int(w); c < cells; c += int(workers)) render(c);
-    });
-  for (std::thread& t : threads) t.join();
+  // Cells are independent: each written by exactly one thread.
+  parallel_for(std::size_t(cells), [&](std::size_t c) { render(int(c)); });
   return atlas;
 }
 
