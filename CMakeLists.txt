@@ -92,14 +92,14 @@ target_compile_definitions(triview_cl PUBLIC ${TRIVIEW_CL_DEFINITIONS})
 # tinygltf before Assimp: Assimp brings libdraco, which exports a tinygltf of its own, and the
 # first library on the link line to define a symbol is the one every caller gets.
 triview_layer(triview_mesh FOLDERS bake/mesh
-  SOURCES bake/mesh/asset_folder.cpp bake/mesh/gltf_read.cpp bake/mesh/mesh.cpp bake/mesh/mesh_closure.cpp
+  SOURCES bake/mesh/asset_folder.cpp bake/mesh/gltf_read.cpp bake/mesh/mesh.cpp bake/mesh/mesh_bvh.cpp bake/mesh/mesh_closure.cpp
           bake/mesh/mesh_loader.cpp bake/mesh/mesh_normals.cpp bake/mesh/ply_reader.cpp bake/mesh/procedural.cpp bake/mesh/skinned_model.cpp
           bake/mesh/walker.cpp
   DEPENDS triview_core PRIVATE_LIBRARIES TinyGLTF::TinyGLTF assimp::assimp ${STB_LIBRARY})
 target_include_directories(triview_mesh PRIVATE ${STB_INCLUDE_DIR})
 
 triview_layer(triview_bake FOLDERS bake
-  SOURCES bake/bake.cpp bake/billboard_atlas.cpp bake/edt.cpp bake/impostor_file.cpp bake/true_impostor.cpp
+  SOURCES bake/bake.cpp bake/billboard_atlas.cpp bake/edt.cpp bake/impostor_file.cpp bake/occlusion.cpp bake/true_impostor.cpp
           bake/true_impostor_file.cpp
   DEPENDS triview_mesh triview_cl PRIVATE_LIBRARIES OpenImageIO::OpenImageIO)
 

@@ -3,11 +3,14 @@
 #include <algorithm>
 #include <cmath>
 #include <cstring>
+#include <optional>
 
 #include "bake/bake_shared.h"
 #include "bake/edt.hpp"
+#include "bake/occlusion.hpp"
 #include "host/cl/cl_error.hpp"
 #include "host/core/errors.hpp"
+#include "host/core/parallel_for.hpp"
 #include "host/core/units.hpp"
 
 namespace triview {
@@ -44,13 +47,17 @@ glm::vec3 barycentric(const Mesh& mesh, std::size_t t, const ImpostorView& view,
 }
 
 // Attributes of the surface `owner` names at each texel centre; texels without one copy a
-// nearest texel that has one (the feature transform of the owned texels).
+// nearest texel that has one (the feature transform of the owned texels). With a hierarchy,
+// the ambient occlusion too, at the point seen and on the side that faces the view (`side`
+// -1 for the front, seen from below along axis_d, +1 for the back).
 void resolve_attributes(const Mesh& mesh, const ImpostorView& view, const Bounds& box, float h,
                         const std::vector<std::int32_t>& owner, const DistanceField& nearest_owned,
-                        AttributeMap& out) {
+                        const MeshBvh* occluders, int side, AttributeMap& out) {
   const std::size_t n = view.texels();
   out.normal.assign(n, glm::vec3(0.0f));
   out.albedo.assign(n, glm::vec4(0.0f));
+  std::vector<glm::vec3> points, facing;  // per texel that owns its surface, for the occlusion
+  if (occluders) points.assign(n, glm::vec3(0.0f)), facing.assign(n, glm::vec3(0.0f));
   for (std::size_t texel = 0; texel < n; ++texel) {
     const std::int32_t source = nearest_owned.feature[texel];
     if (source == DistanceField::kNoSite) {  // nothing is seen anywhere in this view
@@ -63,6 +70,28 @@ void resolve_attributes(const Mesh& mesh, const ImpostorView& view, const Bounds
                                     box.min[view.axis_b] + (j + 0.5) * h);
     out.normal[texel] = mesh.normal(t, w);
     out.albedo[texel] = glm::clamp(mesh.albedo(t, w), glm::vec4(0.0f), glm::vec4(1.0f));
+    if (occluders && std::size_t(source) == texel) {
+      const glm::uvec3 tri = mesh.triangles[t];
+      const glm::vec3 a = mesh.positions[tri.x], b = mesh.positions[tri.y], c = mesh.positions[tri.z];
+      points[texel] = w.x * a + w.y * b + w.z * c;
+      glm::vec3 face = glm::cross(b - a, c - a);
+      face = glm::length(face) > 0 ? glm::normalize(face) : out.normal[texel];
+      facing[texel] = face[view.axis_d] * float(side) < 0 ? -face : face;
+    }
+  }
+  if (!occluders) return;
+  out.occlusion.assign(n, 1.0f);
+  const float longest = std::max({box.extent().x, box.extent().y, box.extent().z});
+  const float reach = kOcclusionReach * longest, offset = 1e-4f * longest + 1e-3f * h;
+  // Each owned texel on its own: the same bytes whatever the number of threads.
+  parallel_for(n, [&](std::size_t texel) {
+    if (std::size_t(nearest_owned.feature[texel]) != texel) return;
+    const float turn = float((std::uint32_t(texel) * 2654435761u) >> 8) / float(1 << 24);
+    out.occlusion[texel] = open_share(*occluders, points[texel], facing[texel], reach, offset, turn);
+  });
+  for (std::size_t texel = 0; texel < n; ++texel) {
+    const std::int32_t source = nearest_owned.feature[texel];
+    if (source != DistanceField::kNoSite) out.occlusion[texel] = out.occlusion[std::size_t(source)];
   }
 }
 
@@ -154,6 +183,8 @@ Impostor bake_impostor(ClContext& cl, const Mesh& mesh, const BakeParameters& pa
   for (std::size_t t = 0; t < mesh.triangles.size(); ++t)
     for (int k = 0; k < 3; ++k) indices[3 * t + k] = mesh.triangles[t][k];
 
+  std::optional<MeshBvh> bvh;
+  if (parameters.occlusion) bvh.emplace(mesh);
   DistanceTransform edt(cl);
   cl::Kernel intervals = cl.kernel("bake/bake.cl", "bake_intervals");
   cl::Kernel centers = cl.kernel("bake/bake.cl", "bake_centers");
@@ -266,8 +297,11 @@ Impostor bake_impostor(ClContext& cl, const Mesh& mesh, const BakeParameters& pa
         progress(std::string("view ") + kViewNames[v] + ": distances and cylinders", (v + 0.7) / 3);
 
       const DistanceField nearest_owned = edt.compute(owned);
-      resolve_attributes(mesh, view, layout.box, layout.h, front_owner, nearest_owned, view.front);
-      resolve_attributes(mesh, view, layout.box, layout.h, back_owner, nearest_owned, view.back);
+      const MeshBvh* occluders = bvh ? &*bvh : nullptr;
+      resolve_attributes(mesh, view, layout.box, layout.h, front_owner, nearest_owned, occluders, -1,
+                         view.front);
+      resolve_attributes(mesh, view, layout.box, layout.h, back_owner, nearest_owned, occluders, +1,
+                         view.back);
       if (progress) progress(std::string("view ") + kViewNames[v] + ": attributes", (v + 1.0) / 3);
     }
   } catch (const cl::Error& error) {
@@ -279,7 +313,7 @@ Impostor bake_impostor(ClContext& cl, const Mesh& mesh, const BakeParameters& pa
 std::uint64_t Impostor::memory_bytes() const {
   std::uint64_t texels = 0;
   for (const ImpostorView& view : views) texels += view.texels();
-  return texels * kHostBytesPerTexel;
+  return texels * (kHostBytesPerTexel + (views[0].front.occlusion.empty() ? 0 : 2 * sizeof(float)));
 }
 
 }  // namespace triview

@@ -20,6 +20,8 @@ inline const char* const kViewNames[3] = {"z", "x", "y"};
 struct AttributeMap {
   std::vector<glm::vec3> normal;  // unit object-space normal
   std::vector<glm::vec4> albedo;  // RGBA in [0, 1]
+  // The ambient light's open share in [0, 1] (bake/occlusion.hpp); empty when not baked.
+  std::vector<float> occlusion;
 };
 
 // One of the three axis views. View along z samples (x, y), along x samples (z, y), along y
@@ -47,10 +49,11 @@ struct ImpostorView {
 };
 
 struct BakeParameters {
-  int resolution = 256;   // texels along the box's longest side
-  float radius = 4.0f;    // cylinder radius r, in texels (the paper used 25; see README)
-  float epsilon = 1e-3f;  // the paper's bias on interval tests, in units of h
-  bool cube = false;      // the paper's cube instead of the tight box
+  int resolution = 256;    // texels along the box's longest side
+  float radius = 4.0f;     // cylinder radius r, in texels (the paper used 25; see README)
+  float epsilon = 1e-3f;   // the paper's bias on interval tests, in units of h
+  bool cube = false;       // the paper's cube instead of the tight box
+  bool occlusion = false;  // bake ambient occlusion with the attributes
 };
 
 struct Impostor {

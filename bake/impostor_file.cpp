@@ -22,9 +22,24 @@ const std::vector<std::string>& channel_names() {
   return names;
 }
 
-// Per texel, the channels in channel_names() order.
-void pack(const ImpostorView& view, std::vector<float>& out) {
-  const std::size_t c = channel_names().size();
+// Ambient occlusion, when baked: after the others, so that files without it read as before.
+const std::vector<std::string>& occlusion_channel_names() {
+  static const std::vector<std::string> names = {"front.occlusion", "back.occlusion"};
+  return names;
+}
+
+bool has_occlusion(const Impostor& impostor) { return !impostor.views[0].front.occlusion.empty(); }
+
+std::vector<std::string> channels_of(const Impostor& impostor) {
+  std::vector<std::string> names = channel_names();
+  if (has_occlusion(impostor))
+    names.insert(names.end(), occlusion_channel_names().begin(), occlusion_channel_names().end());
+  return names;
+}
+
+// Per texel, the channels in channels_of() order.
+void pack(const ImpostorView& view, bool occlusion, std::vector<float>& out) {
+  const std::size_t c = channel_names().size() + (occlusion ? 2 : 0);
   out.resize(view.texels() * c);
   for (std::size_t t = 0; t < view.texels(); ++t) {
     float* p = &out[t * c];
@@ -32,13 +47,14 @@ void pack(const ImpostorView& view, std::vector<float>& out) {
     p[4] = view.cyl_back[t];
     for (int k = 0; k < 4; ++k) p[5 + k] = view.front.albedo[t][k], p[12 + k] = view.back.albedo[t][k];
     for (int k = 0; k < 3; ++k) p[9 + k] = view.front.normal[t][k], p[16 + k] = view.back.normal[t][k];
+    if (occlusion) p[19] = view.front.occlusion[t], p[20] = view.back.occlusion[t];
   }
 }
 
 OIIO::ImageSpec view_spec(const Impostor& impostor, int v) {
   const ImpostorView& view = impostor.views[v];
-  OIIO::ImageSpec spec(view.width, view.height, int(channel_names().size()), OIIO::TypeDesc::FLOAT);
-  spec.channelnames = channel_names();
+  OIIO::ImageSpec spec(view.width, view.height, int(channels_of(impostor).size()), OIIO::TypeDesc::FLOAT);
+  spec.channelnames = channels_of(impostor);
   spec.alpha_channel = -1;
   // A multi-part file needs one display window for all parts: the largest view.
   for (const ImpostorView& other : impostor.views) {
@@ -94,6 +110,9 @@ std::string unreadable(const Impostor& impostor) {
           !finite(view.front.albedo[t]) || !finite(view.back.albedo[t]) || !finite(view.front.normal[t]) ||
           !finite(view.back.normal[t]))
         return name + " texel " + std::to_string(t) + " is not finite";
+    if (has_occlusion(impostor) &&
+        (view.front.occlusion.size() != view.texels() || view.back.occlusion.size() != view.texels()))
+      return name + " has occlusion for some views or sides only";
   }
   return "";
 }
@@ -114,7 +133,7 @@ void write_impostor(const std::filesystem::path& path, const Impostor& impostor)
   for (int v = 0; v < 3; ++v) {
     if (v > 0 && !out->open(file.temp_path().string(), specs[v], OIIO::ImageOutput::AppendSubimage))
       throw RuntimeError(path.string() + ": " + out->geterror());
-    pack(impostor.views[v], pixels);
+    pack(impostor.views[v], has_occlusion(impostor), pixels);
     if (!out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()))
       throw RuntimeError(path.string() + ": " + out->geterror());
   }
@@ -198,7 +217,7 @@ Impostor read_impostor(const std::filesystem::path& path) {
     // The file's pixels and the view's arrays, before either is allocated: all three views
     // together within the budget.
     held +=
-        check_budget(view.texels(), sizeof(float) * std::uint64_t(std::max(0, spec.nchannels)) + (5 + 14) * 4,
+        check_budget(view.texels(), sizeof(float) * std::uint64_t(std::max(0, spec.nchannels)) + (5 + 16) * 4,
                      path.string() + ": " + part);
     if (held > memory_budget())
       reader.fail("the three views together exceed the memory budget of " +
@@ -209,6 +228,15 @@ Impostor read_impostor(const std::filesystem::path& path) {
       if (c < 0) reader.fail(part + " has no channel '" + name + "'");
       index.push_back(c);
     }
+    // Occlusion: on every part or on none (the first part decides).
+    const int front_occlusion = spec.channelindex(occlusion_channel_names()[0]);
+    const int back_occlusion = spec.channelindex(occlusion_channel_names()[1]);
+    if ((front_occlusion < 0) != (back_occlusion < 0))
+      reader.fail(part + " has one of the channels front.occlusion and back.occlusion but not the other");
+    if (v == 0) impostor.parameters.occlusion = front_occlusion >= 0;
+    if ((front_occlusion >= 0) != impostor.parameters.occlusion)
+      reader.fail(part + (impostor.parameters.occlusion ? " has no" : " has") +
+                  " occlusion channels, unlike part view_z");
     pixels.resize(view.texels() * spec.nchannels);
     if (!in->read_image(v, 0, 0, spec.nchannels, OIIO::TypeDesc::FLOAT, pixels.data()))
       reader.fail(part + ": " + in->geterror());
@@ -217,6 +245,7 @@ Impostor read_impostor(const std::filesystem::path& path) {
         view.cyl_back.resize(n);
     view.front.albedo.resize(n), view.back.albedo.resize(n), view.front.normal.resize(n),
         view.back.normal.resize(n);
+    if (impostor.parameters.occlusion) view.front.occlusion.resize(n), view.back.occlusion.resize(n);
     for (std::size_t t = 0; t < n; ++t) {
       const float* p = &pixels[t * spec.nchannels];
       auto at = [&](int k) {
@@ -230,6 +259,12 @@ Impostor read_impostor(const std::filesystem::path& path) {
       view.cyl_back[t] = at(4);
       for (int k = 0; k < 4; ++k) view.front.albedo[t][k] = at(5 + k), view.back.albedo[t][k] = at(12 + k);
       for (int k = 0; k < 3; ++k) view.front.normal[t][k] = at(9 + k), view.back.normal[t][k] = at(16 + k);
+      if (impostor.parameters.occlusion) {
+        const float front = p[front_occlusion], back = p[back_occlusion];
+        if (!(front >= 0 && front <= 1 && back >= 0 && back <= 1))
+          reader.fail(part + " texel " + std::to_string(t) + " has an occlusion outside [0, 1]");
+        view.front.occlusion[t] = front, view.back.occlusion[t] = back;
+      }
       if (view.dist[t] < 0 || view.cyl_front[t] < 0 || view.cyl_back[t] < 0)
         reader.fail(part + " texel " + std::to_string(t) + " has a negative distance or cylinder variation");
       if (view.near[t] > view.far[t] &&

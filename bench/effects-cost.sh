@@ -53,6 +53,7 @@ row() { # label, effect, scene template, effects off, effects on
 echo "| scene (1280x720; median of 3 rounds, each the median of $repeat frames) | effect | off ms | on ms | on / off |"
 echo "|---|---|---|---|---|"
 row "100K trees, splat below 2 px, billboard below 40" "crossfade 0.5" "$field" '{}' '{"crossfade": 0.5}'
+row "100K trees" "occlusion (baked with the 3-view)" "$field" '{}' '{"occlusion": true}'
 row "64K walkers (scenes/crowd.json's camera)" "crossfade 0.5" "$crowd" '{}' '{"crossfade": 0.5}'
 row "64K walkers" "phong (against lambert)" "$crowd" '{"shading": "lambert"}' '{"shading": "phong"}'
 row "64K walkers" "outputs depth, normal, instance_id" "$crowd" '{}' \

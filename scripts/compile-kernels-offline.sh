@@ -45,7 +45,7 @@ variants_of() {
     threeview/threeview_trace.cl)
       # TRACE_STOP and TRACE_COUNT_BYTES: the variants `bench trace` counts the work with.
       echo "TECHNIQUE=0,1 SHADING=0,1,2 | TEXTURE=0,1 OUT_DEPTH=0,1 OUT_NORMAL=0,1 OUT_ITERATIONS=0,1" \
-        "OUT_INSTANCE=0,1 CROSSFADE=0,1 TRACE_STOP=5,0,1,2,3,4 TRACE_COUNT_BYTES=0,1"
+        "OUT_INSTANCE=0,1 CROSSFADE=0,1 OCCLUSION=0,1 TRACE_STOP=5,0,1,2,3,4 TRACE_COUNT_BYTES=0,1"
       ;;
     *) return 1 ;;
   esac

@@ -54,7 +54,7 @@ triview_test_group(triview_tests_inputs inputs SOURCES test_input_file.cpp test_
 # exports its own, different tinygltf, and the first library to define a symbol wins.
 target_link_libraries(triview_tests_inputs PRIVATE TinyGLTF::TinyGLTF assimp::assimp)
 triview_test_group(triview_tests_edt edt SOURCES test_edt.cpp test_edt_threads.cpp)
-triview_test_group(triview_tests_bake bake SOURCES test_bake.cpp test_bake_cli.cpp)
+triview_test_group(triview_tests_bake bake SOURCES test_bake.cpp test_bake_cli.cpp test_occlusion.cpp)
 triview_test_group(triview_tests_trace trace SOURCES test_trace.cpp test_true_impostor.cpp test_threeview_bins.cpp)
 triview_test_group(triview_tests_crowd crowd SOURCES
   crowd_support.cpp test_billboard_atlas.cpp test_crowd_walk.cpp test_compute_crowd.cpp test_crowd_cli.cpp

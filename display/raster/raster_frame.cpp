@@ -30,6 +30,7 @@ GlslDefines raster_defines(const Scene& scene) {
       {"IMPOSTOR_TEXEL_OFFSET", floats(offsetof(TraceImpostor, texel_offset))},
       {"IMPOSTOR_BILLBOARD", floats(offsetof(TraceImpostor, billboard))},
       {"IMPOSTOR_AVERAGE_ALBEDO", floats(offsetof(TraceImpostor, average_albedo))},
+      {"IMPOSTOR_AVERAGE_OCCLUSION", floats(offsetof(TraceImpostor, average_occlusion))},
       {"BILLBOARD_STRIDE", floats(sizeof(TraceBillboard))},
       {"BILLBOARD_AXIS", floats(offsetof(TraceBillboard, axis))},
       {"BILLBOARD_HALF_WIDTH", floats(offsetof(TraceBillboard, half_width))},
@@ -46,6 +47,7 @@ GlslDefines raster_defines(const Scene& scene) {
       {"SHADING", std::to_string(int(scene.effects.shading))},
       {"TEXTURE", scene.effects.texture ? "1" : "0"},
       {"CROSSFADE", objects_fade_band(scene) > 0 ? "1" : "0"},  // the crowd's: crowd_fade_band
+      {"OCCLUSION", scene.effects.occlusion ? "1" : "0"},
       {"TRIVIEW_TIER_THREEVIEW", std::to_string(TRIVIEW_TIER_THREEVIEW)},
       {"TRIVIEW_TIER_BILLBOARD", std::to_string(TRIVIEW_TIER_BILLBOARD)},
       {"TRIVIEW_TIER_GEOMETRY", std::to_string(TRIVIEW_TIER_GEOMETRY)},
@@ -56,7 +58,8 @@ GlslDefines raster_defines(const Scene& scene) {
 std::string raster_variant(const Scene& scene) {
   return "-DSHADING=" + std::to_string(int(scene.effects.shading)) +
          " -DTEXTURE=" + (scene.effects.texture ? "1" : "0") +
-         (objects_fade_band(scene) > 0 ? " -DCROSSFADE=1" : "");
+         (objects_fade_band(scene) > 0 ? " -DCROSSFADE=1" : "") +
+         (scene.effects.occlusion ? " -DOCCLUSION=1" : "");
 }
 
 void set_frame_uniforms(GLuint program, const Scene& scene) {

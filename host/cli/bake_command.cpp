@@ -133,6 +133,8 @@ void add_bake_command(CLI::App& app, CliContext& context) {
   bake->add_option("--epsilon", command->parameters.epsilon, "Bias of the interval tests, in texels")
       ->capture_default_str();
   bake->add_flag("--cube", command->parameters.cube, "Bake in the paper's cube instead of the tight box");
+  bake->add_flag("--occlusion", command->parameters.occlusion,
+                 "Bake ambient occlusion with the attributes (for effects.occlusion; 32 rays a texel)");
   bake->add_flag("--true-impostor", command->true_impostor,
                  "Bake the True Impostors baseline instead: depth-peeled layers along z");
   bake->add_option("--layers", command->layers, "Depth layers of --true-impostor, a multiple of 4")
@@ -152,6 +154,9 @@ void add_bake_command(CLI::App& app, CliContext& context) {
   bake->add_option("--animation", billboard_command->animation,
                    "--billboard: the glTF animation to bake, by name or index (default: the first)");
   bake->callback([&context, command, billboard_command, billboard] {
+    if (command->parameters.occlusion && (*billboard || command->true_impostor))
+      throw InputError(std::string("--occlusion: bakes with a 3-view impostor, not with ") +
+                       (*billboard ? "--billboard" : "--true-impostor"));
     if (*billboard) {
       billboard_command->input = command->input;
       billboard_command->output = command->output;

@@ -33,6 +33,9 @@ std::vector<EffectRow> scene_effects(const Scene& scene) {
                   "SHADING=" + std::to_string(int(e.shading)) + " (" + kShading[int(e.shading)] + ")", ""});
   if (!scene.objects.empty()) {
     rows.push_back({"texture", e.texture, define("TEXTURE", e.texture) + " (objects' albedo maps)", ""});
+    rows.push_back(
+        {"occlusion", e.occlusion,
+         define("OCCLUSION", e.occlusion) + (e.occlusion ? " (ambient light x baked occlusion)" : ""), ""});
     // The objects' tiers below the 3-view: picked by the selection pass every path runs.
     const LevelOfDetail& lod = scene.lod;
     const bool tiers = lod.splat_below > 0 || lod.billboard_below > 0;

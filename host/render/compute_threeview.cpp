@@ -25,7 +25,8 @@ ComputeThreeView::ComputeThreeView(ClContext& cl, const Scene& scene, const Trac
       .define("OUT_NORMAL", outputs_.normal ? 1 : 0)
       .define("OUT_ITERATIONS", outputs_.iterations ? 1 : 0)
       .define("OUT_INSTANCE", outputs_.instance_id ? 1 : 0)
-      .define("CROSSFADE", objects_fade_band(scene_) > 0 ? 1 : 0);
+      .define("CROSSFADE", objects_fade_band(scene_) > 0 ? 1 : 0)
+      .define("OCCLUSION", scene_.effects.occlusion ? 1 : 0);
   for (const auto& [name, value] : extra_defines) options.define(name, value);
   variant_ = options.str();
   trace_ = cl.kernel("threeview/threeview_trace.cl", "threeview_trace", options);

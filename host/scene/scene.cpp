@@ -55,8 +55,9 @@ std::vector<DirectionalLight> read_lights(const Field& f) {
 }
 
 Effects read_effects(const Field& f) {
-  f.expect_object({"shading", "texture", "outputs", "ambient", "crossfade"});
+  f.expect_object({"shading", "texture", "outputs", "ambient", "crossfade", "occlusion"});
   Effects e;
+  if (f.has("occlusion")) e.occlusion = f["occlusion"].boolean();
   if (f.has("crossfade")) e.crossfade = float(f["crossfade"].number_in(0, 1));
   if (f.has("shading")) e.shading = Shading(f["shading"].choice({"none", "lambert", "phong"}));
   if (f.has("texture")) e.texture = f["texture"].boolean();
@@ -261,6 +262,15 @@ Scene parse_scene(const std::string& text, const std::filesystem::path& path) {
   }
   if (root.has("render")) scene.render = read_render(root["render"], base);
   if (root.has("lod")) scene.lod = read_lod(root["lod"]);
+  if (scene.effects.occlusion) {
+    if (scene.objects.empty())
+      root["effects"]["occlusion"].fail(
+          "darkens the ambient light of objects' 3-view impostors; this scene has none");
+    if (scene.render.technique == Technique::true_impostor)
+      root["effects"]["occlusion"].fail(
+          "is baked with 3-view impostors; render.technique true_impostor has none");
+    for (SceneObject& object : scene.objects) object.bake.occlusion = true;  // for bakes on the fly
+  }
   if (scene.effects.crossfade > 0 && objects_fade_band(scene) == 0 && crowd_fade_band(scene) == 0)
     root["effects"]["crossfade"].fail(
         "fades an object between its 3-view and its billboard about lod.billboard_below, or a "

@@ -48,6 +48,9 @@ struct Effects {
   // the crowd's geometry bound), as a fraction of it (0.2: from 0.9 to 1.1 times the bound).
   // 0: none, the tier changes at the bound.
   float crossfade = 0;
+  // Ambient light scaled by the occlusion baked with the objects' 3-view impostors (`bake
+  // --occlusion`; a mesh baked on the fly bakes it): creases and overhangs darken.
+  bool occlusion = false;
 };
 
 struct Transform {

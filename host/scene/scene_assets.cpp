@@ -69,7 +69,8 @@ Impostor object_impostor(ClContext& cl, const SceneObject& object) {
   const BakeParameters& p = object.bake;
   const std::string key = mesh_key(object) + "|res " + std::to_string(p.resolution) + " radius " +
                           std::to_string(p.radius) + " epsilon " + std::to_string(p.epsilon) + " cube " +
-                          std::to_string(p.cube) + " format " + std::to_string(kImpostorFormatVersion);
+                          std::to_string(p.cube) + (p.occlusion ? " occlusion" : "") + " format " +
+                          std::to_string(kImpostorFormatVersion);
   return cached<Impostor>(
       key, read_impostor, [&] { return bake_impostor(cl, load_mesh_or_builtin(object.mesh), p); },
       write_impostor);
@@ -105,9 +106,13 @@ TraceAssets load_scene_assets(ClContext& cl, const Scene& scene) {
     return pack_assets(impostors);
   }
   std::vector<Impostor> impostors;
-  for (std::size_t o = 0; o < scene.objects.size(); ++o)
+  for (std::size_t o = 0; o < scene.objects.size(); ++o) {
     impostors.push_back(read_for_field(scene.file.string(), object_field(scene, o),
                                        [&] { return object_impostor(cl, scene.objects[o]); }));
+    if (scene.effects.occlusion && !impostors.back().parameters.occlusion)
+      throw InputError(scene.file.string() + ": effects.occlusion: " + scene.objects[o].impostor.string() +
+                       " has no occlusion baked (triview bake --occlusion)");
+  }
   TraceAssets assets = pack_assets(impostors);
   if (scene.lod.billboard_below > 0)
     for (std::size_t o = 0; o < scene.objects.size(); ++o)

@@ -43,9 +43,10 @@ void append_block_columns(const ImpostorView& view, const Bounds& box, TraceAsse
     }
 }
 
-void set_average(TraceImpostor& t, glm::dvec4 sum, double count) {
+void set_average(TraceImpostor& t, glm::dvec4 sum, double occlusion_sum, double count) {
   const glm::dvec4 mean = count > 0 ? sum / count : glm::dvec4(0);
   for (int k = 0; k < 4; ++k) t.average_albedo[k] = float(mean[k]);
+  t.average_occlusion = count > 0 ? float(occlusion_sum / count) : 1.0f;
 }
 
 }  // namespace
@@ -58,25 +59,30 @@ TraceAssets pack_assets(const std::vector<Impostor>& impostors) {
     t.bias = imp.parameters.epsilon * imp.h;
     t.cylinder_radius = imp.parameters.radius * imp.h;
     // Per texel: near, far, dist outside the silhouette or cyl_front inside it (never both,
-    // so one channel serves), cyl_back; attributes front normal, albedo, back normal, albedo.
+    // so one channel serves), cyl_back; attributes front normal and occlusion, albedo, back
+    // normal and occlusion, albedo.
     glm::dvec4 albedo_sum(0);
-    double covered = 0;
+    double occlusion_sum = 0, covered = 0;
     for (int v = 0; v < 3; ++v) {
       const ImpostorView& view = imp.views[v];
       t.texel_offset[v] = tv_int(out.texels.size());
+      const bool occlusion = !view.front.occlusion.empty();
       for (std::size_t i = 0; i < view.texels(); ++i) {
         out.texels.emplace_back(view.near[i], view.far[i], view.covered(i) ? view.cyl_front[i] : view.dist[i],
                                 view.cyl_back[i]);
-        out.attributes.emplace_back(view.front.normal[i], 0.0f);
+        // The normal's w: the ambient occlusion, where baked (read only under effects.occlusion).
+        out.attributes.emplace_back(view.front.normal[i], occlusion ? view.front.occlusion[i] : 0.0f);
         out.attributes.push_back(view.front.albedo[i]);
-        out.attributes.emplace_back(view.back.normal[i], 0.0f);
+        out.attributes.emplace_back(view.back.normal[i], occlusion ? view.back.occlusion[i] : 0.0f);
         out.attributes.push_back(view.back.albedo[i]);
         if (view.covered(i)) albedo_sum += glm::dvec4(view.front.albedo[i]) + glm::dvec4(view.back.albedo[i]);
+        if (view.covered(i))
+          occlusion_sum += occlusion ? view.front.occlusion[i] + view.back.occlusion[i] : 2.0;
         covered += view.covered(i) ? 2 : 0;
       }
       append_block_columns(view, imp.box, out);
     }
-    set_average(t, albedo_sum, covered);
+    set_average(t, albedo_sum, occlusion_sum, covered);
     out.impostors.push_back(t);
     out.boxes.push_back(imp.box);
   }
@@ -105,7 +111,7 @@ TraceAssets pack_assets(const std::vector<TrueImpostor>& impostors) {
       const std::size_t pair = l & ~std::size_t(1);
       if (imp.depth[pair] <= imp.depth[pair + 1]) albedo_sum += glm::dvec4(imp.albedo[l]), ++surfaces;
     }
-    set_average(t, albedo_sum, surfaces);
+    set_average(t, albedo_sum, double(surfaces), surfaces);
     out.impostors.push_back(t);
     out.boxes.push_back(imp.box);
   }

@@ -14,6 +14,7 @@ flat in vec3 quad_corner;
 flat in vec3 quad_u;
 flat in vec3 quad_v;
 flat in ivec3 quad_texels;
+flat in float average_occlusion;
 
 void main()
 {
@@ -35,7 +36,7 @@ void main()
     float z_eye = c.x * dot(dir, camera_forward);
     float window_depth = tv_gl_depth(z_eye, near_plane, far_plane);
     gl_FragDepth = window_depth;
-    out_color = shade(colour.xyz, normal, dir);
+    out_color = shade_occluded(colour.xyz, normal, dir, average_occlusion);
     out_depth = vec2(z_eye, window_depth);
     out_normal = vec4(normal, 0.0f);
     out_ids = ivec2(0, instance);

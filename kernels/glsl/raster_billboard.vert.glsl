@@ -16,6 +16,7 @@ flat out vec3 quad_corner;
 flat out vec3 quad_u;
 flat out vec3 quad_v;
 flat out ivec3 quad_texels; /* the cell's first texel, texels per side, texels per atlas row */
+flat out float average_occlusion;
 
 /* Corner k of the part: bit 0 along the quad, bit 1 up it. */
 const int kCorners[6] = int[6](0, 1, 3, 0, 3, 2);
@@ -28,6 +29,7 @@ void main()
     int cell = draw_list[gl_InstanceID].y;
     int imp = instance_impostor(instance) * IMPOSTOR_STRIDE;
     int b = floatBitsToInt(impostor_data[imp + IMPOSTOR_BILLBOARD]) * BILLBOARD_STRIDE;
+    average_occlusion = impostor_data[imp + IMPOSTOR_AVERAGE_OCCLUSION];
     vec3 axis = vec3(billboard_data[b + BILLBOARD_AXIS], billboard_data[b + BILLBOARD_AXIS + 1],
                      billboard_data[b + BILLBOARD_AXIS + 2]);
     int cells = billboard_int(b, BILLBOARD_CELL_EXTENTS) + cell;

@@ -18,7 +18,9 @@ vec3 pixel_ray()
     return normalize(camera_forward + u * camera_right + v * camera_up);
 }
 
-vec4 shade(vec3 surface_albedo, vec3 normal, vec3 dir)
+/* `occlusion`: the baked open share that scales the ambient light under effects.occlusion
+ * (OCCLUSION=1), as the compute path's trace does; ignored otherwise. */
+vec4 shade_occluded(vec3 surface_albedo, vec3 normal, vec3 dir, float occlusion)
 {
 #if TEXTURE
     vec3 albedo = surface_albedo;
@@ -27,8 +29,14 @@ vec4 shade(vec3 surface_albedo, vec3 normal, vec3 dir)
 #endif
 #if SHADING == 0
     vec3 lit = albedo;
+#if OCCLUSION
+    lit *= occlusion;
+#endif
 #else
     vec3 lit = albedo * ambient;
+#if OCCLUSION
+    lit *= occlusion;
+#endif
     vec3 to_eye = -dir;
     vec3 n = tv_facing(normal, to_eye);
     for (int l = 0; l < light_count; ++l)
@@ -36,3 +44,5 @@ vec4 shade(vec3 surface_albedo, vec3 normal, vec3 dir)
 #endif
     return vec4(lit, 1.0f);
 }
+
+vec4 shade(vec3 surface_albedo, vec3 normal, vec3 dir) { return shade_occluded(surface_albedo, normal, dir, 1.0f); }

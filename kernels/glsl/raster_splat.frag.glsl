@@ -7,6 +7,7 @@
 flat in int instance;
 flat in vec3 center;
 flat in vec4 average_albedo;
+flat in float average_occlusion;
 
 void main()
 {
@@ -14,7 +15,7 @@ void main()
     float z_eye = length(center - camera_position) * dot(dir, camera_forward);
     float window_depth = tv_gl_depth(z_eye, near_plane, far_plane);
     gl_FragDepth = window_depth;
-    out_color = shade(average_albedo.xyz, -dir, dir);
+    out_color = shade_occluded(average_albedo.xyz, -dir, dir, average_occlusion);
     out_depth = vec2(z_eye, window_depth);
     out_normal = vec4(-dir, 0.0f);
     out_ids = ivec2(0, instance);

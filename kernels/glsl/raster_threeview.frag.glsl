@@ -60,7 +60,7 @@ void main()
     float z_eye = t_world * dot(dir, camera_forward);
     float window_depth = tv_gl_depth(z_eye, near_plane, far_plane);
     gl_FragDepth = window_depth;
-    out_color = shade(albedo.xyz, normal, dir);
+    out_color = shade_occluded(albedo.xyz, normal, dir, attributes[attribute_index].w);
     out_depth = vec2(z_eye, window_depth);
     out_normal = vec4(normal, 0.0f);
     out_ids = ivec2(m.iterations, instance);

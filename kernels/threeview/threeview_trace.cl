@@ -106,6 +106,9 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
   int best_instance = -1;
   float3 best_normal = (float3)(0.0f);
   float4 best_albedo = (float4)(0.0f);
+#if OCCLUSION
+  float best_occlusion = 1.0f;
+#endif
   int iterations = 0;
 #if TRACE_COUNT_BYTES
   int bytes = 0;
@@ -147,6 +150,9 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
         best_normal = -dir;
         best_albedo = (float4)(imp.average_albedo[0], imp.average_albedo[1], imp.average_albedo[2],
                                imp.average_albedo[3]);
+#if OCCLUSION
+        best_occlusion = imp.average_occlusion;
+#endif
       }
       continue;
     }
@@ -165,6 +171,9 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
         best_instance = index;
         best_normal = normalize(linear3(placement.normal_to_world, billboard_texels[2 * hit.texel + 1].xyz));
         best_albedo = (float4)(billboard_texels[2 * hit.texel].xyz, 1.0f);
+#if OCCLUSION
+        best_occlusion = impostors[placement.impostor].average_occlusion;
+#endif
       }
       continue;
     }
@@ -230,6 +239,9 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
     const float3 n_object = attributes[attribute].xyz;
     best_normal = normalize(linear3(placement.normal_to_world, n_object));
     best_albedo = attributes[attribute + 1];
+#if OCCLUSION
+    best_occlusion = attributes[attribute].w;
+#endif
     TRACE_COUNT(32);
 #if TRACE_STOP == 4
     phase_sum += best_albedo.x + best_normal.x;
@@ -247,8 +259,14 @@ __kernel void threeview_trace(const TraceFrame frame, __global const TraceImpost
 #endif
 #if SHADING == 0
     float3 lit = albedo;
+#if OCCLUSION
+    lit *= best_occlusion;
+#endif
 #else
     float3 lit = albedo * load3(frame.ambient);
+#if OCCLUSION
+    lit *= best_occlusion; /* the ambient light's share only: the lights' is direct */
+#endif
     const float3 to_eye = -dir;
     const float3 n = tv_facing(best_normal, to_eye);
     for (int l = 0; l < frame.light_count; ++l)

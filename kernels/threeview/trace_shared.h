@@ -59,8 +59,9 @@ typedef struct {
 
 /* One impostor as the tracer sees it. 3-view: texels of view v start at texel_offset[v] in the
  * texel buffer (float4: near, far, dist outside the silhouette or cyl_front inside,
- * cyl_back), attributes at the same offsets (two float4 per side: normal, albedo). Block
- * (I, J) of a view with H rows follows as texel (I, H + J): near, far of the union. */
+ * cyl_back), attributes at the same offsets (two float4 per side: normal with the baked
+ * occlusion in w, albedo). Block (I, J) of a view with H rows follows as texel (I, H + J):
+ * near, far of the union. */
 typedef struct {
   tv_float box_min[3];
   tv_float box_max[3];
@@ -77,6 +78,9 @@ typedef struct {
   tv_int billboard; /* its TraceBillboard, or -1: the object has no billboard tier */
   /* The mean albedo of what the three views see: what a splat of the object shows. */
   tv_float average_albedo[4];
+  /* The mean baked ambient occlusion over the same texels (1 where none was baked): what the
+   * splat and billboard tiers are lit with under effects.occlusion. */
+  tv_float average_occlusion;
 } TraceImpostor;
 
 /* An object's view atlas (bake/billboard_atlas.hpp, one frame) as the billboard tier reads
