@@ -192,23 +192,30 @@ TEST(Occlusion, BadFieldsAndFilesWithoutItAreNamed) {
                        "effects.occlusion: is baked with 3-view impostors"));
 
   const std::string dir = temp_dir("occlusion-cli");
-  const Process bake = run_triview("bake builtin:torus --res 16 -o " + dir + "/plain.exr");
-  ASSERT_EQ(bake.exit_code, 0) << bake.output;
-  write_file(dir + "/scene.json",
-             R"({"objects": [{"impostor": "plain.exr"}], "effects": {"occlusion": true}})");
-  const Process render = run_triview("render " + dir + "/scene.json -o " + dir + "/out.png");
-  EXPECT_EQ(render.exit_code, 2) << render.output;
-  EXPECT_TRUE(contains(render.output, "effects.occlusion")) << render.output;
-  EXPECT_TRUE(contains(render.output, "bake --occlusion")) << render.output;
-  EXPECT_FALSE(std::filesystem::exists(dir + "/out.png"));
-
-  const Process occluded = run_triview("bake builtin:torus --res 16 --occlusion -o " + dir + "/occluded.exr");
+  // A torus baked with `flags`, then a scene of it that asks for occlusion, rendered.
+  auto bake_and_render = [&](const std::string& name, const std::string& flags, const std::string& render) {
+    const Process bake =
+        run_triview("bake builtin:torus --res 16 " + flags + " -o " + dir + "/" + name + ".exr");
+    EXPECT_EQ(bake.exit_code, 0) << bake.output;
+    write_file(dir + "/" + name + ".json",
+               R"({"objects": [{"impostor": ")" + name + R"(.exr"}], "effects": {"occlusion": true}})");
+    return run_triview("render " + dir + "/" + name + ".json " + render + " -o " + dir + "/" + name + ".png");
+  };
+  const Process plain = bake_and_render("plain", "", "");
+  EXPECT_EQ(plain.exit_code, 2) << plain.output;
+  EXPECT_TRUE(contains(plain.output, "effects.occlusion")) << plain.output;
+  EXPECT_TRUE(contains(plain.output, "bake --occlusion")) << plain.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/plain.png"));
+  const Process occluded = bake_and_render("occluded", "--occlusion", "--stats");
   ASSERT_EQ(occluded.exit_code, 0) << occluded.output;
-  write_file(dir + "/good.json",
-             R"({"objects": [{"impostor": "occluded.exr"}], "effects": {"occlusion": true}})");
-  const Process good = run_triview("render " + dir + "/good.json --stats -o " + dir + "/good.png");
-  ASSERT_EQ(good.exit_code, 0) << good.output;
-  EXPECT_TRUE(effect_row(good.output, "occlusion").starts_with("on   OCCLUSION=1")) << good.output;
+  EXPECT_TRUE(effect_row(occluded.output, "occlusion").starts_with("on   OCCLUSION=1")) << occluded.output;
+
+  const Process billboard =
+      run_triview("bake --billboard builtin:walker --occlusion -o " + dir + "/atlas.exr");
+  EXPECT_EQ(billboard.exit_code, 2) << billboard.output;
+  EXPECT_TRUE(contains(billboard.output, "--occlusion: bakes with a 3-view impostor, not with --billboard"))
+      << billboard.output;
+  EXPECT_FALSE(std::filesystem::exists(dir + "/atlas.exr"));
 }
 
 }  // namespace
