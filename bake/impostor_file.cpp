@@ -113,6 +113,10 @@ std::string unreadable(const Impostor& impostor) {
     if (has_occlusion(impostor) &&
         (view.front.occlusion.size() != view.texels() || view.back.occlusion.size() != view.texels()))
       return name + " has occlusion for some views or sides only";
+    for (std::size_t t = 0; t < view.front.occlusion.size() && t < view.back.occlusion.size(); ++t)
+      if (!(view.front.occlusion[t] >= 0 && view.front.occlusion[t] <= 1 && view.back.occlusion[t] >= 0 &&
+            view.back.occlusion[t] <= 1))
+        return name + " texel " + std::to_string(t) + " has an occlusion outside [0, 1]";
   }
   return "";
 }

@@ -136,6 +136,48 @@ TEST(Occlusion, TheFileKeepsItAndABakeWithoutItHasNone) {
   EXPECT_TRUE(without.views[0].front.occlusion.empty());
 }
 
+// The occlusion channels come in pairs and on every part, in [0, 1]; a file that breaks that
+// is refused by name (the channel names patched in place: EXR headers carry no checksum).
+TEST(Occlusion, FilesWithHalfTheChannelsOrOutOfRangeValuesAreRefused) {
+  const std::string dir = temp_dir("occlusion-hostile");
+  Impostor impostor = bake_with_occlusion(procedural_mesh("torus"), 12);
+  write_impostor(dir + "/good.exr", impostor);
+  const std::string good = read_file(dir + "/good.exr");
+  auto patched = [&](const std::string& name, std::size_t occurrence) {
+    std::string bytes = good;
+    std::size_t at = std::string::npos;
+    for (std::size_t k = 0; k <= occurrence; ++k) at = bytes.find(name + '\0', at + 1);
+    EXPECT_NE(at, std::string::npos) << name << " " << occurrence;
+    if (at != std::string::npos) bytes[at + name.size() - 1] = 'X';
+    return bytes;
+  };
+  auto refusal = [&](const std::string& bytes) {
+    write_file(dir + "/bad.exr", bytes);
+    try {
+      read_impostor(dir + "/bad.exr");
+    } catch (const InputError& e) {
+      return std::string(e.what());
+    }
+    return std::string("(no error)");
+  };
+  EXPECT_TRUE(contains(refusal(patched("back.occlusion", 0)),
+                       "bad.exr: view_z has one of the channels front.occlusion and back.occlusion but not"))
+      << refusal(patched("back.occlusion", 0));
+  std::string second = patched("front.occlusion", 1);
+  const std::size_t back = second.find("back.occlusion", second.find("back.occlusion") + 1);
+  second[back + 13] = 'X';
+  EXPECT_TRUE(contains(refusal(second), "bad.exr: view_x has no occlusion channels, unlike part view_z"))
+      << refusal(second);
+  impostor.views[1].back.occlusion[3] = 1.5f;
+  try {
+    write_impostor(dir + "/over.exr", impostor);
+    ADD_FAILURE() << "an occlusion of 1.5 was written";
+  } catch (const InputError& e) {
+    EXPECT_TRUE(contains(e.what(), "view_x texel 3 has an occlusion outside [0, 1]")) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(dir + "/over.exr"));
+}
+
 const char* kOccludedField = R"({
   "camera": {"position": [0, 2.2, 5.5], "target": [0, 0, 0], "width": 240, "height": 160},
   "effects": {"occlusion": true, "ambient": [0.6, 0.6, 0.6], "outputs": ["depth", "instance_id"]},
