@@ -81,7 +81,7 @@ void RasterThreeView::list_tiers() {
     cl_->queue().enqueueFillBuffer(tile_counts_, 0u, 0, tiles * 4);
     lod_->select(lod, tile_counts_);
     lod_->read_tier_counts(false);
-    lod_->read_tiers(tier_, view_);
+    lod_->read_tiers(tier_, &view_);
   } catch (const cl::Error& error) {
     throw RuntimeError("picking tiers for " + scene_.file.string() + ": " + triview::describe(error));
   }

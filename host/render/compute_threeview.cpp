@@ -135,8 +135,7 @@ void ComputeThreeView::render(int frame_index, Framebuffer& fb, PassTimes* times
     start = Clock::now();
     if (outputs_.lod) {  // the tier each instance was drawn in this frame, by its id
       std::vector<std::uint8_t> tier;
-      std::vector<std::uint16_t> view;
-      lod_.read_tiers(tier, view);
+      lod_.read_tiers(tier);
       fill_lod(fb, [&](std::int32_t id, int x, int y) {
         return ObjectLod::pixel_tier(tier[std::size_t(id)], id, x, y, frame_index);
       });

@@ -77,13 +77,13 @@ void ObjectLod::read_tier_counts(bool blocking) {
                                 tier_counts_host_.data());
 }
 
-void ObjectLod::read_tiers(std::vector<std::uint8_t>& tier, std::vector<std::uint16_t>& view) {
+void ObjectLod::read_tiers(std::vector<std::uint8_t>& tier, std::vector<std::uint16_t>* view) {
   tier.resize(instance_count_);
-  view.assign(instance_count_, 0);
+  if (view) view->assign(instance_count_, 0);
   if (instance_count_ == 0) return;
   cl::CommandQueue& queue = cl_.queue();
   queue.enqueueReadBuffer(tiers, CL_FALSE, 0, instance_count_, tier.data());
-  if (has_billboards_) queue.enqueueReadBuffer(views, CL_FALSE, 0, instance_count_ * 2, view.data());
+  if (view && has_billboards_) queue.enqueueReadBuffer(views, CL_FALSE, 0, instance_count_ * 2, view->data());
   queue.finish();
 }
 

@@ -28,9 +28,9 @@ class ObjectLod {
   void read_tier_counts(bool blocking);
   const std::array<std::uint32_t, TRIVIEW_TIERS>& tier_counts() const { return tier_counts_host_; }
 
-  // This frame's tier byte (TRIVIEW_TIER_BYTE) and atlas cell of every instance, read back
-  // (the raster path's lists).
-  void read_tiers(std::vector<std::uint8_t>& tier, std::vector<std::uint16_t>& view);
+  // This frame's tier byte (TRIVIEW_TIER_BYTE) of every instance, read back, and its atlas
+  // cell when `view` is given (the raster path's lists; the lod output needs the tiers only).
+  void read_tiers(std::vector<std::uint8_t>& tier, std::vector<std::uint16_t>* view = nullptr);
   // The tier that draws pixel (x, y) of instance `id` in frame `frame`, of its tier byte: a
   // crossfading instance's 3-view or billboard there (kernels/common/crossfade.h).
   static int pixel_tier(std::uint8_t tier_byte, std::int32_t id, int x, int y, int frame);
