@@ -251,6 +251,9 @@ TEST(Occlusion, BadFieldsAndFilesWithoutItAreNamed) {
   const Process occluded = bake_and_render("occluded", "--occlusion", "--stats");
   ASSERT_EQ(occluded.exit_code, 0) << occluded.output;
   EXPECT_TRUE(effect_row(occluded.output, "occlusion").starts_with("on   OCCLUSION=1")) << occluded.output;
+  // The scene asks for no iteration output, but --stats compiles it in, and the table says so.
+  EXPECT_TRUE(effect_row(occluded.output, "output iterations").starts_with("on   OUT_ITERATIONS=1"))
+      << occluded.output;
 
   const Process billboard =
       run_triview("bake --billboard builtin:walker --occlusion -o " + dir + "/atlas.exr");
