@@ -146,6 +146,10 @@ int main(int argc, char** argv) {
         "# a tetrahedron\nmtllib tet.mtl\no tet\nv 0 0 0\nv 1 0 0\nv 0 1 0\nv 0 0 1\nvt 0 0\nvt 1 0\nvt 0 1\n"
         "vn 0 0 -1\nusemtl red\nf 1/1/1 3/3/1 2/2/1\nf 1/1 2/2 4/3\nf 1 4 3\nf 2 3 4\n");
   write_impostor(dir / "impostor/small.exr", small_impostor());
+  Impostor occluded = small_impostor();  // with the optional occlusion channels
+  for (ImpostorView& view : occluded.views)
+    view.front.occlusion.assign(view.texels(), 0.75f), view.back.occlusion.assign(view.texels(), 1.0f);
+  write_impostor(dir / "impostor/occluded.exr", occluded);
   write_true_impostor(dir / "true_impostor/small.exr", small_true_impostor());
   AtlasParameters p;
   p.slices = 3, p.stacks = 2, p.frames = 2, p.cell = 4;
@@ -159,7 +163,8 @@ int main(int argc, char** argv) {
       R"({"camera": {"position": [0, 1, 5], "target": [0, 0, 0], "up": [0, 1, 0], "fov_y": 45, "width": 64,)"
       R"( "height": 48, "near": 0.1, "far": 100}, "lights": [{"type": "directional", "direction": [-1, -1, -1],)"
       R"( "color": [1, 1, 1]}], "effects": {"shading": "phong", "texture": true, "outputs": ["color", "depth"],)"
-      R"( "ambient": [0.1, 0.1, 0.1]}, "objects": [{"name": "a", "mesh": "builtin:torus", "bake": {"res": 32,)"
+      R"( "ambient": [0.1, 0.1, 0.1], "occlusion": true}, "objects": [{"name": "a", "mesh":)"
+      R"( "builtin:torus", "bake": {"res": 32,)"
       R"( "radius": 2, "epsilon": 0.001, "cube": false}, "transform": {"translate": [1, 0, 0], "rotate_deg":)"
       R"( [0, 90, 0], "scale": 2}, "instances": {"grid": {"count": [2, 1, 2], "spacing": [3, 3, 3]}}},)"
       R"( {"impostor": "x.exr", "instances": {"random": {"count": 3, "seed": 7, "min": [-1, 0, -1], "max": [1, 0, 1]}}}],)"
