@@ -313,7 +313,7 @@ Impostor bake_impostor(ClContext& cl, const Mesh& mesh, const BakeParameters& pa
 std::uint64_t Impostor::memory_bytes() const {
   std::uint64_t texels = 0;
   for (const ImpostorView& view : views) texels += view.texels();
-  return texels * (kHostBytesPerTexel + (views[0].front.occlusion.empty() ? 0 : 2 * sizeof(float)));
+  return texels * (kHostBytesPerTexel + (has_occlusion() ? 2 * sizeof(float) : 0));
 }
 
 }  // namespace triview

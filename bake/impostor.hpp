@@ -73,6 +73,9 @@ struct Impostor {
     }
   }
   std::uint64_t memory_bytes() const;
+  // Whether the views hold ambient occlusion: what the arrays say, however the impostor was
+  // made (parameters.occlusion is what a bake was asked for).
+  bool has_occlusion() const { return !views[0].front.occlusion.empty(); }
 };
 
 }  // namespace triview

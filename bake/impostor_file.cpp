@@ -28,11 +28,9 @@ const std::vector<std::string>& occlusion_channel_names() {
   return names;
 }
 
-bool has_occlusion(const Impostor& impostor) { return !impostor.views[0].front.occlusion.empty(); }
-
 std::vector<std::string> channels_of(const Impostor& impostor) {
   std::vector<std::string> names = channel_names();
-  if (has_occlusion(impostor))
+  if (impostor.has_occlusion())
     names.insert(names.end(), occlusion_channel_names().begin(), occlusion_channel_names().end());
   return names;
 }
@@ -110,7 +108,7 @@ std::string unreadable(const Impostor& impostor) {
           !finite(view.front.albedo[t]) || !finite(view.back.albedo[t]) || !finite(view.front.normal[t]) ||
           !finite(view.back.normal[t]))
         return name + " texel " + std::to_string(t) + " is not finite";
-    if (has_occlusion(impostor) &&
+    if (impostor.has_occlusion() &&
         (view.front.occlusion.size() != view.texels() || view.back.occlusion.size() != view.texels()))
       return name + " has occlusion for some views or sides only";
     for (std::size_t t = 0; t < view.front.occlusion.size() && t < view.back.occlusion.size(); ++t)
@@ -137,7 +135,7 @@ void write_impostor(const std::filesystem::path& path, const Impostor& impostor)
   for (int v = 0; v < 3; ++v) {
     if (v > 0 && !out->open(file.temp_path().string(), specs[v], OIIO::ImageOutput::AppendSubimage))
       throw RuntimeError(path.string() + ": " + out->geterror());
-    pack(impostor.views[v], has_occlusion(impostor), pixels);
+    pack(impostor.views[v], impostor.has_occlusion(), pixels);
     if (!out->write_image(OIIO::TypeDesc::FLOAT, pixels.data()))
       throw RuntimeError(path.string() + ": " + out->geterror());
   }

@@ -25,7 +25,7 @@ double own_pass_ms(const PassTimes& medians, const std::string& pass) {
 
 }  // namespace
 
-std::vector<EffectRow> scene_effects(const Scene& scene) {
+std::vector<EffectRow> scene_effects(const Scene& scene, const Outputs& outputs) {
   const Effects& e = scene.effects;
   static const char* const kShading[] = {"none", "lambert", "phong"};
   std::vector<EffectRow> rows;
@@ -70,7 +70,7 @@ std::vector<EffectRow> scene_effects(const Scene& scene) {
                        : ""),
          ""});
   }
-  const Outputs& o = e.outputs;
+  const Outputs& o = outputs;
   rows.push_back({"output depth", o.depth, define("OUT_DEPTH", o.depth), ""});
   rows.push_back({"output normal", o.normal, define("OUT_NORMAL", o.normal), ""});
   rows.push_back({"output instance_id", o.instance_id, define("OUT_INSTANCE", o.instance_id), ""});

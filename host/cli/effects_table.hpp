@@ -20,8 +20,9 @@ struct EffectRow {
 };
 
 // The effects `scene` can call for, in the order --stats prints them: those of objects only
-// with objects, those of a crowd only with a crowd.
-std::vector<EffectRow> scene_effects(const Scene& scene);
+// with objects, those of a crowd only with a crowd. The output rows follow `outputs`, those
+// the frame was drawn with (--stats compiles the iteration count in whatever the scene says).
+std::vector<EffectRow> scene_effects(const Scene& scene, const Outputs& outputs);
 
 // The table: one row an effect, its own pass's median time from `medians` (a layered frame's
 // passes count too, "crowd/lod output").

@@ -45,10 +45,7 @@ void print_stats(std::ostream& out, const Scene& scene, const Renderer& renderer
   const double frame_ms = median(timed.frame_ms);
   out << strprintf("  %-*s %9.3f  (%.1f fps)\n", width, "frame", frame_ms,
                    frame_ms > 0 ? 1000 / frame_ms : 0.0);
-  // --stats compiles the iteration count in for the statistics above: the table says what ran.
-  Scene ran = scene;
-  ran.effects.outputs.iterations = picture.outputs.iterations;
-  print_effects(out, scene_effects(ran), passes);
+  print_effects(out, scene_effects(scene, picture.outputs), passes);
 }
 
 }  // namespace triview

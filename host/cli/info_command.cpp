@@ -61,8 +61,8 @@ int run_impostor_info(const std::filesystem::path& file, std::ostream& out) {
                        impostor.parameters.cube, impostor.h, impostor.parameters.resolution);
   out << strprintf("  radius      %g texels, epsilon %g texels\n", impostor.parameters.radius,
                    impostor.parameters.epsilon);
-  out << "  occlusion   "
-      << (impostor.parameters.occlusion ? "baked (front.occlusion, back.occlusion)" : "none") << "\n";
+  out << "  occlusion   " << (impostor.has_occlusion() ? "baked (front.occlusion, back.occlusion)" : "none")
+      << "\n";
   for (int v = 0; v < 3; ++v) {
     const ImpostorView& view = impostor.views[v];
     std::size_t covered = 0;

@@ -109,7 +109,7 @@ TraceAssets load_scene_assets(ClContext& cl, const Scene& scene) {
   for (std::size_t o = 0; o < scene.objects.size(); ++o) {
     impostors.push_back(read_for_field(scene.file.string(), object_field(scene, o),
                                        [&] { return object_impostor(cl, scene.objects[o]); }));
-    if (scene.effects.occlusion && !impostors.back().parameters.occlusion)
+    if (scene.effects.occlusion && !impostors.back().has_occlusion())
       throw InputError(scene.file.string() + ": effects.occlusion: " + scene.objects[o].impostor.string() +
                        " has no occlusion baked (triview bake --occlusion)");
   }

@@ -66,7 +66,7 @@ TraceAssets pack_assets(const std::vector<Impostor>& impostors) {
     for (int v = 0; v < 3; ++v) {
       const ImpostorView& view = imp.views[v];
       t.texel_offset[v] = tv_int(out.texels.size());
-      const bool occlusion = !view.front.occlusion.empty();
+      const bool occlusion = imp.has_occlusion();
       for (std::size_t i = 0; i < view.texels(); ++i) {
         out.texels.emplace_back(view.near[i], view.far[i], view.covered(i) ? view.cyl_front[i] : view.dist[i],
                                 view.cyl_back[i]);
